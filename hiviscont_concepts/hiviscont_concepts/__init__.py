@@ -1,0 +1,1 @@
+"""Concept server: teach, classify, query and list concepts of a FALCON or Hi-Viscont concept memory."""

@@ -1,0 +1,4 @@
+# Probabilities that one detection is each of the listed concepts.
+string detection_id
+string[] concepts
+float32[] probabilities

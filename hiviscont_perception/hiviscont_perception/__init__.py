@@ -1,0 +1,1 @@
+"""Segments and localises objects on a mono-coloured table from RGB-D camera views."""

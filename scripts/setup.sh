@@ -1,0 +1,107 @@
+#!/usr/bin/env bash
+# Idempotent setup: venv, pinned requirements, wheel CMake fix, core library, colcon build.
+# A second run with nothing changed only checks stamps and finishes in seconds.
+set -euo pipefail
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+# One setup at a time per checkout (tests and users may start it concurrently).
+exec 9>"$ROOT/.setup.lock"
+flock 9
+STAMPS="$ROOT/.venv/.hiviscont-stamps"
+step() { CURRENT_STEP="$1"; echo "[setup] $1" >&2; }
+fail() { echo "[setup] FAILED at step: ${CURRENT_STEP:-start}${1:+: $1}" >&2; exit 1; }
+trap 'fail "command exited with status $? (see the output above)"' ERR
+
+hash_of() { cat "$@" 2>/dev/null | sha256sum | cut -c1-16; }
+
+step "check system tools"
+PYTHON="${HIVISCONT_PYTHON:-}"
+if [ -z "$PYTHON" ]; then
+  for candidate in python3.11 python3; do
+    if command -v "$candidate" >/dev/null 2>&1 && "$candidate" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))'; then
+      PYTHON="$(command -v "$candidate")"; break
+    fi
+  done
+fi
+[ -n "$PYTHON" ] || fail "Python 3.11 not found (the ROS 2 Jazzy wheels are built for CPython 3.11)"
+missing=()
+for tool in cmake make gcc g++ git; do command -v "$tool" >/dev/null 2>&1 || missing+=("$tool"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    step "install system tools with apt-get: ${missing[*]}"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq cmake build-essential git >/dev/null
+  else
+    fail "missing system tools: ${missing[*]} (install cmake, make, gcc, g++ and git)"
+  fi
+fi
+
+step "create .venv"
+if [ ! -x .venv/bin/python ]; then
+  "$PYTHON" -m venv .venv
+  .venv/bin/python -m pip install -q --upgrade "pip>=24" || fail "pip upgrade"
+  mkdir -p "$STAMPS"
+fi
+mkdir -p "$STAMPS"
+VPY="$ROOT/.venv/bin/python"
+
+step "install pinned requirements"
+req_hash="$(hash_of requirements.txt requirements.lock)"
+if [ "$(cat "$STAMPS/requirements" 2>/dev/null)" != "$req_hash" ]; then
+  # torch first, alone: pinned to the CPU build this machine carries on disk, so that no other
+  # package's loose torch requirement pulls a multi-GB CUDA build from the index.
+  "$VPY" -m pip install -q --disable-pip-version-check torch==2.13.0 || fail "pip install torch==2.13.0"
+  "$VPY" -m pip install -q --disable-pip-version-check -r requirements.txt -c requirements.lock \
+    || fail "pip install -r requirements.txt"
+  echo "$req_hash" > "$STAMPS/requirements"
+fi
+
+step "fix the ROS wheels' CMake paths"
+# The ros-jazzy wheels were built in a manylinux container; their exported CMake targets point
+# at that container's Python (/opt/python/cp311-cp311/...), which does not exist here, so CMake's
+# generate step fails for any interface package. Point them at this venv's interpreter and numpy.
+py_include="$("$VPY" -c 'import sysconfig; print(sysconfig.get_paths()["include"])')"
+np_include="$("$VPY" -c 'import numpy; print(numpy.get_include())')"
+broken="$(grep -l '/opt/python/cp311-cp311' .venv/share/*/cmake/*.cmake 2>/dev/null || true)"
+if [ -n "$broken" ]; then
+  # numpy's path first: it is longer and starts with the same prefix as the include path.
+  echo "$broken" | xargs sed -i \
+    -e "s#/opt/python/cp311-cp311/lib/python3.11/site-packages/numpy/_core/include#${np_include}#g" \
+    -e "s#/opt/python/cp311-cp311/include/python3.11#${py_include}#g"
+fi
+if grep -q '/opt/python/cp311-cp311' .venv/share/*/cmake/*.cmake 2>/dev/null; then
+  fail "CMake files still reference /opt/python/cp311-cp311 after the fix"
+fi
+
+step "install the core library and the ros2 command shim (editable)"
+core_hash="$(hash_of pyproject.toml tools/hiviscont_ros2/pyproject.toml)"
+if [ "$(cat "$STAMPS/core" 2>/dev/null)" != "$core_hash" ]; then
+  "$VPY" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . -e tools/hiviscont_ros2 \
+    || fail "pip install -e ."
+  echo "$core_hash" > "$STAMPS/core"
+fi
+
+step "colcon build"
+ROS_PACKAGES=(hiviscont_msgs hiviscont_robot hiviscont_perception hiviscont_concepts hiviscont_tasks)
+ws_hash="$( (find "${ROS_PACKAGES[@]}" colcon.meta -type f -not -name '*.pyc' -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -c1-16)"
+if [ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$ws_hash" ] || [ ! -f install/local_setup.sh ]; then
+  (
+    # shellcheck disable=SC1091
+    . .venv/bin/activate
+    export AMENT_PREFIX_PATH="$VIRTUAL_ENV" CMAKE_PREFIX_PATH="$VIRTUAL_ENV"
+    # Explicit base paths: the venv holds a whole ROS prefix that colcon must not crawl.
+    colcon --log-base log build --base-paths "${ROS_PACKAGES[@]}" --metas colcon.meta \
+      --symlink-install \
+      --cmake-args -DPython3_EXECUTABLE="$VPY" -DPYTHON_EXECUTABLE="$VPY" -G "Unix Makefiles" >&2
+  ) || fail "colcon build (see log/latest_build)"
+  echo "$ws_hash" > "$STAMPS/colcon"
+fi
+
+step "check the environment"
+# shellcheck disable=SC1091
+. scripts/env.sh
+python - <<'PY' || fail "import check"
+import rclpy, mujoco, mink, torch, transformers, cv2, hiviscont  # noqa: F401
+from hiviscont_msgs.srv import TeachConcept  # noqa: F401
+PY
+trap - ERR
+echo "[setup] ready: source scripts/env.sh" >&2

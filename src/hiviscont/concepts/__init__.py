@@ -1,0 +1,1 @@
+"""concepts of Hi-Viscont."""

@@ -1,0 +1,1 @@
+"""domains of Hi-Viscont."""

@@ -1,0 +1,1 @@
+"""language of Hi-Viscont."""

@@ -1,0 +1,1 @@
+"""perception of Hi-Viscont."""

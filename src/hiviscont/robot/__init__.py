@@ -1,0 +1,1 @@
+"""robot of Hi-Viscont."""

@@ -1,0 +1,1 @@
+"""Minimal ros2 command line for wheel-based ROS 2 installs."""
