@@ -12,10 +12,12 @@ import subprocess
 import sys
 import time
 from collections.abc import Iterator
-from dataclasses import dataclass, field
 from pathlib import Path
 
 import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from ros_helpers import NodeProcess, ros2_command  # noqa: E402
 
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
@@ -72,41 +74,6 @@ def ros_executor(ros_context):
     thread.join(timeout=5.0)
 
 
-@dataclass
-class NodeProcess:
-    """A node started with `ros2 run` in its own process group."""
-
-    argv: list[str]
-    process: subprocess.Popen
-    log_path: Path
-    env: dict = field(default_factory=dict)
-
-    def output(self) -> str:
-        return self.log_path.read_text(errors="replace") if self.log_path.exists() else ""
-
-    def alive(self) -> bool:
-        return self.process.poll() is None
-
-    def stop(self, timeout: float = 10.0) -> int:
-        if self.alive():
-            os.killpg(self.process.pid, signal.SIGINT)
-            try:
-                self.process.wait(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(self.process.pid, signal.SIGKILL)
-                self.process.wait(timeout=5.0)
-        return self.process.returncode
-
-
-def ros2_command() -> list[str]:
-    """The `ros2` on PATH (real ros2cli or the project's shim from scripts/env.sh)."""
-    shim = REPO_ROOT / "scripts" / "bin" / "ros2"
-    import shutil
-
-    found = shutil.which("ros2")
-    return [found] if found else [str(shim)]
-
-
 @pytest.fixture
 def start_node(tmp_path) -> Iterator:
     """start_node(package, executable, *ros_args) -> NodeProcess; every node is stopped after the test."""
@@ -127,24 +94,3 @@ def start_node(tmp_path) -> Iterator:
     for node in reversed(started):
         node.stop()
 
-
-def run_ros2(*args: str, timeout: float = 60.0, check: bool = False) -> subprocess.CompletedProcess:
-    """Run the `ros2` command line and capture its output."""
-    result = subprocess.run([*ros2_command(), *args], capture_output=True, text=True,
-                            timeout=timeout, env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    if check and result.returncode != 0:
-        raise AssertionError(f"ros2 {' '.join(args)} failed ({result.returncode}):\n"
-                             f"{result.stdout}\n{result.stderr}")
-    return result
-
-
-def wait_until(predicate, timeout: float = 20.0, period: float = 0.1, what: str = "condition") -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if predicate():
-            return
-        time.sleep(period)
-    raise AssertionError(f"timed out after {timeout:.0f}s waiting for {what}")
-
-
-sys.path.insert(0, str(REPO_ROOT / "tests"))
