@@ -1,0 +1,66 @@
+"""Object crops for the concept learner: the object masked, and its unmasked surroundings.
+
+FALCON's visual input has six channels: the object alone (everything else black) and the same
+image region unmasked. Perception, dataset rendering and the concept server all cut crops with
+this one function so that training and deployment see identical inputs.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+
+@dataclass(frozen=True)
+class CropPair:
+    object_rgb: np.ndarray   # (S, S, 3) uint8, pixels outside the mask are zero
+    context_rgb: np.ndarray  # (S, S, 3) uint8, the same square region unmasked
+    box_xyxy: tuple[int, int, int, int]  # the square region in the source image (clipped)
+
+    def six_channel(self) -> np.ndarray:
+        """(6, S, S) float32 in [0, 1]: object channels first, then context."""
+        stacked = np.concatenate([self.object_rgb, self.context_rgb], axis=2)
+        return np.ascontiguousarray(stacked.transpose(2, 0, 1), dtype=np.float32) / 255.0
+
+
+def square_region(bbox_xyxy: tuple[int, int, int, int], image_hw: tuple[int, int],
+                  padding: float = 0.15) -> tuple[int, int, int, int]:
+    """A square box around bbox (x0, y0, x1, y1 exclusive), padded, clipped to the image."""
+    x0, y0, x1, y1 = bbox_xyxy
+    side = max(x1 - x0, y1 - y0) * (1.0 + 2.0 * padding)
+    side = max(side, 4.0)
+    cx, cy = (x0 + x1) / 2.0, (y0 + y1) / 2.0
+    h, w = image_hw
+    sx0 = int(round(max(0.0, cx - side / 2)))
+    sy0 = int(round(max(0.0, cy - side / 2)))
+    sx1 = int(round(min(float(w), cx + side / 2)))
+    sy1 = int(round(min(float(h), cy + side / 2)))
+    return sx0, sy0, max(sx1, sx0 + 1), max(sy1, sy0 + 1)
+
+
+def bbox_of_mask(mask: np.ndarray) -> tuple[int, int, int, int]:
+    ys, xs = np.nonzero(mask)
+    if xs.size == 0:
+        raise ValueError("empty mask has no bounding box")
+    return int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1
+
+
+def crop_pair(rgb: np.ndarray, mask: np.ndarray, size: int = 64, padding: float = 0.15) -> CropPair:
+    """Cut the object crop and context crop of one object, resized to size x size."""
+    if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise ValueError(f"rgb must be (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}")
+    if mask.shape != rgb.shape[:2]:
+        raise ValueError(f"mask shape {mask.shape} differs from image {rgb.shape[:2]}")
+    region = square_region(bbox_of_mask(mask), rgb.shape[:2], padding)
+    x0, y0, x1, y1 = region
+    context = rgb[y0:y1, x0:x1]
+    inside = mask[y0:y1, x0:x1].astype(bool)
+    masked = np.where(inside[..., None], context, 0).astype(np.uint8)
+    interpolation = cv2.INTER_AREA
+    return CropPair(
+        object_rgb=cv2.resize(masked, (size, size), interpolation=interpolation),
+        context_rgb=cv2.resize(np.ascontiguousarray(context), (size, size), interpolation=interpolation),
+        box_xyxy=region,
+    )
