@@ -35,6 +35,16 @@ if [ ${#missing[@]} -gt 0 ]; then
   fi
 fi
 
+# MuJoCo renders headless through EGL (Mesa on the CPU); Debian ships it as libegl1 + Mesa.
+if ! ldconfig -p 2>/dev/null | grep -q 'libEGL.so.1'; then
+  if [ "$(id -u)" = 0 ] && command -v apt-get >/dev/null 2>&1; then
+    step "install EGL (Mesa) for headless MuJoCo rendering"
+    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq libegl1 libegl-mesa0 libgl1-mesa-dri >/dev/null
+  else
+    fail "libEGL.so.1 not found: install libegl1, libegl-mesa0 and libgl1-mesa-dri (headless rendering)"
+  fi
+fi
+
 step "create .venv"
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
