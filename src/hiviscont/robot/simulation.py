@@ -1,0 +1,493 @@
+"""The MuJoCo simulation of the work cell: arm, hand, table, cameras and spawned objects.
+
+Thread safety: every public method takes `self.lock` (re-entrant), so a node may render or read
+ground truth from one thread while a pick-and-place steps physics from another; the skill holds
+the lock only for one control step at a time.
+
+Frames: the world frame is the robot base frame (x forward, y left, z up, table top z = 0).
+Object positions are the centres of their bounding boxes.
+"""
+
+from __future__ import annotations
+
+import importlib
+import math
+import threading
+from dataclasses import dataclass, field
+
+import mujoco
+import numpy as np
+
+from hiviscont.domains import blocks
+from hiviscont.robot.world import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR,
+                                   TCP_SITE, WorldConfig, world_xml)
+
+# A home pose that keeps the hand high and out of both camera views; hand x along base x.
+HOME_Q = (0.0, -0.5, 0.0, -2.3, 0.0, 1.8, math.pi / 4)
+GRIPPER_OPEN = 0.04
+SPAWN_CLEARANCE = 0.002  # minimum gap between spawned objects (metres)
+SPAWN_Z_MAX = 0.5
+
+
+class SimulationError(ValueError):
+    """A request the simulation cannot honour; the message says why (safe to show to a person)."""
+
+
+@dataclass(frozen=True)
+class SpawnRequest:
+    name: str
+    object_type: str
+    position_xyz: tuple[float, float, float]
+    yaw: float = 0.0
+
+
+@dataclass(frozen=True)
+class ObjectPose:
+    name: str
+    object_type: str
+    position: tuple[float, float, float]
+    quat_wxyz: tuple[float, float, float, float]
+    yaw: float
+
+
+@dataclass(frozen=True)
+class CameraIntrinsics:
+    fx: float
+    fy: float
+    cx: float
+    cy: float
+    width: int
+    height: int
+
+    def matrix(self) -> np.ndarray:
+        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    world: WorldConfig = field(default_factory=WorldConfig)
+    home_q: tuple[float, ...] = HOME_Q
+
+
+@dataclass
+class _SpawnedObject:
+    name: str
+    object_type: str
+    size_xyz: tuple[float, float, float]
+    xml: str  # body fragment as first spawned (pose is overwritten from the state on rebuild)
+
+
+def yaw_to_quat(yaw: float) -> tuple[float, float, float, float]:
+    return (math.cos(yaw / 2), 0.0, 0.0, math.sin(yaw / 2))
+
+
+def quat_to_yaw(quat_wxyz) -> float:
+    w, x, y, z = quat_wxyz
+    return math.atan2(2 * (w * z + x * y), 1 - 2 * (y * y + z * z))
+
+
+def object_size(object_type: str) -> tuple[float, float, float]:
+    """(length, width, height) of an object type, blocks from blocks.py, others from domains.objects."""
+    if blocks.is_block(object_type):
+        return blocks.block_geometry(object_type).size_xyz
+    objects = _objects_module()
+    return tuple(float(v) for v in objects.object_footprint("zoo", object_type))
+
+
+def object_body_xml(object_type: str, name: str, pos, quat) -> str:
+    if blocks.is_block(object_type):
+        return blocks.block_body_xml(object_type, name, pos, quat)
+    return _objects_module().object_body_xml("zoo", object_type, name, pos, quat)
+
+
+def _objects_module():
+    try:
+        module = importlib.import_module("hiviscont.domains.objects")
+    except ImportError as error:
+        raise SimulationError(
+            f"unknown object type: not a house block, and zoo objects need hiviscont.domains.objects ({error})"
+        ) from error
+    if not hasattr(module, "object_body_xml") or not hasattr(module, "object_footprint"):
+        raise SimulationError("hiviscont.domains.objects lacks object_body_xml/object_footprint")
+    return module
+
+
+def _known_type(object_type: str) -> bool:
+    if blocks.is_block(object_type):
+        return True
+    try:
+        module = _objects_module()
+    except SimulationError:
+        return False
+    try:
+        module.object_footprint("zoo", object_type)
+    except Exception:  # noqa: BLE001 - any failure means the type is not known there
+        return False
+    return True
+
+
+def footprint_corners(x: float, y: float, yaw: float, length: float, width: float) -> np.ndarray:
+    c, s = math.cos(yaw), math.sin(yaw)
+    local = np.array([[1, 1], [-1, 1], [-1, -1], [1, -1]]) * [length / 2, width / 2]
+    return local @ np.array([[c, s], [-s, c]]) + [x, y]
+
+
+def rectangles_overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> bool:
+    """Separating-axis test for two convex quadrilaterals (4x2 corners), shrunk by nothing."""
+    for poly in (a, b):
+        for i in range(4):
+            edge = poly[(i + 1) % 4] - poly[i]
+            axis = np.array([-edge[1], edge[0]]) / (np.linalg.norm(edge) + 1e-12)
+            pa, pb = a @ axis, b @ axis
+            if pa.max() + margin <= pb.min() or pb.max() + margin <= pa.min():
+                return False
+    return True
+
+
+class Simulation:
+    def __init__(self, config: SimConfig | None = None):
+        self.config = config or SimConfig()
+        self.lock = threading.RLock()
+        self._objects: dict[str, _SpawnedObject] = {}
+        self._renderer: mujoco.Renderer | None = None
+        self._name_counter = 0
+        self._build(keep_state=False)
+        self.teleport_arm(self.config.home_q, gripper=GRIPPER_OPEN)
+
+    # ----------------------------------------------------------------- model building
+    def _build(self, keep_state: bool) -> None:
+        saved = self._save_state() if keep_state else None
+        xml = world_xml(self.config.world, [o.xml for o in self._objects.values()])
+        model = mujoco.MjModel.from_xml_string(xml)
+        data = mujoco.MjData(model)
+        self.model, self.data = model, data
+        self._arm_qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in ARM_JOINTS])
+        self._arm_dadr = np.array([model.jnt_dofadr[model.joint(j).id] for j in ARM_JOINTS])
+        self._finger_qadr = np.array([model.jnt_qposadr[model.joint(j).id] for j in FINGER_JOINTS])
+        self._arm_act = np.array([model.actuator(a).id for a in ARM_ACTUATORS])
+        self._gripper_act = model.actuator(GRIPPER_ACTUATOR).id
+        self._tcp_site = model.site(TCP_SITE).id
+        self._pad_geoms = {model.geom(n).id for n in ("left_pad", "right_pad", "left_finger", "right_finger")}
+        self._hand_bodies = {model.body(n).id for n in ("fr3_hand", "fr3_left_finger", "fr3_right_finger")}
+        if saved is not None:
+            self._restore_state(saved)
+        mujoco.mj_forward(model, data)
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    def _save_state(self) -> dict:
+        m, d = self.model, self.data
+        joints = {}
+        for j in range(m.njnt):
+            name = m.joint(j).name
+            qadr, dadr = m.jnt_qposadr[j], m.jnt_dofadr[j]
+            nq = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}.get(m.jnt_type[j], 1)
+            nv = {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}.get(m.jnt_type[j], 1)
+            joints[name] = (d.qpos[qadr:qadr + nq].copy(), d.qvel[dadr:dadr + nv].copy())
+        ctrl = {m.actuator(a).name: float(d.ctrl[a]) for a in range(m.nu)}
+        return {"joints": joints, "ctrl": ctrl, "time": float(d.time)}
+
+    def _restore_state(self, saved: dict) -> None:
+        m, d = self.model, self.data
+        for j in range(m.njnt):
+            name = m.joint(j).name
+            if name in saved["joints"]:
+                qpos, qvel = saved["joints"][name]
+                qadr, dadr = m.jnt_qposadr[j], m.jnt_dofadr[j]
+                d.qpos[qadr:qadr + len(qpos)] = qpos
+                d.qvel[dadr:dadr + len(qvel)] = qvel
+        for a in range(m.nu):
+            d.ctrl[a] = saved["ctrl"].get(m.actuator(a).name, 0.0)
+        d.time = saved["time"]
+
+    # ----------------------------------------------------------------- objects
+    def object_names(self) -> list[str]:
+        with self.lock:
+            return list(self._objects)
+
+    def object_type(self, name: str) -> str:
+        with self.lock:
+            return self._objects[name].object_type
+
+    def object_size(self, name: str) -> tuple[float, float, float]:
+        with self.lock:
+            return self._objects[name].size_xyz
+
+    def _new_name(self, object_type: str) -> str:
+        while True:
+            self._name_counter += 1
+            name = f"{object_type}_{self._name_counter}"
+            if name not in self._objects:
+                return name
+
+    def validate_spawn(self, objects: list[SpawnRequest]) -> list[tuple[SpawnRequest, tuple, float]]:
+        """Check requests; returns (request, size, resting z). Raises SimulationError."""
+        wc = self.config.world.workcell
+        tx, ty = wc.table_centre_xy
+        sx, sy = wc.table_size_xy
+        placed = []
+        for pose in self.ground_truth():
+            size = self._objects[pose.name].size_xyz
+            x, y, z = pose.position
+            placed.append((pose.name, footprint_corners(x, y, pose.yaw, size[0], size[1]),
+                           z - size[2] / 2, z + size[2] / 2))
+        checked = []
+        seen_names = set()
+        for request in objects:
+            values = (*request.position_xyz, request.yaw)
+            if len(request.position_xyz) != 3 or not all(math.isfinite(float(v)) for v in values):
+                raise SimulationError(f"{request.name or request.object_type}: position/yaw must be finite numbers")
+            if not request.object_type or not _known_type(request.object_type):
+                raise SimulationError(f"unknown object type {request.object_type!r} (house blocks are "
+                                      f"<color>_<shape>, e.g. red_square_block)")
+            if request.name and (request.name in self._objects or request.name in seen_names):
+                raise SimulationError(f"an object named {request.name!r} already exists")
+            if request.name and not all(ch.isalnum() or ch in "_-." for ch in request.name):
+                raise SimulationError(f"object name {request.name!r}: use letters, digits, _ - . only")
+            seen_names.add(request.name)
+            size = object_size(request.object_type)
+            x, y, z = (float(v) for v in request.position_xyz)
+            corners = footprint_corners(x, y, request.yaw, size[0], size[1])
+            if not all(abs(cx - tx) <= sx / 2 - 0.01 and abs(cy - ty) <= sy / 2 - 0.01 for cx, cy in corners):
+                raise SimulationError(f"{request.object_type} at ({x:.3f}, {y:.3f}) is off the table")
+            if z > SPAWN_Z_MAX:
+                raise SimulationError(f"{request.object_type}: z={z:.3f} m is above {SPAWN_Z_MAX} m")
+            rest_z = max(z, size[2] / 2 + 0.0002)  # z below resting height means "on the table"
+            bottom, top = rest_z - size[2] / 2, rest_z + size[2] / 2
+            for other_name, other_corners, other_bottom, other_top in placed:
+                if (bottom < other_top - 0.001 and other_bottom < top - 0.001
+                        and rectangles_overlap(corners, other_corners, margin=SPAWN_CLEARANCE)):
+                    raise SimulationError(f"{request.object_type} at ({x:.3f}, {y:.3f}) overlaps {other_name}")
+            placed.append((request.name or request.object_type, corners, bottom, top))
+            checked.append((request, size, rest_z))
+        return checked
+
+    def spawn(self, objects: list[SpawnRequest]) -> list[str]:
+        """Add objects (all or none); empty names are filled in. Returns the instance names."""
+        with self.lock:
+            checked = self.validate_spawn(list(objects))
+            names = []
+            for request, size, rest_z in checked:
+                name = request.name or self._new_name(request.object_type)
+                pos = (float(request.position_xyz[0]), float(request.position_xyz[1]), rest_z)
+                xml = object_body_xml(request.object_type, name, pos, yaw_to_quat(float(request.yaw)))
+                self._objects[name] = _SpawnedObject(name, request.object_type, tuple(size), xml)
+                names.append(name)
+            try:
+                self._build(keep_state=True)
+            except Exception as error:
+                for name in names:
+                    self._objects.pop(name, None)
+                self._build(keep_state=True)
+                raise SimulationError(f"could not build the world with the new objects: {error}") from error
+            return names
+
+    def remove(self, names: list[str]) -> list[str]:
+        with self.lock:
+            unknown = [n for n in names if n not in self._objects]
+            if unknown:
+                raise SimulationError(f"no such objects: {', '.join(unknown)}")
+            for name in names:
+                del self._objects[name]
+            self._build(keep_state=True)
+            return list(names)
+
+    def reset(self) -> None:
+        with self.lock:
+            self._objects.clear()
+            self._build(keep_state=False)
+            self.teleport_arm(self.config.home_q, gripper=GRIPPER_OPEN)
+
+    def set_object_pose(self, name: str, position, yaw: float) -> None:
+        """Move an object instantly (used to disturb a scene, e.g. in tests)."""
+        with self.lock:
+            joint = self.model.joint(f"{name}/free")
+            qadr, dadr = joint.qposadr[0], joint.dofadr[0]
+            self.data.qpos[qadr:qadr + 3] = position
+            self.data.qpos[qadr + 3:qadr + 7] = yaw_to_quat(yaw)
+            self.data.qvel[dadr:dadr + 6] = 0.0
+            mujoco.mj_forward(self.model, self.data)
+
+    def ground_truth(self) -> list[ObjectPose]:
+        with self.lock:
+            poses = []
+            for name, obj in self._objects.items():
+                body = self.data.body(name)
+                quat = tuple(float(v) for v in body.xquat)
+                poses.append(ObjectPose(name, obj.object_type, tuple(float(v) for v in body.xpos), quat,
+                                        quat_to_yaw(quat)))
+            return poses
+
+    def object_pose(self, name: str) -> ObjectPose:
+        for pose in self.ground_truth():
+            if pose.name == name:
+                return pose
+        raise SimulationError(f"no such object {name!r}")
+
+    # ----------------------------------------------------------------- physics and the arm
+    @property
+    def time(self) -> float:
+        return float(self.data.time)
+
+    @property
+    def timestep(self) -> float:
+        return float(self.model.opt.timestep)
+
+    def step(self, seconds: float) -> None:
+        with self.lock:
+            steps = max(1, int(round(seconds / self.model.opt.timestep)))
+            mujoco.mj_step(self.model, self.data, steps)
+
+    def arm_q(self) -> np.ndarray:
+        with self.lock:
+            return self.data.qpos[self._arm_qadr].copy()
+
+    def arm_qvel(self) -> np.ndarray:
+        with self.lock:
+            return self.data.qvel[self._arm_dadr].copy()
+
+    def arm_targets(self) -> np.ndarray:
+        with self.lock:
+            return self.data.ctrl[self._arm_act].copy()
+
+    def set_arm_targets(self, q) -> None:
+        with self.lock:
+            self.data.ctrl[self._arm_act] = q
+
+    def set_gripper_target(self, opening: float) -> None:
+        """Target opening of each finger (0 closed .. 0.04 m open); the servo is force-limited."""
+        with self.lock:
+            self.data.ctrl[self._gripper_act] = float(np.clip(opening, 0.0, GRIPPER_OPEN))
+
+    def gripper_opening(self) -> float:
+        with self.lock:
+            return float(self.data.qpos[self._finger_qadr].mean())
+
+    def finger_positions(self) -> np.ndarray:
+        with self.lock:
+            return self.data.qpos[self._finger_qadr].copy()
+
+    def teleport_arm(self, q, gripper: float = GRIPPER_OPEN) -> None:
+        with self.lock:
+            self.data.qpos[self._arm_qadr] = q
+            self.data.qvel[self._arm_dadr] = 0.0
+            self.data.qpos[self._finger_qadr] = gripper
+            self.data.ctrl[self._arm_act] = q
+            self.data.ctrl[self._gripper_act] = gripper
+            mujoco.mj_forward(self.model, self.data)
+
+    def tcp_pose(self) -> tuple[np.ndarray, np.ndarray]:
+        """(position, 3x3 rotation) of the tool centre point in the base frame."""
+        with self.lock:
+            return (self.data.site_xpos[self._tcp_site].copy(),
+                    self.data.site_xmat[self._tcp_site].reshape(3, 3).copy())
+
+    def objects_touching_fingers(self) -> dict[str, set[str]]:
+        """Object instance -> which fingers ("left", "right") touch it now."""
+        with self.lock:
+            m, d = self.model, self.data
+            touching: dict[str, set[str]] = {}
+            for i in range(d.ncon):
+                contact = d.contact[i]
+                g1, g2 = contact.geom1, contact.geom2
+                for finger_geom, other in ((g1, g2), (g2, g1)):
+                    if finger_geom in self._pad_geoms:
+                        root = m.body_rootid[m.geom_bodyid[other]]
+                        name = m.body(root).name
+                        if name in self._objects:
+                            side = "left" if "left" in m.geom(finger_geom).name else "right"
+                            touching.setdefault(name, set()).add(side)
+            return touching
+
+    def joint_state(self) -> tuple[list[str], np.ndarray, np.ndarray]:
+        with self.lock:
+            names = [*ARM_JOINTS, *FINGER_JOINTS]
+            ids = [self.model.joint(n).id for n in names]
+            qpos = np.array([self.data.qpos[self.model.jnt_qposadr[i]] for i in ids])
+            qvel = np.array([self.data.qvel[self.model.jnt_dofadr[i]] for i in ids])
+            return names, qpos, qvel
+
+    # ----------------------------------------------------------------- cameras
+    @property
+    def camera_names(self) -> list[str]:
+        return list(self.config.world.cameras)
+
+    def _check_camera(self, camera: str) -> int:
+        if camera not in self.config.world.cameras:
+            raise SimulationError(f"unknown camera {camera!r}; cameras: {', '.join(self.camera_names)}")
+        return self.model.camera(camera).id
+
+    def camera_intrinsics(self, camera: str) -> CameraIntrinsics:
+        with self.lock:
+            cam_id = self._check_camera(camera)
+            width, height = self.config.world.image_width, self.config.world.image_height
+            fovy = math.radians(float(self.model.cam_fovy[cam_id]))
+            focal = (height / 2) / math.tan(fovy / 2)
+            # Pixel centres at integer coordinates (the ROS convention): the optical axis passes
+            # through the middle of the image, (W - 1) / 2 and (H - 1) / 2.
+            return CameraIntrinsics(focal, focal, (width - 1) / 2, (height - 1) / 2, width, height)
+
+    def camera_pose(self, camera: str) -> np.ndarray:
+        """4x4 pose of the camera's optical frame (z forward, x right, y down) in the base frame."""
+        with self.lock:
+            cam_id = self._check_camera(camera)
+            rot = self.data.cam_xmat[cam_id].reshape(3, 3)  # columns: right, up, backward
+            pose = np.eye(4)
+            pose[:3, :3] = np.column_stack([rot[:, 0], -rot[:, 1], -rot[:, 2]])
+            pose[:3, 3] = self.data.cam_xpos[cam_id]
+            return pose
+
+    def _get_renderer(self) -> mujoco.Renderer:
+        if self._renderer is None:
+            world = self.config.world
+            self._renderer = mujoco.Renderer(self.model, world.image_height, world.image_width)
+        return self._renderer
+
+    def render_rgbd(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
+        with self.lock:
+            cam_id = self._check_camera(camera)
+            renderer = self._get_renderer()
+            renderer.disable_depth_rendering()
+            renderer.disable_segmentation_rendering()
+            renderer.update_scene(self.data, camera=cam_id)
+            rgb = renderer.render().copy()
+            renderer.enable_depth_rendering()
+            renderer.update_scene(self.data, camera=cam_id)
+            depth = renderer.render().astype(np.float32).copy()
+            renderer.disable_depth_rendering()
+            return rgb, depth
+
+    def render_instance_masks(self, camera: str) -> dict[str, np.ndarray]:
+        """Instance name -> boolean mask of its visible pixels (objects with no pixels are left out)."""
+        with self.lock:
+            cam_id = self._check_camera(camera)
+            renderer = self._get_renderer()
+            renderer.disable_depth_rendering()
+            renderer.enable_segmentation_rendering()
+            renderer.update_scene(self.data, camera=cam_id)
+            seg = renderer.render().copy()
+            renderer.disable_segmentation_rendering()
+            m = self.model
+            geom_to_instance = np.full(m.ngeom + 1, -1, dtype=np.int64)
+            names = list(self._objects)
+            index = {name: i for i, name in enumerate(names)}
+            for g in range(m.ngeom):
+                root_name = m.body(m.body_rootid[m.geom_bodyid[g]]).name
+                if root_name in index:
+                    geom_to_instance[g] = index[root_name]
+            ids, types = seg[..., 0], seg[..., 1]
+            is_geom = (types == int(mujoco.mjtObj.mjOBJ_GEOM)) & (ids >= 0)
+            instance = np.where(is_geom, geom_to_instance[np.clip(ids, 0, m.ngeom)], -1)
+            masks = {}
+            for name, i in index.items():
+                mask = instance == i
+                if mask.any():
+                    masks[name] = mask
+            return masks
+
+    def close(self) -> None:
+        with self.lock:
+            if self._renderer is not None:
+                self._renderer.close()
+                self._renderer = None
