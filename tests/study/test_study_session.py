@@ -10,7 +10,7 @@ from pathlib import Path
 import pytest
 import yaml
 
-from hiviscont.paths import shared_dir
+from hiviscont.paths import sim_assets_dir
 from hiviscont.study.geometry import Footprint2D, overlap_depth, rotated_extent
 from hiviscont.study.session import (
     INVENTORY_MIN_GAP_M,
@@ -27,7 +27,7 @@ from hiviscont.study.session import (
 )
 from hiviscont.workcell import DEFAULT_WORKCELL
 
-PUBLIC = shared_dir() / "study" / "public"
+PUBLIC = sim_assets_dir() / "study"
 
 
 def public_raw(name: str = "pub-01") -> dict:
