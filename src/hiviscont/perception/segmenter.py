@@ -1,0 +1,516 @@
+"""Segment objects standing on a mono-coloured table from one RGB-D view.
+
+The paper separates objects from a mono-coloured table with SAM. Our default, TableSegmenter,
+does it with geometry first and colour second, which is exact for a simulated depth camera and
+cheap on a CPU:
+
+1. Back-project the depth image into the robot base frame and fit the table plane with RANSAC
+   around the work cell's prior (table top z = 0), refined by least squares. The plane's residual
+   spread is the depth noise the thresholds adapt to.
+2. Height above the plane picks object seeds; next to the seeds, pixels a little above the plane
+   or clearly off the table's colour (estimated from the table inliers in this very image) join
+   them, which recovers the bottom rim of the objects' sides.
+3. Instances are separated on a top-down occupancy grid of the table, not in the image: seen
+   from an oblique camera, a tall object in front overlaps one behind it in the image, but on the
+   table their footprints stay apart (study objects are at least one inch apart).
+4. Per object: mask, box, crops (the shared crop_pair), footprint by minAreaRect of the object's
+   points projected onto the table plane, height above the plane, and the centroid as the
+   footprint centre at half height, in the base frame.
+
+A SAM-style model plugs in as a MaskRefiner (prompted with each object's box); the geometry is
+still computed from the depth seeds, so a refiner changes masks and crops, not localisation.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from typing import Protocol, runtime_checkable
+
+import cv2
+import numpy as np
+
+from hiviscont.perception.camera import CameraIntrinsics, pixel_rays, validate_pose
+from hiviscont.perception.crops import CropPair, crop_pair, square_region
+from hiviscont.workcell import DEFAULT_WORKCELL
+
+
+@dataclass(frozen=True)
+class Footprint:
+    """Extent on the table: length >= width along/across the object's axis turned by yaw (base z)."""
+
+    length: float
+    width: float
+    height: float
+    yaw: float  # radians in (-pi/2, pi/2]; a footprint is symmetric under a half turn
+
+
+@dataclass(frozen=True)
+class ObjectDetection:
+    id: int
+    bbox_xyxy: tuple[int, int, int, int]  # pixel box, x1 and y1 exclusive
+    mask: np.ndarray                      # (H, W) bool
+    crops: CropPair
+    centroid_base: np.ndarray             # (3,) metres, base frame
+    footprint: Footprint
+    confidence: float
+    pixel_count: int = 0
+
+
+@dataclass(frozen=True)
+class TablePlane:
+    """The table top n . p + offset = 0 in the base frame, n pointing up."""
+
+    normal: np.ndarray
+    offset: float
+    noise_m: float                        # robust spread of the inlier residuals
+    colour_rgb: np.ndarray                # median table colour in this image, float32 0..255
+    inlier_fraction: float
+
+    def height(self, points: np.ndarray) -> np.ndarray:
+        return points @ self.normal.astype(points.dtype) + np.asarray(self.offset, dtype=points.dtype)
+
+    def in_plane_axes(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Origin and two in-plane unit axes, the first along base x as far as the tilt allows."""
+        n = self.normal
+        e1 = np.array([1.0, 0.0, 0.0]) - n[0] * n
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(n, e1)
+        return -self.offset * n, e1, e2
+
+
+@dataclass(frozen=True)
+class SegmenterConfig:
+    # Heights above the table plane (metres). Tiles are 10 mm tall, so seeds at 4 mm are safe.
+    min_object_height_m: float = 0.004
+    rim_height_m: float = 0.0012          # next to a seed, this much above the plane is object
+    max_object_height_m: float = 0.15     # taller connected things (the arm) are not objects
+    height_cap_m: float = 0.25            # points above this never join an object
+    noise_factor: float = 4.0             # thresholds never below noise_factor * plane noise
+    # Colour distance from the table: chromaticity distance, or brighter by this ratio.
+    colour_chroma_distance: float = 0.05
+    colour_brightness_ratio: float = 1.5
+    rim_radius_px: int = 3                # how far from a seed the rim may reach
+    # Instances on a top-down grid of the table plane.
+    grid_cell_m: float = 0.002
+    grid_dilation_cells: int = 2          # 4 mm: bridges sparse sampling, keeps 25 mm gaps open
+    separation_m: float = 0.0254          # objects are at least one inch apart
+    min_footprint_area_m2: float = 1.5e-4
+    min_area_px: int = 25
+    # Table plane fit.
+    table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
+    plane_inlier_m: float = 0.002
+    plane_iterations: int = 64
+    plane_sample_points: int = 4000
+    plane_pixel_stride: int = 4
+    min_table_points: int = 200
+    # Region of interest on the table (base frame x, y); None = the work-cell table.
+    roi_min_xy: tuple[float, float] | None = None
+    roi_max_xy: tuple[float, float] | None = None
+    height_quantile: float = 1.0          # 1.0 = max height; lower it for noisy sensors
+    crop_size: int = 64
+    crop_padding: float = 0.15
+    seed: int = 0
+
+    def roi(self) -> tuple[tuple[float, float], tuple[float, float]]:
+        if self.roi_min_xy is not None and self.roi_max_xy is not None:
+            return tuple(self.roi_min_xy), tuple(self.roi_max_xy)
+        cx, cy = DEFAULT_WORKCELL.table_centre_xy
+        sx, sy = DEFAULT_WORKCELL.table_size_xy
+        return (cx - sx / 2, cy - sy / 2), (cx + sx / 2, cy + sy / 2)
+
+
+class SegmentationError(ValueError):
+    """The input cannot be segmented (wrong shapes or types, or no table in view)."""
+
+
+@runtime_checkable
+class Segmenter(Protocol):
+    """Anything that turns one RGB-D view into object detections."""
+
+    def segment(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
+                ) -> list[ObjectDetection]: ...
+
+
+@runtime_checkable
+class MaskRefiner(Protocol):
+    """Hook for a promptable mask model (SAM-style): one refined mask per prompt box."""
+
+    def refine(self, rgb: np.ndarray, boxes_xyxy: list[tuple[int, int, int, int]],
+               coarse_masks: list[np.ndarray]) -> list[np.ndarray]: ...
+
+
+def validate_inputs(rgb: np.ndarray, depth: np.ndarray, intrinsics) -> CameraIntrinsics:
+    intrinsics = CameraIntrinsics.from_any(intrinsics)
+    if not isinstance(rgb, np.ndarray) or rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
+        raise SegmentationError(f"colour image must be (H, W, 3) uint8, got "
+                                f"{getattr(rgb, 'shape', None)} {getattr(rgb, 'dtype', None)}")
+    if not isinstance(depth, np.ndarray) or depth.ndim != 2 or not np.issubdtype(depth.dtype, np.floating):
+        raise SegmentationError(f"depth must be (H, W) float metres, got "
+                                f"{getattr(depth, 'shape', None)} {getattr(depth, 'dtype', None)}")
+    if depth.shape != rgb.shape[:2]:
+        raise SegmentationError(f"depth is {depth.shape[1]}x{depth.shape[0]} but colour is "
+                                f"{rgb.shape[1]}x{rgb.shape[0]}; both must come from the same camera")
+    if (intrinsics.height, intrinsics.width) != rgb.shape[:2]:
+        raise SegmentationError(f"camera info says {intrinsics.width}x{intrinsics.height} but the images "
+                                f"are {rgb.shape[1]}x{rgb.shape[0]}")
+    if intrinsics.fx <= 0 or intrinsics.fy <= 0:
+        raise SegmentationError("camera intrinsics have non-positive focal length")
+    return intrinsics
+
+
+def _plane_from_triples(p: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(K, 3, 3) point triples -> unit normals (K, 3) with n_z >= 0 and offsets (K,)."""
+    normals = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    norms = np.linalg.norm(normals, axis=1, keepdims=True)
+    normals = normals / np.maximum(norms, 1e-12)
+    normals *= np.where(normals[:, 2:3] < 0, -1.0, 1.0)
+    return normals, -np.einsum("kd,kd->k", normals, p[:, 0])
+
+
+def fit_table_plane(flat: np.ndarray, colours: np.ndarray, config: SegmenterConfig,
+                    rng: np.random.Generator) -> TablePlane:
+    """RANSAC plane around the prior z = 0, refined by least squares on its inliers.
+
+    flat: (N, 3) base-frame points (NaN where depth is invalid), colours: (N, 3) uint8 of them.
+    """
+    (x0, y0), (x1, y1) = config.roi()
+    with np.errstate(invalid="ignore"):
+        near_prior = (np.abs(flat[:, 2]) < config.table_prior_band_m) & (flat[:, 0] >= x0) & \
+            (flat[:, 0] <= x1) & (flat[:, 1] >= y0) & (flat[:, 1] <= y1)
+    candidates = np.flatnonzero(near_prior)
+    if candidates.size < config.min_table_points:
+        raise SegmentationError(
+            f"no table in view: only {candidates.size} depth points lie near the table top z = 0 "
+            f"(need {config.min_table_points}); check the camera pose and the depth image")
+    if candidates.size > config.plane_sample_points:
+        candidates = candidates[rng.integers(0, candidates.size, size=config.plane_sample_points)]
+    sample = flat[candidates].astype(np.float64)
+    triples = sample[rng.integers(0, len(sample), size=(config.plane_iterations, 3))]
+    normals, offsets = _plane_from_triples(triples)
+    # Keep near-horizontal hypotheses only: the table, not a block's side face.
+    horizontal = normals[:, 2] > np.cos(np.deg2rad(20.0))
+    if not horizontal.any():
+        normals, offsets = np.array([[0.0, 0.0, 1.0]]), np.array([0.0])
+    else:
+        normals, offsets = normals[horizontal], offsets[horizontal]
+    residuals = np.abs(sample @ normals.T + offsets)
+    best = int(np.argmax((residuals < config.plane_inlier_m).sum(axis=0)))
+    normal, offset = normals[best], offsets[best]
+    for _ in range(2):  # least squares on the inliers, twice to let the inlier set settle
+        inliers = np.abs(sample @ normal + offset) < config.plane_inlier_m
+        if inliers.sum() < 3:
+            break
+        inlier_points = sample[inliers]
+        centre = inlier_points.mean(axis=0)
+        _, _, vt = np.linalg.svd(inlier_points - centre, full_matrices=False)
+        normal = vt[2] if vt[2, 2] > 0 else -vt[2]
+        offset = -float(normal @ centre)
+    residual = sample @ normal + offset
+    inliers = np.abs(residual) < config.plane_inlier_m
+    if inliers.sum() < config.min_table_points // 4:
+        raise SegmentationError("no table plane found: too few depth points agree on a plane near z = 0")
+    spread = float(1.4826 * np.median(np.abs(residual[inliers] - np.median(residual[inliers]))))
+    table_colour = np.median(colours[candidates[inliers]].astype(np.float32), axis=0)
+    return TablePlane(normal=normal, offset=offset, noise_m=spread, colour_rgb=table_colour,
+                      inlier_fraction=float(inliers.mean()))
+
+
+def colour_differs(rgb_pixels: np.ndarray, table_colour: np.ndarray, config: SegmenterConfig) -> np.ndarray:
+    """(N, 3) uint8 pixels -> bool: not the table's colour, ignoring shading (shadows stay table)."""
+    pixels = rgb_pixels.astype(np.float32) + 1.0
+    table = table_colour.astype(np.float32) + 1.0
+    brightness = pixels.sum(axis=1)
+    chroma = pixels / brightness[:, None]
+    table_chroma = table / table.sum()
+    distance = np.linalg.norm(chroma - table_chroma, axis=1)
+    return (distance > config.colour_chroma_distance) | (brightness > config.colour_brightness_ratio * table.sum())
+
+
+def _wrap_half_turn(angle: float) -> float:
+    """Wrap to (-pi/2, pi/2]."""
+    wrapped = (angle + np.pi / 2) % np.pi - np.pi / 2
+    return float(np.pi / 2 if np.isclose(wrapped, -np.pi / 2) else wrapped)
+
+
+def footprint_of_points(plane_ab: np.ndarray) -> tuple[np.ndarray, float, float, float]:
+    """minAreaRect of in-plane points -> centre (2,), length >= width, yaw of the length axis."""
+    rect = cv2.minAreaRect(plane_ab.astype(np.float32).reshape(-1, 1, 2))
+    corners = cv2.boxPoints(rect).astype(np.float64)
+    side_a = corners[1] - corners[0]
+    side_b = corners[2] - corners[1]
+    len_a, len_b = float(np.linalg.norm(side_a)), float(np.linalg.norm(side_b))
+    long_side = side_a if len_a >= len_b else side_b
+    yaw = _wrap_half_turn(float(np.arctan2(long_side[1], long_side[0])))
+    return corners.mean(axis=0), max(len_a, len_b), min(len_a, len_b), yaw
+
+
+class DepthView:
+    """One depth image with lazy back-projection: base-frame points only for the pixels asked for.
+
+    Back-projecting all 300k pixels costs more than the rest of the pipeline; the plane fit needs
+    a sample, and only pixels above the table need their x, y.
+    """
+
+    def __init__(self, depth: np.ndarray, rays: tuple[np.ndarray, np.ndarray], pose: np.ndarray):
+        z = depth.astype(np.float32, copy=False).reshape(-1)
+        with np.errstate(invalid="ignore"):
+            self.z = np.where(np.isfinite(z) & (z > 0), z, np.float32(np.nan))
+        self.shape = depth.shape
+        self.x_over_z, self.y_over_z = rays
+        self.rotation = pose[:3, :3].astype(np.float32)
+        self.translation = pose[:3, 3].astype(np.float32)
+
+    def strided_index(self, stride: int) -> np.ndarray:
+        rows = np.arange(0, self.shape[0], stride)
+        cols = np.arange(0, self.shape[1], stride)
+        return (rows[:, None] * self.shape[1] + cols[None, :]).reshape(-1)
+
+    def valid(self, index: np.ndarray) -> np.ndarray:
+        return np.isfinite(self.z[index])
+
+    def points(self, index: np.ndarray) -> np.ndarray:
+        """(N, 3) float32 base-frame points of the flat pixel indices (NaN without depth)."""
+        z = self.z[index]
+        optical = np.stack([self.x_over_z[index] * z, self.y_over_z[index] * z, z], axis=1)
+        return optical @ self.rotation.T + self.translation
+
+    def height_image(self, table: TablePlane) -> np.ndarray:
+        """Height above the table plane of every pixel, (H, W) float32, in one fused pass:
+        n . (R (x/z, y/z, 1) z + t) + d = (a x/z + b y/z + c) z + e."""
+        a, b, c = (table.normal @ self.rotation.astype(np.float64)).astype(np.float32)
+        e = np.float32(table.normal @ self.translation.astype(np.float64) + table.offset)
+        height = self.x_over_z * a
+        height += self.y_over_z * b
+        height += c
+        height *= self.z
+        height += e
+        return height.reshape(self.shape)
+
+    def plane_coordinates(self, index: np.ndarray, table: TablePlane) -> np.ndarray:
+        """(N, 2) float32 coordinates of the pixels' points projected onto the table plane."""
+        origin, e1, e2 = table.in_plane_axes()
+        axes = np.stack([e1, e2], axis=1).astype(np.float32)
+        return (self.points(index) - origin.astype(np.float32)) @ axes
+
+
+class TableSegmenter:
+    """Default segmenter: depth height above the calibrated table plane, plus table colour."""
+
+    def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None):
+        self.config = config or SegmenterConfig()
+        self.refiner = refiner
+        self.last_table: TablePlane | None = None
+        self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
+
+    def with_config(self, **changes) -> "TableSegmenter":
+        return TableSegmenter(replace(self.config, **changes), self.refiner)
+
+    def segment(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
+                ) -> list[ObjectDetection]:
+        config = self.config
+        intrinsics = validate_inputs(rgb, depth, intrinsics)
+        try:
+            pose = validate_pose(camera_pose)
+        except ValueError as error:
+            raise SegmentationError(str(error)) from error
+        rng = np.random.default_rng(config.seed)
+        view = DepthView(depth, self._rays(intrinsics), pose)
+        stride = config.plane_pixel_stride
+        sample_index = view.strided_index(stride)
+        table = fit_table_plane(view.points(sample_index), rgb.reshape(-1, 3)[sample_index], config, rng)
+        self.last_table = table
+        height = view.height_image(table)  # NaN where depth is invalid
+
+        seeds, candidates = self._foreground(rgb, view, height, table)
+        labels, count = self._instances(view, table, seeds, candidates)
+        if count == 0:
+            return []
+        return self._describe(rgb, view, height, table, seeds, labels, count)
+
+    def _rays(self, intrinsics: CameraIntrinsics) -> tuple[np.ndarray, np.ndarray]:
+        if self._ray_cache is None or self._ray_cache[0] != intrinsics:
+            xz, yz = pixel_rays(intrinsics)
+            self._ray_cache = (intrinsics, (np.ascontiguousarray(xz).reshape(-1),
+                                            np.ascontiguousarray(yz).reshape(-1)))
+        return self._ray_cache[1]
+
+    # -- stages -------------------------------------------------------------------------------
+
+    def _thresholds(self, table: TablePlane) -> tuple[float, float]:
+        config = self.config
+        return (max(config.min_object_height_m, config.noise_factor * 2.0 * table.noise_m),
+                max(config.rim_height_m, config.noise_factor * table.noise_m))
+
+    def _foreground(self, rgb: np.ndarray, view: "DepthView", height: np.ndarray,
+                    table: TablePlane) -> tuple[np.ndarray, np.ndarray]:
+        config = self.config
+        min_height, rim_height = self._thresholds(table)
+        with np.errstate(invalid="ignore"):
+            raised = (height > min_height) & (height < config.height_cap_m)
+        # Region of interest, tested only where something stands above the table.
+        raised_index = np.flatnonzero(raised)
+        if raised_index.size:
+            xyz = view.points(raised_index)
+            (x0, y0), (x1, y1) = config.roi()
+            outside = (xyz[:, 0] < x0) | (xyz[:, 0] > x1) | (xyz[:, 1] < y0) | (xyz[:, 1] > y1)
+            raised.reshape(-1)[raised_index[outside]] = False
+        # Drop isolated noisy pixels (fewer than 3 seed neighbours in the 3x3 around them); an
+        # opening would also shave the thin side faces an oblique camera sees.
+        neighbours = cv2.boxFilter(raised.view(np.uint8), cv2.CV_8U, (3, 3), normalize=False,
+                                   borderType=cv2.BORDER_CONSTANT)
+        seeds = raised & (neighbours >= 4)
+        radius = config.rim_radius_px
+        near = cv2.dilate(seeds.view(np.uint8),
+                          cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1,) * 2))
+        rim_index = np.flatnonzero(near.view(bool) & ~seeds)
+        candidates = seeds.copy()
+        if rim_index.size:
+            rim_height_values = height.reshape(-1)[rim_index]
+            with np.errstate(invalid="ignore"):
+                above = (rim_height_values > rim_height) & (rim_height_values < config.height_cap_m)
+                not_below = ~(rim_height_values < -rim_height)  # NaN depth counts as not below
+            off_colour = colour_differs(rgb.reshape(-1, 3)[rim_index], table.colour_rgb, config)
+            keep = above | (off_colour & not_below)
+            candidates.reshape(-1)[rim_index[keep]] = True
+        return seeds, candidates
+
+    def _instances(self, view: "DepthView", table: TablePlane, seeds: np.ndarray,
+                   candidates: np.ndarray) -> tuple[np.ndarray, int]:
+        """Label image (0 = background) from components of the seeds' top-down footprints."""
+        config = self.config
+        seed_index = np.flatnonzero(seeds)
+        labels = np.zeros(seeds.size, dtype=np.int32)
+        if seed_index.size < config.min_area_px:
+            return labels.reshape(seeds.shape), 0
+        seed_ab = view.plane_coordinates(seed_index, table)
+        cell = config.grid_cell_m
+        pad = config.grid_dilation_cells + 2
+        lo = seed_ab.min(axis=0) - pad * cell
+        grid_ij = np.floor((seed_ab - lo) / cell).astype(np.int32)
+        shape = grid_ij.max(axis=0) + pad + 1
+        occupancy = np.zeros((int(shape[1]), int(shape[0])), dtype=np.uint8)  # rows = b, cols = a
+        occupancy[grid_ij[:, 1], grid_ij[:, 0]] = 1
+        # Dilation must leave the gap between objects open: 2 * r * cell < separation.
+        r = min(config.grid_dilation_cells, max(0, int(config.separation_m / cell / 2) - 1))
+        if r > 0:
+            occupancy = cv2.dilate(occupancy, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2))
+        count, grid_labels, stats, _ = cv2.connectedComponentsWithStats(occupancy, connectivity=8)
+        min_cells = config.min_footprint_area_m2 / (cell * cell)
+        keep = np.zeros(count, dtype=bool)
+        keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= min_cells
+        remap = np.zeros(count, dtype=np.int32)
+        remap[keep] = np.arange(1, int(keep.sum()) + 1)
+        grid_labels = remap[grid_labels]
+        labels[seed_index] = grid_labels[grid_ij[:, 1], grid_ij[:, 0]]
+
+        # Rim pixels: the label of their grid cell if they have depth, else of the nearest seed.
+        rim_index = np.flatnonzero(candidates.reshape(-1) & ~seeds.reshape(-1))
+        if rim_index.size:
+            has_depth = view.valid(rim_index)
+            rim_labels = np.zeros(rim_index.size, dtype=np.int32)
+            if has_depth.any():
+                rim_ab = view.plane_coordinates(rim_index[has_depth], table)
+                ij = np.floor((rim_ab - lo) / cell).astype(np.int32)
+                inside = (ij[:, 0] >= 0) & (ij[:, 1] >= 0) & (ij[:, 0] < grid_labels.shape[1]) & \
+                    (ij[:, 1] < grid_labels.shape[0])
+                found = np.zeros(ij.shape[0], dtype=np.int32)
+                found[inside] = grid_labels[ij[inside, 1], ij[inside, 0]]
+                rim_labels[has_depth] = found
+            no_depth = ~has_depth
+            if no_depth.any():
+                radius = config.rim_radius_px
+                spread = cv2.dilate(labels.reshape(seeds.shape).astype(np.float32),
+                                    np.ones((2 * radius + 1,) * 2, np.uint8)).astype(np.int32).reshape(-1)
+                rim_labels[no_depth] = spread[rim_index[no_depth]]
+            labels[rim_index] = rim_labels
+        return labels.reshape(seeds.shape), int(keep.sum())
+
+    def _describe(self, rgb: np.ndarray, view: "DepthView", height: np.ndarray, table: TablePlane,
+                  seeds: np.ndarray, labels: np.ndarray, count: int) -> list[ObjectDetection]:
+        config = self.config
+        flat_labels = labels.reshape(-1)
+        index = np.flatnonzero(flat_labels)
+        order = np.argsort(flat_labels[index], kind="stable")
+        index = index[order]
+        bounds = np.searchsorted(flat_labels[index], np.arange(1, count + 2))
+        origin, e1, e2 = table.in_plane_axes()
+        flat_seeds = seeds.reshape(-1)
+        flat_height = height.reshape(-1)
+        width = labels.shape[1]
+        min_height, _ = self._thresholds(table)
+
+        found: list[tuple[tuple[float, float], dict]] = []
+        for label in range(1, count + 1):
+            pixels = index[bounds[label - 1]:bounds[label]]
+            if pixels.size < config.min_area_px:
+                continue
+            seed_pixels = pixels[flat_seeds[pixels]]
+            if seed_pixels.size < 3:
+                continue
+            heights = flat_height[seed_pixels]
+            top = float(np.quantile(heights, config.height_quantile)) if config.height_quantile < 1 \
+                else float(heights.max())
+            if top > config.max_object_height_m:
+                continue  # the arm or another tall fixture standing on the table
+            centre_ab, length, breadth, yaw = footprint_of_points(view.plane_coordinates(seed_pixels, table))
+            centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
+            rows, cols = pixels // width, pixels % width
+            bbox = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
+            # Confidence: clear of the height threshold and more than a handful of pixels.
+            confidence = float(np.clip((top - min_height) / (2.0 * min_height), 0.0, 1.0)
+                               * np.clip(pixels.size / (4.0 * config.min_area_px), 0.0, 1.0))
+            found.append(((float(centroid[0]), float(centroid[1])), dict(
+                pixels=(rows, cols), bbox=bbox, centroid=centroid,
+                footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
+                confidence=max(confidence, 0.05))))
+
+        # Stable ids: sorted by base x then y (rounded to a centimetre so jitter does not reorder).
+        found.sort(key=lambda item: (round(item[0][0], 2), round(item[0][1], 2)))
+        masks = []
+        for _, item in found:
+            mask = np.zeros(labels.shape, dtype=bool)
+            mask[item["pixels"]] = True
+            masks.append(mask)
+        if self.refiner is not None and found:
+            refined = self.refiner.refine(rgb, [item["bbox"] for _, item in found], masks)
+            masks = [m.astype(bool) if m is not None and m.any() else c for m, c in zip(refined, masks)]
+
+        detections = []
+        for number, ((_, item), mask) in enumerate(zip(found, masks)):
+            if self.refiner is None:
+                bbox = item["bbox"]
+            else:
+                ys, xs = np.nonzero(mask)
+                bbox = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
+            detections.append(ObjectDetection(
+                id=number, bbox_xyxy=bbox, mask=mask,
+                crops=self._crops(rgb, mask, bbox),
+                centroid_base=np.asarray(item["centroid"], dtype=np.float64),
+                footprint=item["footprint"], confidence=item["confidence"], pixel_count=int(mask.sum())))
+        return detections
+
+    def _crops(self, rgb: np.ndarray, mask: np.ndarray, bbox: tuple[int, int, int, int]) -> CropPair:
+        """crop_pair on a window around the object: the same crops as on the full image (the
+        window contains the padded square and starts at even offsets, so rounding agrees),
+        without scanning the whole mask for its box."""
+        config = self.config
+        height, width = mask.shape
+        x0, y0, x1, y1 = square_region(bbox, (height, width), config.crop_padding)
+        wx0, wy0 = max(0, x0 - 2) & ~1, max(0, y0 - 2) & ~1
+        wx1, wy1 = min(width, x1 + 2), min(height, y1 + 2)
+        window = crop_pair(rgb[wy0:wy1, wx0:wx1], mask[wy0:wy1, wx0:wx1],
+                           size=config.crop_size, padding=config.crop_padding)
+        bx0, by0, bx1, by1 = window.box_xyxy
+        return CropPair(object_rgb=window.object_rgb, context_rgb=window.context_rgb,
+                        box_xyxy=(bx0 + wx0, by0 + wy0, bx1 + wx0, by1 + wy0))
+
+
+SEGMENTERS = ("table",)
+
+
+def make_segmenter(name: str = "table", config: SegmenterConfig | None = None,
+                   refiner: MaskRefiner | None = None) -> Segmenter:
+    """The segmenter called name; new kinds (a SAM-backed one) register here."""
+    if name == "table":
+        return TableSegmenter(config, refiner)
+    raise ValueError(f"unknown segmenter {name!r}; known: {', '.join(SEGMENTERS)}")
