@@ -1,0 +1,56 @@
+"""Visual encoder: a ResNet over the six-channel crop pair, then a linear map to the box centre.
+
+Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet10_small` (one basic
+block per stage, narrow) is the configuration choice for tests, the demo and this 2-core machine.
+Input: hiviscont.perception.crops.CropPair.six_channel() arrays, (6, S, S) float in [0, 1].
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import torch
+from torch import nn
+from transformers import ResNetConfig, ResNetModel
+
+from hiviscont.concepts.box import CENTRE_LIMIT, EMBEDDING_DIM
+
+BACKBONES: dict[str, dict] = {
+    "resnet34": {"depths": [3, 4, 6, 3], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
+    "resnet18": {"depths": [2, 2, 2, 2], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
+    "resnet10_small": {"depths": [1, 1, 1, 1], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
+    "resnet10_tiny": {"depths": [1, 1, 1, 1], "hidden_sizes": [8, 16, 32, 64], "embedding_size": 8},
+}
+
+
+@dataclass(frozen=True)
+class EncoderConfig:
+    backbone: str = "resnet10_small"
+    image_size: int = 64
+    dim: int = EMBEDDING_DIM
+    extra: dict = field(default_factory=dict)
+
+
+class VisualEncoder(nn.Module):
+    def __init__(self, config: EncoderConfig) -> None:
+        super().__init__()
+        if config.backbone not in BACKBONES:
+            raise ValueError(f"unknown backbone {config.backbone!r}; expected one of {sorted(BACKBONES)}")
+        spec = BACKBONES[config.backbone]
+        self.config = config
+        self.backbone = ResNetModel(ResNetConfig(num_channels=6, layer_type="basic", **spec))
+        self.head = nn.Linear(spec["hidden_sizes"][-1], config.dim)
+
+    def forward(self, images: torch.Tensor) -> torch.Tensor:
+        """(N, 6, S, S) -> (N, dim) box centres."""
+        if images.ndim != 4 or images.shape[1] != 6:
+            raise ValueError(f"encoder input must be (N, 6, S, S), got {tuple(images.shape)}")
+        if images.shape[-1] != self.config.image_size or images.shape[-2] != self.config.image_size:
+            images = nn.functional.interpolate(images, size=(self.config.image_size,) * 2,
+                                               mode="bilinear", align_corners=False)
+        pooled = self.backbone(pixel_values=images).pooler_output.flatten(1)
+        # tanh keeps centres inside the clamp range without a dead gradient at the boundary
+        return CENTRE_LIMIT * 0.5 * torch.tanh(self.head(pooled))
+
+    def parameter_count(self) -> int:
+        return sum(p.numel() for p in self.parameters())

@@ -1,0 +1,188 @@
+"""VQA evaluation as the paper: every concept (leaf and non-leaf) asked on test images no model saw.
+
+Per fold: one shared stage-1 encoder (paired comparison), a learner per model, a fresh concept table
+with training then test concepts inserted, then "is this object a <c>?" for every test image and
+every concept. Per-concept precision/recall/F1 are averaged within groups (all, leaf, non_leaf and
+the domain's concept types); mean and std over folds; paired t-tests between the models per group
+over (fold, concept) pairs (over folds alone a single fold has no variance).
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+from scipy import stats
+
+from hiviscont.concepts.box import membership_logits, object_box
+from hiviscont.concepts.data import DomainData, load_domain_data
+from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed,
+                                         pretrain_encoder, train_learner)
+
+METRICS = ("precision", "recall", "f1")
+
+
+def concept_scores(predicted: np.ndarray, truth: np.ndarray) -> dict[str, float]:
+    tp = float((predicted & truth).sum())
+    precision = tp / predicted.sum() if predicted.sum() else (1.0 if not truth.sum() else 0.0)
+    recall = tp / truth.sum() if truth.sum() else 1.0
+    f1 = 2 * precision * recall / (precision + recall) if precision + recall else 0.0
+    return {"precision": 100 * precision, "recall": 100 * recall, "f1": 100 * f1}
+
+
+def concept_groups(data: DomainData, concept: str) -> list[str]:
+    graph = data.graph
+    groups = ["all", graph.kind(concept)]
+    kind_named = graph.concept_types[concept]
+    if kind_named not in groups:
+        groups.append(kind_named)
+    return groups
+
+
+@dataclass
+class FoldResult:
+    per_concept: dict[str, dict[str, dict[str, float]]]  # model -> concept -> metric -> value
+    seconds: dict[str, float]
+
+
+def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: TrainConfig,
+                  progress: bool = True) -> FoldResult:
+    fold = data.folds[fold_index]
+    started = time.perf_counter()
+    encoder, _ = pretrain_encoder(data, fold, config, progress)
+    seconds = {"pretrain": time.perf_counter() - started}
+    train_embeddings = embed(encoder, data.train.images)
+    test_embeddings = embed(encoder, data.test.images)
+    train_set = set(fold.train_concepts)
+    keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in train_set]
+    train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
+    support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
+    truth_all = np.array(data.graph.label_matrix(data.test.leaves, data.graph.concepts)) > 0.5
+    per_concept: dict[str, dict[str, dict[str, float]]] = {}
+    for model in models:
+        started = time.perf_counter()
+        learner, _ = train_learner(model, train_pool, fold, config, progress)
+        table = build_concept_table(learner, support_pool, data.graph, fold.train_concepts,
+                                    fold.test_concepts, config.seed + fold_index)
+        names = [c for c in data.graph.concepts if c in table]
+        with torch.no_grad():
+            boxes = torch.stack([table[c] for c in names])
+            predicted = (membership_logits(object_box(test_embeddings), boxes) > 0).numpy()
+        per_concept[model] = {}
+        for j, concept in enumerate(names):
+            truth = truth_all[:, data.graph.concepts.index(concept)]
+            per_concept[model][concept] = concept_scores(predicted[:, j], truth)
+        seconds[model] = time.perf_counter() - started
+    return FoldResult(per_concept, seconds)
+
+
+def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> dict:
+    groups = ["all", "leaf", "non_leaf"] + [g for g in data.graph.type_groups() if g not in ("leaf", "non_leaf")]
+    result: dict = {"models": {}, "t_tests": {}}
+    paired: dict[str, dict[str, list[float]]] = {m: {g: [] for g in groups} for m in models}
+    for model in models:
+        entry: dict = {m: {} for m in METRICS}
+        for group in groups:
+            for metric in METRICS:
+                per_fold = []
+                for fold in folds:
+                    values = [v[metric] for c, v in fold.per_concept[model].items() if group in concept_groups(data, c)]
+                    if values:
+                        per_fold.append(float(np.mean(values)))
+                if per_fold:
+                    entry[metric][group] = {"mean": float(np.mean(per_fold)), "std": float(np.std(per_fold)),
+                                            "folds": per_fold}
+            for fold in folds:
+                for c in sorted(fold.per_concept[model]):
+                    if group in concept_groups(data, c):
+                        paired[model][group].append(fold.per_concept[model][c]["f1"])
+        result["models"][model] = entry
+    if len(models) == 2:
+        a, b = models
+        for group in groups:
+            x, y = np.array(paired[a][group]), np.array(paired[b][group])
+            if len(x) >= 2 and np.any(x != y):
+                t, p = stats.ttest_rel(x, y)
+                result["t_tests"][group] = {"models": [a, b], "t": float(t), "p": float(p), "pairs": int(len(x)),
+                                            "mean_difference_f1": float(np.mean(x - y))}
+            else:
+                result["t_tests"][group] = {"models": [a, b], "t": None, "p": None, "pairs": int(len(x)),
+                                            "mean_difference_f1": float(np.mean(x - y)) if len(x) else None}
+    result["groups"] = groups
+    return result
+
+
+def markdown_tables(summary: dict, domain: str) -> str:
+    groups = summary["groups"]
+    lines = [f"## VQA F1 by concept group ({domain})", "",
+             "| model | " + " | ".join(groups) + " |", "|---|" + "---|" * len(groups)]
+    for model, entry in summary["models"].items():
+        cells = [f"{entry['f1'][g]['mean']:.2f} ± {entry['f1'][g]['std']:.2f}" if g in entry["f1"] else "-" for g in groups]
+        lines.append(f"| {model} | " + " | ".join(cells) + " |")
+    lines += ["", "## Precision / recall", "", "| model | " + " | ".join(f"{g}-P | {g}-R" for g in groups) + " |",
+              "|---|" + "---|---|" * len(groups)]
+    for model, entry in summary["models"].items():
+        cells = []
+        for g in groups:
+            for metric in ("precision", "recall"):
+                cells.append(f"{entry[metric][g]['mean']:.2f} ± {entry[metric][g]['std']:.2f}" if g in entry[metric] else "-")
+        lines.append(f"| {model} | " + " | ".join(cells) + " |")
+    if summary["t_tests"]:
+        lines += ["", "## Paired t-tests on F1 (pairs: fold x concept)", "", "| group | mean diff | t | p | pairs |",
+                  "|---|---|---|---|---|"]
+        for g, test in summary["t_tests"].items():
+            t = "-" if test["t"] is None else f"{test['t']:.3f}"
+            p = "-" if test["p"] is None else f"{test['p']:.4g}"
+            d = "-" if test["mean_difference_f1"] is None else f"{test['mean_difference_f1']:.2f}"
+            lines.append(f"| {g} | {d} | {t} | {p} | {test['pairs']} |")
+    return "\n".join(lines) + "\n"
+
+
+def bar_chart(summary: dict, path: Path, domain: str) -> None:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    groups = summary["groups"]
+    models = list(summary["models"])
+    fig, ax = plt.subplots(figsize=(1.4 * len(groups) + 2, 3.5))
+    width = 0.8 / max(len(models), 1)
+    for k, model in enumerate(models):
+        f1 = summary["models"][model]["f1"]
+        means = [f1.get(g, {"mean": 0})["mean"] for g in groups]
+        stds = [f1.get(g, {"std": 0})["std"] for g in groups]
+        ax.bar(np.arange(len(groups)) + k * width, means, width, yerr=stds, label=model, capsize=3)
+    ax.set_xticks(np.arange(len(groups)) + width * (len(models) - 1) / 2)
+    ax.set_xticklabels(groups)
+    ax.set_ylabel("F1")
+    ax.set_ylim(0, 105)
+    ax.set_title(f"VQA F1 by concept group: {domain}")
+    ax.legend()
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+
+
+def run_vqa(domain: str, models: list[str], folds: int, config: TrainConfig, out_dir: Path,
+            progress: bool = True) -> dict:
+    started = time.perf_counter()
+    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source)
+    if folds < 1 or folds > len(data.folds):
+        raise ValueError(f"folds must be 1..{len(data.folds)}")
+    results = [evaluate_fold(data, k, models, config, progress) for k in range(folds)]
+    summary = summarise(data, results, models)
+    summary.update({"domain": domain, "config": config.to_dict(), "data_source": data.source,
+                    "folds": folds, "seconds": time.perf_counter() - started,
+                    "fold_seconds": [r.seconds for r in results],
+                    "per_concept": [r.per_concept for r in results],
+                    "test_concepts": [data.folds[k].test_concepts for k in range(folds)]})
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / "vqa.json.tmp"
+    tmp.write_text(json.dumps(summary, indent=2) + "\n")
+    tmp.replace(out_dir / "vqa.json")
+    (out_dir / "vqa_tables.md").write_text(markdown_tables(summary, domain))
+    bar_chart(summary, out_dir / "vqa_f1.png", domain)
+    return summary

@@ -1,0 +1,166 @@
+"""One-shot concept learners in box space: FALCON, and Hi-Viscont = FALCON + ARGNN ancestor update.
+
+FALCON (Mei et al. 2022), as used by Hi-Viscont:
+  1. K particles are sampled from a learnable Dirichlet prior (one Dirichlet for the centre,
+     one for the log-offset, each rescaled to box coordinates);
+  2. a relation GNN passes a message from every related known concept to each particle along the
+     typed edge (has_color / has_affordance / is_a);
+  3. an example GNN passes a message from the example object's (near-point) box;
+  4. particles are weighted by how well they contain the example (log containment, softmax);
+     training uses the weighted mixture (differentiable), inference the best particle.
+Hi-Viscont adds the Ancestor Relational GNN: for every related concept c' with relation r,
+  e_c'^1 = ARGNN(o_c, r, e_c'^0)
+a message from the example box along the same relation replaces c''s current box. Its structural
+part is the hull of the old box and the example (margin learned per dimension), so a parent grows to
+cover a new child; a learned residual (zero at initialisation) corrects it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import torch
+import torch.nn.functional as F
+from torch import nn
+
+from hiviscont.concepts.box import (EMBEDDING_DIM, MAX_OFFSET, MIN_OFFSET, log_containment,
+                                    object_box, stack_box, BoxConfig)
+from hiviscont.concepts.graph import RELATION_TYPES
+
+MODEL_NAMES = ("hiviscont", "falcon")
+
+
+@dataclass(frozen=True)
+class LearnerConfig:
+    dim: int = EMBEDDING_DIM
+    hidden: int = 128
+    particles: int = 8
+    relation_embedding: int = 16
+    weight_temperature: float = 1.0
+    hull_margin: float = 0.15
+
+
+def box_features(box: torch.Tensor) -> torch.Tensor:
+    """(..., 2, D) box -> (..., 2D) features: centre and log offset."""
+    return torch.cat([box[..., 0, :], torch.log(box[..., 1, :])], dim=-1)
+
+
+def features_to_box(features: torch.Tensor) -> torch.Tensor:
+    dim = features.shape[-1] // 2
+    centre = features[..., :dim]
+    offset = torch.exp(features[..., dim:].clamp(min=float(torch.log(torch.tensor(MIN_OFFSET))),
+                                                  max=float(torch.log(torch.tensor(MAX_OFFSET)))))
+    return stack_box(centre, offset)
+
+
+def _mlp(inputs: int, hidden: int, outputs: int) -> nn.Sequential:
+    net = nn.Sequential(nn.Linear(inputs, hidden), nn.ReLU(), nn.Linear(hidden, hidden), nn.ReLU(),
+                        nn.Linear(hidden, outputs))
+    nn.init.zeros_(net[-1].weight)  # residual messages start at zero: a stable first round
+    nn.init.zeros_(net[-1].bias)
+    return net
+
+
+class DirichletPrior(nn.Module):
+    """Learnable Dirichlet prior over box particles."""
+
+    def __init__(self, dim: int) -> None:
+        super().__init__()
+        self.centre_concentration = nn.Parameter(torch.zeros(dim))  # softplus -> alpha
+        self.offset_concentration = nn.Parameter(torch.zeros(dim))
+        self.centre_scale = nn.Parameter(torch.tensor(1.0))
+        self.centre_mean = nn.Parameter(torch.zeros(dim))
+        self.log_offset_mean = nn.Parameter(torch.full((dim,), -0.5))
+        self.log_offset_scale = nn.Parameter(torch.tensor(0.5))
+
+    def sample(self, count: int) -> torch.Tensor:
+        dim = self.centre_mean.shape[0]
+        alpha_c = F.softplus(self.centre_concentration) + 0.5
+        alpha_o = F.softplus(self.offset_concentration) + 0.5
+        u_c = torch.distributions.Dirichlet(alpha_c).rsample((count,))
+        u_o = torch.distributions.Dirichlet(alpha_o).rsample((count,))
+        centre = self.centre_mean + self.centre_scale * (u_c * dim - 1.0)
+        log_offset = self.log_offset_mean + self.log_offset_scale * (u_o * dim - 1.0)
+        return torch.cat([centre, log_offset], dim=-1)  # (K, 2D) features
+
+
+class ConceptLearner(nn.Module):
+    """FALCON's learner; with `ancestor_update=True` it is Hi-Viscont's (ARGNN added)."""
+
+    def __init__(self, config: LearnerConfig = LearnerConfig(), ancestor_update: bool = False) -> None:
+        super().__init__()
+        self.config = config
+        self.ancestor_update = ancestor_update
+        d2, h = 2 * config.dim, config.hidden
+        self.prior = DirichletPrior(config.dim)
+        self.relation_embedding = nn.Embedding(len(RELATION_TYPES), config.relation_embedding)
+        self.relation_gnn = _mlp(2 * d2 + config.relation_embedding, h, d2)
+        self.relation_gate = nn.Linear(2 * d2 + config.relation_embedding, config.dim)
+        self.example_gnn = _mlp(2 * d2, h, d2)
+        self.example_gate = nn.Linear(2 * d2, config.dim)
+        nn.init.zeros_(self.example_gate.weight)
+        nn.init.constant_(self.example_gate.bias, 2.0)  # particles start close to the example
+        nn.init.zeros_(self.relation_gate.weight)
+        nn.init.constant_(self.relation_gate.bias, -2.0)
+        # ARGNN (used only when ancestor_update): learned margin + residual around the hull
+        self.argnn = _mlp(2 * d2 + config.relation_embedding, h, d2)
+        self.argnn_log_margin = nn.Parameter(torch.full((config.dim,), float(torch.log(torch.tensor(config.hull_margin)))))
+        self.box_config = BoxConfig(dim=config.dim)
+
+    @property
+    def model_name(self) -> str:
+        return "hiviscont" if self.ancestor_update else "falcon"
+
+    def _relation_index(self, relation: str) -> torch.Tensor:
+        return torch.tensor(RELATION_TYPES.index(relation))
+
+    def new_concept(self, example_centre: torch.Tensor, related: list[tuple[str, torch.Tensor]],
+                    hard: bool = False) -> torch.Tensor:
+        """Box (2, D) for a novel concept from one example (D,) and its related known boxes."""
+        example = object_box(example_centre, self.box_config)
+        example_feat = box_features(example)
+        particles = self.prior.sample(self.config.particles)  # (K, 2D)
+        dim = self.config.dim
+        if related:
+            messages, gates = [], []
+            for relation, box in related:
+                source = box_features(box).expand_as(particles)
+                rel = self.relation_embedding(self._relation_index(relation)).expand(particles.shape[0], -1)
+                inputs = torch.cat([particles, source, rel], dim=-1)
+                gate = torch.sigmoid(self.relation_gate(inputs))
+                pull = torch.cat([gate * (source[:, :dim] - particles[:, :dim]),
+                                  gate * (source[:, dim:] - particles[:, dim:])], dim=-1)
+                messages.append(pull + self.relation_gnn(inputs))
+            particles = particles + torch.stack(messages).mean(dim=0)
+        inputs = torch.cat([particles, example_feat.expand_as(particles)], dim=-1)
+        gate = torch.sigmoid(self.example_gate(inputs))
+        centre = particles[:, :dim] + gate * (example_centre - particles[:, :dim])
+        particles = torch.cat([centre, particles[:, dim:]], dim=-1) + self.example_gnn(inputs)
+        boxes = features_to_box(particles)  # (K, 2, D)
+        score = log_containment(example[None], boxes)[0]  # how well each particle contains the example
+        if hard:
+            return boxes[int(torch.argmax(score))]
+        weights = torch.softmax(score / self.config.weight_temperature, dim=0)
+        return features_to_box((weights[:, None] * box_features(boxes)).sum(dim=0))
+
+    def update_ancestor(self, example_centre: torch.Tensor, relation: str, box: torch.Tensor) -> torch.Tensor:
+        """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`."""
+        if not self.ancestor_update:
+            return box
+        margin = torch.exp(self.argnn_log_margin)
+        low, high = box[0] - box[1], box[0] + box[1]
+        hull_low = torch.minimum(low, example_centre - margin)
+        hull_high = torch.maximum(high, example_centre + margin)
+        rel = self.relation_embedding(self._relation_index(relation))
+        inputs = torch.cat([box_features(box), box_features(object_box(example_centre, self.box_config)), rel])
+        residual = self.argnn(inputs)
+        dim = self.config.dim
+        centre = (hull_low + hull_high) / 2 + residual[:dim]
+        offset = (hull_high - hull_low) / 2 * torch.exp(residual[dim:])
+        return stack_box(centre, offset)
+
+
+def make_learner(model: str, config: LearnerConfig = LearnerConfig()) -> ConceptLearner:
+    if model not in MODEL_NAMES:
+        raise ValueError(f"unknown model {model!r}; expected one of {MODEL_NAMES}")
+    return ConceptLearner(config, ancestor_update=(model == "hiviscont"))

@@ -1,0 +1,248 @@
+"""Training protocol of the paper's appendix, for FALCON and Hi-Viscont.
+
+Stage 1: pre-train the visual encoder by question answering ("is this object a <c>?") on the training
+  concepts, with a free box per concept; those boxes are discarded afterwards.
+Stage 2: the encoder is frozen; rounds of continual insertion of the training concepts, ancestors
+  first, each insertion one episode (one support example, its relations, validation questions on the
+  new concept and, for Hi-Viscont, on every related concept after the ARGNN update); the concept table
+  is reset after each round.
+Finally (build_concept_table) the training concepts and then the test concepts are inserted into a
+  fresh table: the memory that evaluation and the concept server use.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import time
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+
+import numpy as np
+import torch
+import torch.nn.functional as F
+import yaml
+from tqdm import tqdm
+
+from hiviscont.concepts.box import membership_logits, object_box, stack_box
+from hiviscont.concepts.data import DomainData, Fold
+from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
+from hiviscont.concepts.graph import ConceptGraph
+from hiviscont.concepts.learners import ConceptLearner, LearnerConfig, make_learner
+
+CONFIG_DIR = Path(__file__).resolve().parent / "configs"
+
+
+@dataclass(frozen=True)
+class PretrainConfig:
+    iterations: int = 600
+    batch_size: int = 10
+    lr: float = 1e-3
+
+
+@dataclass(frozen=True)
+class RoundsConfig:
+    count: int = 30
+    lr: float = 1e-3
+    decay_every: int = 8
+    decay: float = 0.1
+    questions: int = 15  # positives and negatives per validated concept
+
+
+@dataclass(frozen=True)
+class TrainConfig:
+    name: str = "fast"
+    seed: int = 0
+    data_source: str = "auto"
+    encoder: EncoderConfig = field(default_factory=EncoderConfig)
+    learner: LearnerConfig = field(default_factory=LearnerConfig)
+    pretrain: PretrainConfig = field(default_factory=PretrainConfig)
+    rounds: RoundsConfig = field(default_factory=RoundsConfig)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    def digest(self) -> str:
+        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+
+
+def load_config(name_or_path: str) -> TrainConfig:
+    path = Path(name_or_path)
+    if not path.suffix:
+        path = CONFIG_DIR / f"{name_or_path}.yaml"
+    if not path.exists():
+        raise FileNotFoundError(f"no training configuration {name_or_path!r} (looked for {path})")
+    raw = yaml.safe_load(path.read_text())
+    return TrainConfig(
+        name=str(raw.get("name", path.stem)), seed=int(raw.get("seed", 0)),
+        data_source=str(raw.get("data_source", "auto")),
+        encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
+        pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
+
+
+def seed_everything(seed: int) -> np.random.Generator:
+    torch.manual_seed(seed)
+    return np.random.default_rng(seed)
+
+
+def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress: bool = True
+                     ) -> tuple[VisualEncoder, dict]:
+    """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded)."""
+    rng = seed_everything(config.seed)
+    graph = data.graph
+    concepts = fold.train_concepts
+    train_set = set(concepts)
+    keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in train_set]
+    images = torch.from_numpy(data.train.images[keep])
+    labels = torch.tensor(graph.label_matrix([data.train.leaves[i] for i in keep], concepts))
+    encoder = VisualEncoder(config.encoder)
+    dim = config.encoder.dim
+    centres = torch.nn.Parameter(torch.randn(len(concepts), dim) * 0.5)
+    log_offsets = torch.nn.Parameter(torch.full((len(concepts), dim), -0.5))
+    optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets], lr=config.pretrain.lr)
+    # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
+    pos_weight = ((labels.numel() - labels.sum()) / labels.sum().clamp_min(1)).clamp(max=10.0)
+    encoder.train()
+    history = []
+    bar = tqdm(range(config.pretrain.iterations), desc=f"pretrain[{config.name}]", disable=not progress)
+    started = time.perf_counter()
+    for _ in bar:
+        batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
+        objects = object_box(encoder(images[batch]))
+        boxes = stack_box(centres, torch.exp(log_offsets))
+        logits = membership_logits(objects, boxes)
+        loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
+        optimizer.zero_grad()
+        loss.backward()
+        optimizer.step()
+        accuracy = float(((logits > 0).float() == labels[batch]).float().mean())
+        history.append((loss.item(), accuracy))
+        bar.set_postfix(loss=f"{loss.item():.3f}", acc=f"{accuracy:.3f}")
+    encoder.eval()
+    tail = history[-20:] if history else [(float("nan"), float("nan"))]
+    return encoder, {"seconds": time.perf_counter() - started,
+                     "final_loss": float(np.mean([h[0] for h in tail])),
+                     "final_accuracy": float(np.mean([h[1] for h in tail]))}
+
+
+@torch.no_grad()
+def embed(encoder: VisualEncoder, images: np.ndarray, batch_size: int = 64) -> torch.Tensor:
+    encoder.eval()
+    out = [encoder(torch.from_numpy(images[i:i + batch_size])) for i in range(0, len(images), batch_size)]
+    return torch.cat(out) if out else torch.zeros(0, encoder.config.dim)
+
+
+@dataclass
+class EpisodePool:
+    """Frozen-encoder embeddings of the images an insertion phase may use."""
+    embeddings: torch.Tensor  # (N, D)
+    leaves: list[str]
+    graph: ConceptGraph
+
+    def members(self, concept: str) -> np.ndarray:
+        return np.array([i for i, leaf in enumerate(self.leaves) if concept in self.graph.positives(leaf)], int)
+
+    def questions(self, concept: str, count: int, exclude: int, rng: np.random.Generator
+                  ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Balanced yes/no questions about `concept`: count positives and count negatives."""
+        pos = [i for i in self.members(concept) if i != exclude]
+        neg = sorted(set(range(len(self.leaves))) - set(self.members(concept)))
+        chosen, labels = [], []
+        for pool, label in ((pos, 1.0), (neg, 0.0)):
+            if pool:
+                picks = rng.choice(pool, size=count, replace=len(pool) < count)
+                chosen.extend(int(p) for p in picks)
+                labels.extend([label] * count)
+        return torch.tensor(chosen, dtype=torch.long), torch.tensor(labels)
+
+
+def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], concept: str,
+                   graph: ConceptGraph, pool: EpisodePool, rng: np.random.Generator,
+                   questions: int = 0, hard: bool = False, support: int | None = None
+                   ) -> tuple[torch.Tensor | None, float]:
+    """One episode: learn `concept` from one support example, update ancestors (Hi-Viscont).
+
+    Writes the new (and updated) boxes into `table` detached. With questions > 0 it returns the
+    validation loss (differentiable w.r.t. the learner) and the question accuracy.
+    """
+    members = pool.members(concept)
+    if support is None:
+        support = int(rng.choice(members))
+    example = pool.embeddings[support]
+    related = [(rel, other) for rel, other in graph.relations.get(concept, []) if other in table]
+    box = learner.new_concept(example, [(rel, table[other]) for rel, other in related], hard=hard)
+    validated = [(concept, box)]
+    for rel, other in related:
+        if learner.ancestor_update:
+            updated = learner.update_ancestor(example, rel, table[other])
+            validated.append((other, updated))
+            table[other] = updated.detach()
+    table[concept] = box.detach()
+    if questions <= 0:
+        return None, float("nan")
+    losses, correct, total = [], 0, 0
+    for name, candidate in validated:
+        index, labels = pool.questions(name, questions, support, rng)
+        if len(index) == 0:
+            continue
+        logits = membership_logits(object_box(pool.embeddings[index]), candidate[None])[:, 0]
+        losses.append(F.binary_cross_entropy_with_logits(logits, labels))
+        correct += int(((logits > 0).float() == labels).sum())
+        total += len(labels)
+    if not losses:
+        return None, float("nan")
+    return torch.stack(losses).mean(), correct / max(total, 1)
+
+
+def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: TrainConfig,
+                  progress: bool = True) -> tuple[ConceptLearner, dict]:
+    """Stage 2: rounds of continual insertion of the training concepts."""
+    rng = seed_everything(config.seed + 1)
+    learner = make_learner(model, config.learner)
+    optimizer = torch.optim.Adam(learner.parameters(), lr=config.rounds.lr)
+    scheduler = torch.optim.lr_scheduler.StepLR(optimizer, step_size=config.rounds.decay_every,
+                                                gamma=config.rounds.decay)
+    order = train_pool.graph.insertion_order(fold.train_concepts)
+    order = [c for c in order if len(train_pool.members(c))]
+    round_seconds, history = [], []
+    bar = tqdm(range(config.rounds.count), desc=f"rounds[{model}]", disable=not progress)
+    for _ in bar:
+        started = time.perf_counter()
+        table: dict[str, torch.Tensor] = {}  # reset after every round
+        losses, accuracies = [], []
+        for concept in order:
+            loss, accuracy = insert_concept(learner, table, concept, train_pool.graph, train_pool, rng,
+                                            questions=config.rounds.questions)
+            if loss is None:
+                continue
+            optimizer.zero_grad()
+            loss.backward()
+            torch.nn.utils.clip_grad_norm_(learner.parameters(), 5.0)
+            optimizer.step()
+            losses.append(loss.item())
+            accuracies.append(accuracy)
+        scheduler.step()
+        round_seconds.append(time.perf_counter() - started)
+        history.append((float(np.mean(losses)), float(np.mean(accuracies))))
+        bar.set_postfix(loss=f"{history[-1][0]:.3f}", acc=f"{history[-1][1]:.3f}")
+    return learner, {"round_seconds": round_seconds, "history": history}
+
+
+@torch.no_grad()
+def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: ConceptGraph,
+                        train_concepts: list[str], test_concepts: list[str], seed: int
+                        ) -> dict[str, torch.Tensor]:
+    """A fresh memory: training concepts (ancestors first), then the test concepts."""
+    rng = np.random.default_rng(seed + 2)
+    table: dict[str, torch.Tensor] = {}
+    learner.eval()
+    for concept in graph.insertion_order(train_concepts) + graph.insertion_order(test_concepts):
+        if len(pool.members(concept)):
+            insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=True)
+    return table
+
+
+def model_state(encoder: VisualEncoder, learner: ConceptLearner) -> dict[str, torch.Tensor]:
+    state = {f"encoder.{k}": v.detach().contiguous() for k, v in encoder.state_dict().items()}
+    state.update({f"learner.{k}": v.detach().contiguous() for k, v in learner.state_dict().items()})
+    return state
