@@ -114,17 +114,8 @@ def _from_domain(name: str) -> ConceptGraph | None:
         concepts = [getattr(c, "name", c) for c in domain.concepts]
         leaves = [getattr(c, "name", c) for c in domain.leaves]
         relations: dict[str, list[tuple[str, str]]] = {c: [] for c in concepts}
-        raw = domain.relations
-        items = raw.items() if isinstance(raw, dict) else None
-        if items is not None:
-            for c, rels in items:
-                relations[c] = [(str(r[0]), str(r[1])) for r in rels]
-        else:
-            for rel in raw:
-                src = getattr(rel, "source", None) or getattr(rel, "child", None) or rel[0]
-                typ = getattr(rel, "relation", None) or getattr(rel, "type", None) or rel[1]
-                dst = getattr(rel, "target", None) or getattr(rel, "parent", None) or rel[2]
-                relations[str(src)].append((str(typ), str(dst)))
+        for rel in domain.relations:
+            relations[str(rel.subject)].append((str(rel.relation), str(rel.target)))
         if name == "zoo":
             types = {c: ("leaf" if c in set(leaves) else "non_leaf") for c in concepts}
         else:

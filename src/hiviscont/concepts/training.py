@@ -246,3 +246,49 @@ def model_state(encoder: VisualEncoder, learner: ConceptLearner) -> dict[str, to
     state = {f"encoder.{k}": v.detach().contiguous() for k, v in encoder.state_dict().items()}
     state.update({f"learner.{k}": v.detach().contiguous() for k, v in learner.state_dict().items()})
     return state
+
+
+MODEL_MANIFEST = "model.json"
+MODEL_WEIGHTS = "model.safetensors"
+
+
+def save_model(directory: Path, encoder: VisualEncoder, learner: ConceptLearner, config: TrainConfig,
+               info: dict | None = None) -> None:
+    """Checkpoint: safetensors weights + JSON manifest (configs, which learner trained it), atomic."""
+    import os
+
+    from safetensors.torch import save_file
+
+    directory = Path(directory)
+    directory.mkdir(parents=True, exist_ok=True)
+    tmp = directory / (MODEL_WEIGHTS + ".tmp")
+    save_file(model_state(encoder, learner), str(tmp))
+    os.replace(tmp, directory / MODEL_WEIGHTS)
+    manifest = {"format": "hiviscont.concept_model/1", "trained_as": learner.model_name,
+                "config": config.to_dict(), "weights": MODEL_WEIGHTS, "info": info or {}}
+    tmp_json = directory / (MODEL_MANIFEST + ".tmp")
+    tmp_json.write_text(json.dumps(manifest, indent=2) + "\n")
+    os.replace(tmp_json, directory / MODEL_MANIFEST)
+
+
+def config_from_dict(raw: dict) -> TrainConfig:
+    return TrainConfig(name=raw["name"], seed=raw["seed"], data_source=raw["data_source"],
+                       encoder=EncoderConfig(**raw["encoder"]), learner=LearnerConfig(**raw["learner"]),
+                       pretrain=PretrainConfig(**raw["pretrain"]), rounds=RoundsConfig(**raw["rounds"]))
+
+
+def load_model(directory: Path, model: str | None = None) -> tuple[VisualEncoder, ConceptLearner, TrainConfig]:
+    """Load a checkpoint as `model` (hiviscont or falcon; default: the learner that trained it)."""
+    from safetensors.torch import load_file
+
+    directory = Path(directory)
+    manifest = json.loads((directory / MODEL_MANIFEST).read_text())
+    config = config_from_dict(manifest["config"])
+    state = load_file(str(directory / manifest["weights"]))
+    encoder = VisualEncoder(config.encoder)
+    encoder.load_state_dict({k[len("encoder."):]: v for k, v in state.items() if k.startswith("encoder.")})
+    learner = make_learner(model or manifest["trained_as"], config.learner)
+    learner.load_state_dict({k[len("learner."):]: v for k, v in state.items() if k.startswith("learner.")})
+    encoder.eval()
+    learner.eval()
+    return encoder, learner, config

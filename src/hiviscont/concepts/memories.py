@@ -1,0 +1,67 @@
+"""Training concept memories for the concept server and the study runner.
+
+`train_memory` runs the whole protocol on a set of training concepts and writes one memory
+directory per model (shared stage-1 encoder, as in the evaluation). `train_study_memories` is the
+study split of the house domain: every concept except `study_novel` (which users teach in-situ).
+Results are cached by configuration hash under hiviscont.paths.data_dir().
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import yaml
+
+from hiviscont.concepts.data import Fold, load_domain_data
+from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
+from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
+                                         pretrain_encoder, save_model, train_learner)
+from hiviscont.paths import data_dir, sim_assets_dir
+
+
+def study_novel(domain: str = "house") -> list[str]:
+    spec = yaml.safe_load((sim_assets_dir() / "domains" / "domains.yaml").read_text())[domain]
+    return list(spec.get("study_novel", []))
+
+
+def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_dir: Path,
+                 held_out: list[str], progress: bool = True) -> dict[str, Path]:
+    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source)
+    graph = data.graph
+    train_concepts = [c for c in graph.concepts if c not in set(held_out)]
+    fold = Fold(train_concepts, [c for c in graph.concepts if c in set(held_out)])
+    encoder, pretrain_stats = pretrain_encoder(data, fold, config, progress)
+    embeddings = embed(encoder, data.train.images)
+    keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in set(train_concepts)]
+    pool = EpisodePool(embeddings[keep], [data.train.leaves[i] for i in keep], graph)
+    paths = {}
+    for model in models:
+        learner, history = train_learner(model, pool, fold, config, progress)
+        table = build_concept_table(learner, pool, graph, train_concepts, [], config.seed)
+        records = {c: ConceptRecord(c, graph.kind(c), graph.concept_types[c],
+                                    [r for r in graph.relations.get(c, []) if r[1] in table])
+                   for c in graph.concepts if c in table}
+        memory = ConceptMemory(model, domain, records, dict(table), version=1,
+                               info={"config": config.name, "config_hash": config.digest(),
+                                     "data_source": data.source, "held_out": list(held_out)})
+        directory = Path(out_dir) / model
+        save_model(directory, encoder, learner, config,
+                   info={"pretrain": pretrain_stats, "round_seconds_median":
+                         sorted(history["round_seconds"])[len(history["round_seconds"]) // 2]})
+        memory.save(directory)
+        paths[model] = directory
+    return paths
+
+
+def train_study_memories(domain: str = "house", models: tuple[str, ...] = ("hiviscont", "falcon"),
+                         config: str = "fast", progress: bool = True) -> dict[str, Path]:
+    """Memories of the study split, one per model: {model: memory directory}. Cached."""
+    train_config = load_config(config)
+    root = data_dir() / "concepts" / "study" / f"{domain}-{train_config.name}-{train_config.digest()}"
+    missing = [m for m in models if not (root / m / "memory.json").exists()]
+    if missing:
+        train_memory(domain, tuple(missing), train_config, root, study_novel(domain), progress)
+        (root / "manifest.json").write_text(json.dumps({"domain": domain, "config": train_config.to_dict(),
+                                                        "held_out": study_novel(domain)}, indent=2) + "\n")
+    return {m: root / m for m in models}

@@ -1,0 +1,163 @@
+"""The concept server's core: teach, classify, query and list over one ConceptMemory.
+
+No ROS here; hiviscont_concepts/concept_server_node.py converts messages and calls this. Every
+invalid request raises TeachError (or QueryError) with a message a person can act on, before
+anything changes; a successful teach saves the memory (atomically) before it returns.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from hiviscont.concepts.box import membership_probabilities, object_box
+from hiviscont.concepts.executor import (ProgramExecutor, normalise_name, parse_description_relations,
+                                         parse_question)
+from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
+from hiviscont.concepts.program import Program
+from hiviscont.concepts.training import load_model
+
+
+class TeachError(ValueError):
+    """A teach request that cannot be carried out; the memory is unchanged."""
+
+
+class QueryError(ValueError):
+    pass
+
+
+@dataclass
+class TeachResult:
+    name: str
+    relations: list[tuple[str, str]]
+    updated_ancestors: list[str]
+    version: int
+    seconds: float
+    message: str
+
+
+def crops_to_six_channel(object_rgb: np.ndarray, context_rgb: np.ndarray) -> np.ndarray:
+    """Two (S, S, 3) uint8 crops -> (6, S, S) float32, as CropPair.six_channel()."""
+    for label, image in (("object crop", object_rgb), ("context crop", context_rgb)):
+        if image.ndim != 3 or image.shape[2] != 3 or image.dtype != np.uint8:
+            raise TeachError(f"{label} must be an (H, W, 3) uint8 rgb image, got {image.shape} {image.dtype}")
+    if object_rgb.shape != context_rgb.shape:
+        raise TeachError(f"object crop {object_rgb.shape} and context crop {context_rgb.shape} differ in size")
+    stacked = np.concatenate([object_rgb, context_rgb], axis=2)
+    return np.ascontiguousarray(stacked.transpose(2, 0, 1), dtype=np.float32) / 255.0
+
+
+def select_single_object(candidates: list, named: str | None = None):
+    """The object to teach from: the named one, or the only one in view."""
+    if named:
+        return candidates[int(named)] if isinstance(named, int) else named
+    if not candidates:
+        raise TeachError("no object in view: put the object you are teaching in front of the camera")
+    if len(candidates) > 1:
+        raise TeachError(f"{len(candidates)} objects are in view and none was given: show only the one "
+                         "object you are teaching, or pass its detection")
+    return candidates[0]
+
+
+class ConceptService:
+    def __init__(self, memory_dir: Path, model: str | None = None) -> None:
+        self.memory_dir = Path(memory_dir)
+        self.memory = ConceptMemory.load(self.memory_dir)
+        self.encoder, self.learner, self.config = load_model(self.memory_dir, model or self.memory.model)
+        self.model = self.learner.model_name
+        self._lock = threading.Lock()  # teach mutates; classify reads a consistent snapshot
+
+    # ------------------------------------------------------------------ reading
+    def list_concepts(self) -> list[ConceptRecord]:
+        return list(self.memory.records.values())
+
+    @torch.no_grad()
+    def encode(self, images: np.ndarray) -> torch.Tensor:
+        images = np.asarray(images, dtype=np.float32)
+        if images.ndim == 3:
+            images = images[None]
+        if images.ndim != 4 or images.shape[1] != 6:
+            raise QueryError(f"crops must be (N, 6, S, S), got {images.shape}")
+        return self.encoder(torch.from_numpy(images))
+
+    @torch.no_grad()
+    def classify(self, images: np.ndarray, concepts: list[str] | None = None) -> tuple[list[str], np.ndarray]:
+        """P(object i is concept j) for the crops (N, 6, S, S): (names, (N, M) array)."""
+        with self._lock:
+            names = list(concepts) if concepts else self.memory.names()
+            unknown = [n for n in names if n not in self.memory.records]
+            if unknown:
+                raise QueryError(f"unknown concept(s) {unknown}; known: {', '.join(self.memory.names())}")
+            boxes = self.memory.box_tensor(names)
+        if len(images) == 0:
+            return names, np.zeros((0, len(names)), np.float32)
+        objects = object_box(self.encode(images))
+        return names, membership_probabilities(objects, boxes).numpy()
+
+    def query(self, images: np.ndarray, question: str = "", program: Program | None = None
+              ) -> tuple[str, float, Program]:
+        if program is None:
+            try:
+                program = parse_question(question, self.memory.names())
+            except ValueError as error:
+                raise QueryError(str(error)) from error
+        names, probs = self.classify(images) if len(images) else (self.memory.names(), np.zeros((0, len(self.memory.records))))
+        index = {n: j for j, n in enumerate(names)}
+        types = {n: r.concept_type for n, r in self.memory.records.items()}
+
+        def probability(concept: str) -> np.ndarray:
+            if concept not in index:
+                raise QueryError(f"unknown concept {concept!r}")
+            return probs[:, index[concept]]
+
+        try:
+            answer = ProgramExecutor(probability, len(probs), types).run(program)
+        except ValueError as error:
+            raise QueryError(str(error)) from error
+        return answer.value, answer.confidence, program
+
+    # ------------------------------------------------------------------ teaching
+    def teach(self, name: str, description: str, image: np.ndarray, update_existing: bool = False) -> TeachResult:
+        started = time.perf_counter()
+        concept = normalise_name(name)
+        if not concept:
+            raise TeachError("the concept needs a name, e.g. 'green curve block'")
+        image = np.asarray(image)
+        if image.shape[:1] != (6,) or image.ndim != 3 or not np.issubdtype(image.dtype, np.floating):
+            raise TeachError(f"the object must be a (6, S, S) float crop pair, got {image.shape} {image.dtype}")
+        with self._lock:
+            if concept in self.memory.records and not update_existing:
+                raise TeachError(f"'{concept}' is already a known concept; set update_existing to re-teach it")
+            known = [n for n in self.memory.names() if n != concept]
+            relations = parse_description_relations(description, self.memory.domain, known)
+            if not relations:
+                raise TeachError(f"the description {description!r} names no known concept; say e.g. its "
+                                 f"colour or use (known: {', '.join(sorted(known)[:12])}, ...)")
+            example = self.encode(image)[0]
+            with torch.no_grad():
+                box = self.learner.new_concept(example, [(r, self.memory.boxes[c]) for r, c in relations], hard=True)
+                updated = {}
+                if self.learner.ancestor_update:
+                    for relation, other in relations:
+                        updated[other] = self.learner.update_ancestor(example, relation,
+                                                                      updated.get(other, self.memory.boxes[other]))
+            candidate = self.memory.copy()
+            kind_type = "object" if self.memory.domain == "house" else "leaf"
+            candidate.records[concept] = ConceptRecord(concept, "leaf", kind_type, relations, taught_in_session=True)
+            candidate.boxes[concept] = box.detach().clone()
+            for other, new_box in updated.items():
+                candidate.boxes[other] = new_box.detach().clone()
+            candidate.version += 1
+            candidate.save(self.memory_dir)  # persist before answering; on failure nothing changed
+            self.memory = candidate
+        verb = "updated" if update_existing else "learned"
+        ancestors = sorted(updated)
+        message = f"{verb} '{concept}' ({', '.join(f'{r} {c}' for r, c in relations)})"
+        if ancestors:
+            message += f"; updated {', '.join(ancestors)}"
+        return TeachResult(concept, relations, ancestors, candidate.version, time.perf_counter() - started, message)
