@@ -1,0 +1,243 @@
+"""Argument parsing for the project's `ros2` command (same syntax as ros2cli for the verbs the
+project uses); the verbs' work lives in run.py, service.py, topic.py, node.py and interfaces.py."""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+
+from hiviscont_ros2.convert import DEFAULT_TRUNCATE_LENGTH, MessageValueError
+from hiviscont_ros2.interfaces import InterfaceError
+
+DEFAULT_SPIN_TIME = 2.0
+
+
+def _positive_float(text: str) -> float:
+    value = float(text)
+    if value <= 0:
+        raise argparse.ArgumentTypeError(f"{text} is not a positive number")
+    return value
+
+
+def _non_negative_int(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"{text} is not a non-negative integer")
+    return value
+
+
+def _add_graph_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--spin-time", type=_positive_float, default=DEFAULT_SPIN_TIME,
+                        help="seconds to wait for discovery before reading the graph (default %(default)s)")
+    # accepted for compatibility with ros2cli scripts; there is no daemon here
+    parser.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
+    parser.add_argument("--use-sim-time", action="store_true", help=argparse.SUPPRESS)
+
+
+def _add_qos_options(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--qos-reliability", choices=["reliable", "best_effort"], default=None)
+    parser.add_argument("--qos-durability", choices=["transient_local", "volatile"], default=None)
+    parser.add_argument("--qos-depth", type=_non_negative_int, default=None)
+    parser.add_argument("--qos-history", choices=["keep_last", "keep_all"], default=None)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="ros2", description="ros2 is an extensible command-line tool "
+                                     "for ROS 2 (the Hi-Viscont subset for wheel-based installs).")
+    verbs = parser.add_subparsers(dest="verb", metavar="<command>")
+
+    run = verbs.add_parser("run", help="Run a package specific executable")
+    run.add_argument("--prefix", help="Prefix command, which should go before the executable")
+    run.add_argument("package_name")
+    run.add_argument("executable_name")
+    run.add_argument("argv", nargs=argparse.REMAINDER, help="Pass arbitrary arguments to the executable")
+    run.set_defaults(handler=_run)
+
+    service = verbs.add_parser("service", help="Various service related sub-commands")
+    service_verbs = service.add_subparsers(dest="service_verb", metavar="<subcommand>")
+    call = service_verbs.add_parser("call", help="Call a service")
+    call.add_argument("service_name")
+    call.add_argument("service_type", help="Type of the service (e.g. std_srvs/srv/Empty)")
+    call.add_argument("values", nargs="?", default="{}", help="Values to fill the request with in YAML")
+    call.add_argument("-r", "--rate", type=_positive_float, default=None, help="Repeat the call at N Hz")
+    call.add_argument("--timeout", type=_positive_float, default=None,
+                      help="seconds to wait for the service to appear (default: forever); "
+                           "exit 1 when it does not")
+    call.add_argument("--response-timeout", type=_positive_float, default=None,
+                      help="seconds to wait for the response (default: forever); exit 1 when none comes")
+    call.set_defaults(handler=_service_call)
+    service_list = service_verbs.add_parser("list", help="Output a list of available services")
+    service_list.add_argument("-t", "--show-types", action="store_true")
+    service_list.add_argument("-c", "--count-services", action="store_true")
+    service_list.add_argument("--include-hidden-services", action="store_true")
+    _add_graph_options(service_list)
+    service_list.set_defaults(handler=_service_list)
+    service.set_defaults(handler=_missing_subcommand(service))
+
+    topic = verbs.add_parser("topic", help="Various topic related sub-commands")
+    topic_verbs = topic.add_subparsers(dest="topic_verb", metavar="<subcommand>")
+    pub = topic_verbs.add_parser("pub", help="Publish a message to a topic")
+    pub.add_argument("topic_name")
+    pub.add_argument("message_type", help="Type of the message (e.g. std_msgs/msg/String)")
+    pub.add_argument("values", nargs="?", default="{}", help="Values to fill the message with in YAML")
+    pub.add_argument("-r", "--rate", type=float, default=1.0, help="Publishing rate in Hz (default 1)")
+    pub.add_argument("-p", "--print", dest="print_nth", type=_non_negative_int, default=1,
+                     help="Only print every N-th published message (0 prints none)")
+    mode = pub.add_mutually_exclusive_group()
+    mode.add_argument("-1", "--once", action="store_true", help="Publish one message and exit")
+    mode.add_argument("-t", "--times", type=_non_negative_int, default=0, help="Publish N messages and exit")
+    pub.add_argument("-w", "--wait-matching-subscriptions", type=_non_negative_int, default=None,
+                     help="Wait for N matching subscriptions first (default 1 with --once/--times, else 0)")
+    pub.add_argument("--max-wait-time-secs", type=_positive_float, default=None,
+                     help="Give up (exit 1) when the subscriptions do not match within this time")
+    pub.add_argument("--keep-alive", type=float, default=0.5,
+                     help="Seconds to keep the publisher up after the last message (default %(default)s)")
+    pub.add_argument("-n", "--node-name", default=None)
+    _add_qos_options(pub)
+    pub.set_defaults(handler=_topic_pub)
+
+    echo = topic_verbs.add_parser("echo", help="Output messages from a topic")
+    echo.add_argument("topic_name")
+    echo.add_argument("message_type", nargs="?", default=None,
+                      help="Type of the message (inferred from the graph when not given)")
+    echo.add_argument("--once", action="store_true", help="Print the first message received and exit")
+    echo.add_argument("--timeout", type=_positive_float, default=None,
+                      help="Stop after this many seconds; exit 1 when no message came")
+    echo.add_argument("-f", "--full-length", action="store_true", help="Output all elements of arrays")
+    echo.add_argument("-l", "--truncate-length", type=_non_negative_int, default=DEFAULT_TRUNCATE_LENGTH)
+    echo.add_argument("--no-arr", action="store_true", help="Don't print array fields of messages")
+    echo.add_argument("--no-str", action="store_true", help="Don't print string fields of messages")
+    echo.add_argument("--flow-style", action="store_true", help="Print collections in flow style")
+    echo.add_argument("--field", default=None, help="Echo a selected field (e.g. header.stamp)")
+    echo.add_argument("--discovery-wait", type=_positive_float, default=5.0,
+                      help="Seconds to wait for a publisher to infer the type/QoS (default %(default)s)")
+    _add_qos_options(echo)
+    echo.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
+    echo.set_defaults(handler=_topic_echo)
+
+    topic_list = topic_verbs.add_parser("list", help="Output a list of available topics")
+    topic_list.add_argument("-t", "--show-types", action="store_true")
+    topic_list.add_argument("-c", "--count-topics", action="store_true")
+    topic_list.add_argument("--include-hidden-topics", action="store_true")
+    _add_graph_options(topic_list)
+    topic_list.set_defaults(handler=_topic_list)
+    topic.set_defaults(handler=_missing_subcommand(topic))
+
+    node = verbs.add_parser("node", help="Various node related sub-commands")
+    node_verbs = node.add_subparsers(dest="node_verb", metavar="<subcommand>")
+    node_list = node_verbs.add_parser("list", help="Output a list of available nodes")
+    node_list.add_argument("-a", "--all", action="store_true", help="Display all nodes even hidden ones")
+    node_list.add_argument("-c", "--count-nodes", action="store_true")
+    _add_graph_options(node_list)
+    node_list.set_defaults(handler=_node_list)
+    node.set_defaults(handler=_missing_subcommand(node))
+
+    interface = verbs.add_parser("interface", help="Show information about ROS interfaces")
+    interface_verbs = interface.add_subparsers(dest="interface_verb", metavar="<subcommand>")
+    show = interface_verbs.add_parser("show", help="Output the interface definition")
+    show.add_argument("type", help="e.g. hiviscont_msgs/srv/PickPlace or std_msgs/msg/String")
+    comments = show.add_mutually_exclusive_group()
+    comments.add_argument("--all-comments", action="store_true", help="Show comments of nested types too")
+    comments.add_argument("--no-comments", action="store_true", help="Show no comments or blank lines")
+    show.set_defaults(handler=_interface_show)
+    interface.set_defaults(handler=_missing_subcommand(interface))
+
+    parser.set_defaults(handler=_missing_subcommand(parser))
+    return parser
+
+
+def _missing_subcommand(parser: argparse.ArgumentParser):
+    def handler(_args) -> int:
+        parser.print_help(sys.stderr)
+        return 1
+    return handler
+
+
+def _run(args) -> int:
+    from hiviscont_ros2.run import exec_executable, find_executable
+
+    path = find_executable(args.package_name, args.executable_name)
+    exec_executable(path, list(args.argv), args.prefix)
+    return 0  # not reached
+
+
+def _service_call(args) -> int:
+    from hiviscont_ros2.service import call
+
+    return call(args.service_name, args.service_type, args.values, args.rate, args.timeout,
+                args.response_timeout)
+
+
+def _service_list(args) -> int:
+    from hiviscont_ros2.service import list_services
+
+    return list_services(args.show_types, args.count_services, args.include_hidden_services, args.spin_time)
+
+
+def _qos(args):
+    from hiviscont_ros2.topic import QosChoice
+
+    return QosChoice(args.qos_reliability, args.qos_durability, args.qos_depth, args.qos_history)
+
+
+def _topic_pub(args) -> int:
+    from hiviscont_ros2.topic import publish
+
+    return publish(args.topic_name, args.message_type, args.values, rate=args.rate, once=args.once,
+                   times=args.times, wait_matching=args.wait_matching_subscriptions,
+                   max_wait=args.max_wait_time_secs, keep_alive=args.keep_alive, print_nth=args.print_nth,
+                   node_name=args.node_name, qos=_qos(args))
+
+
+def _topic_echo(args) -> int:
+    from hiviscont_ros2.topic import echo
+
+    return echo(args.topic_name, args.message_type, once=args.once, timeout=args.timeout,
+                full_length=args.full_length, truncate_length=args.truncate_length, no_arr=args.no_arr,
+                no_str=args.no_str, flow_style=args.flow_style, field=args.field,
+                discovery_wait=args.discovery_wait, qos=_qos(args))
+
+
+def _topic_list(args) -> int:
+    from hiviscont_ros2.topic import list_topics
+
+    return list_topics(args.show_types, args.count_topics, args.include_hidden_topics, args.spin_time)
+
+
+def _node_list(args) -> int:
+    from hiviscont_ros2.node import cli_node, node_full_names, settle_graph
+
+    with cli_node() as node:
+        settle_graph(node, args.spin_time)
+        names = node_full_names(node, include_hidden=args.all)
+    if args.count_nodes:
+        print(len(names))
+    elif names:
+        print(*names, sep="\n")
+    return 0
+
+
+def _interface_show(args) -> int:
+    from hiviscont_ros2.interfaces import show_interface
+
+    print(show_interface(args.type, all_comments=args.all_comments, no_comments=args.no_comments))
+    return 0
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.handler(args)
+    except MessageValueError as exc:
+        print(f"Failed to populate field: {exc}", file=sys.stderr)
+    except InterfaceError as exc:
+        print(str(exc), file=sys.stderr)
+    except KeyboardInterrupt:
+        return int(signal.SIGINT)
+    except RuntimeError as exc:  # RunError, ServiceCallError, TopicError: ros2cli prints the text
+        if type(exc).__name__ == "ExternalShutdownException":
+            return int(signal.SIGINT)
+        print(str(exc), file=sys.stderr)
+    return 1

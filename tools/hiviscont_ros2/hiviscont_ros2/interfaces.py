@@ -1,0 +1,178 @@
+"""Interface type names: parse `pkg/msg/Name` or `pkg/Name`, import the generated class, and
+render `ros2 interface show` text from the .msg/.srv files found through the ament index.
+
+No process side effects: importing this module neither initialises rclpy nor prints.
+"""
+
+from __future__ import annotations
+
+import importlib
+import re
+from dataclasses import dataclass
+from pathlib import Path
+
+INTERFACE_KINDS = ("msg", "srv", "action")
+
+# Field types of the .msg language that are not messages (never expanded by `interface show`).
+PRIMITIVE_MSG_TYPES = frozenset({
+    "bool", "byte", "char", "float32", "float64", "int8", "uint8", "int16", "uint16",
+    "int32", "uint32", "int64", "uint64", "string", "wstring",
+})
+
+
+class InterfaceError(LookupError):
+    """An interface type name that cannot be parsed, found or imported."""
+
+
+@dataclass(frozen=True)
+class InterfaceName:
+    package: str
+    kind: str  # msg, srv or action
+    name: str
+
+    def __str__(self) -> str:
+        return f"{self.package}/{self.kind}/{self.name}"
+
+
+_NAME_PART = re.compile(r"^[A-Za-z][A-Za-z0-9_]*$")
+
+
+def parse_interface_name(text: str, default_kind: str | None) -> InterfaceName:
+    """`pkg/kind/Name`, or `pkg/Name` when default_kind is given (as ros2cli accepts for messages
+    and services)."""
+    parts = text.strip().split("/")
+    if len(parts) == 2 and default_kind is not None:
+        parts = [parts[0], default_kind, parts[1]]
+    if len(parts) != 3 or not all(_NAME_PART.match(p) for p in parts) or parts[1] not in INTERFACE_KINDS:
+        expected = "pkg/msg/Name, pkg/srv/Name or pkg/Name" if default_kind else "pkg/msg/Name or pkg/srv/Name"
+        raise InterfaceError(f"'{text}' is not a valid interface type name (expected {expected})")
+    return InterfaceName(*parts)
+
+
+def import_interface(name: InterfaceName):
+    try:
+        module = importlib.import_module(f"{name.package}.{name.kind}")
+    except ImportError as exc:
+        raise InterfaceError(f"unknown interface package '{name.package}' for type '{name}' ({exc})") from None
+    try:
+        return getattr(module, name.name)
+    except AttributeError:
+        raise InterfaceError(f"package '{name.package}' has no {name.kind} named '{name.name}'") from None
+
+
+def get_message_class(type_name: str):
+    """The generated class of a message type given as `pkg/msg/Name` or `pkg/Name`."""
+    name = parse_interface_name(type_name, default_kind="msg")
+    if name.kind != "msg":
+        raise InterfaceError(f"'{type_name}' is not a message type")
+    cls = import_interface(name)
+    if not hasattr(cls, "get_fields_and_field_types"):
+        raise InterfaceError(f"'{type_name}' is not a message type")
+    return cls
+
+
+def get_service_class(type_name: str):
+    """The generated class of a service type given as `pkg/srv/Name` or `pkg/Name`."""
+    name = parse_interface_name(type_name, default_kind="srv")
+    if name.kind != "srv":
+        raise InterfaceError(f"'{type_name}' is not a service type")
+    cls = import_interface(name)
+    if not (hasattr(cls, "Request") and hasattr(cls, "Response")):
+        raise InterfaceError(f"'{type_name}' is not a service type")
+    return cls
+
+
+def message_type_name(msg_or_class) -> str:
+    """`pkg/msg/Name` of a message instance or class (from its module path)."""
+    cls = msg_or_class if isinstance(msg_or_class, type) else type(msg_or_class)
+    package, kind = cls.__module__.split(".")[:2]
+    return f"{package}/{kind}/{cls.__name__}"
+
+
+# --- interface definitions (.msg / .srv text) -------------------------------------------------
+
+def find_definition_file(name: InterfaceName) -> Path:
+    from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+
+    try:
+        share = Path(get_package_share_directory(name.package))
+    except PackageNotFoundError:
+        raise InterfaceError(f"Unknown package '{name.package}'") from None
+    path = share / name.kind / f"{name.name}.{name.kind}"
+    if not path.is_file():
+        raise InterfaceError(f"Could not find the interface '{path}'")
+    return path
+
+
+def _strip_comment(line: str) -> str:
+    # '#' inside a quoted string default value is rare in .msg files; constants and defaults
+    # of our interfaces do not use it, so a plain split is enough.
+    return line.split("#", 1)[0].rstrip()
+
+
+def _nested_type(field_line: str, package: str) -> InterfaceName | None:
+    """The message type of a field line that refers to another message, else None."""
+    code = _strip_comment(field_line).strip()
+    tokens = code.split(None, 1)
+    if len(tokens) < 2 or re.match(r"^\w+\s*=", tokens[1]):
+        return None  # blank, or a constant (`int8 FOO=1`): constants are always primitive
+    type_token = tokens[0]
+    base = re.sub(r"\[.*\]$", "", type_token)
+    base = re.sub(r"<=\d+$", "", base)
+    if base in PRIMITIVE_MSG_TYPES:
+        return None
+    if base == "Header":
+        return InterfaceName("std_msgs", "msg", "Header")
+    parts = base.split("/")
+    if len(parts) == 1:
+        return InterfaceName(package, "msg", parts[0])
+    if len(parts) == 2:
+        return InterfaceName(parts[0], "msg", parts[1])
+    if len(parts) == 3:
+        return InterfaceName(parts[0], parts[1], parts[2])
+    return None
+
+
+def _expand(lines: list[str], package: str, depth: int, keep_comments: bool, out: list[str]) -> None:
+    indent = "\t" * depth
+    for raw in lines:
+        line = raw.rstrip("\n")
+        shown = line if keep_comments else _strip_comment(line)
+        if not keep_comments and not shown.strip():
+            continue
+        out.append(indent + shown if shown else shown)
+        nested = _nested_type(line, package)
+        if nested is not None:
+            try:
+                text = find_definition_file(nested).read_text()
+            except InterfaceError:
+                continue
+            _expand(text.splitlines(), nested.package, depth + 1, keep_comments=False, out=out)
+
+
+def show_interface(type_name: str, all_comments: bool = False, no_comments: bool = False) -> str:
+    """The text `ros2 interface show` prints: the definition as written, with every nested message
+    type expanded below its field, indented by a tab per level and without comments."""
+    name = parse_interface_name(type_name, default_kind="msg")
+    path = find_definition_file(name)
+    lines = path.read_text().splitlines()
+    out: list[str] = []
+    if no_comments:
+        lines = [_strip_comment(line) for line in lines if _strip_comment(line).strip() or line.strip() == "---"]
+    # Top-level text keeps its comments and blank lines; `---` separates request/response/feedback.
+    for line in lines:
+        if line.strip() == "---":
+            out.append("---")
+            continue
+        out.append(line)
+        nested = _nested_type(line, name.package)
+        if nested is not None:
+            try:
+                text = find_definition_file(nested).read_text()
+            except InterfaceError:
+                continue
+            _expand(text.splitlines(), nested.package, 1, keep_comments=all_comments, out=out)
+    # ros2cli prints no trailing blank lines
+    while out and not out[-1].strip():
+        out.pop()
+    return "\n".join(out)

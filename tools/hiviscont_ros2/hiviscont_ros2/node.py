@@ -1,0 +1,82 @@
+"""The short-lived node each `ros2` verb uses, and graph queries on it."""
+
+from __future__ import annotations
+
+import os
+import time
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+# ros2cli names its own nodes with this prefix; a leading underscore hides them from `node list`.
+NODE_NAME_PREFIX = "_ros2cli"
+
+
+def default_node_name() -> str:
+    return f"{NODE_NAME_PREFIX}_{os.getpid()}"
+
+
+@contextmanager
+def cli_node(name: str | None = None) -> Iterator:
+    import rclpy
+
+    rclpy.init()
+    node = rclpy.create_node(name or default_node_name(), start_parameter_services=False)
+    try:
+        yield node
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+def is_hidden_name(name: str) -> bool:
+    """ros2cli's rule: a topic/service/node is hidden when a token of its name starts with '_'."""
+    return any(token.startswith("_") for token in name.split("/") if token)
+
+
+def settle(node, seconds: float) -> None:
+    """Let discovery run for a while (graph state is filled by the middleware's own threads)."""
+    import rclpy
+
+    deadline = time.monotonic() + seconds
+    while time.monotonic() < deadline:
+        rclpy.spin_once(node, timeout_sec=min(0.05, max(0.0, deadline - time.monotonic())))
+
+
+def _graph_snapshot(node) -> tuple:
+    return (tuple(sorted(node.get_node_names_and_namespaces())),
+            tuple(sorted((n, tuple(t)) for n, t in node.get_topic_names_and_types())),
+            tuple(sorted((n, tuple(t)) for n, t in node.get_service_names_and_types())))
+
+
+def settle_graph(node, spin_time: float, quiet_time: float = 0.5, max_time: float = 4.0) -> None:
+    """Wait spin_time for discovery, then on (up to max_time in all) while the graph still changes:
+    with Fast DDS on one loaded machine, a node is discovered within 0.1 s or after up to ~2.5 s
+    (measured). ros2cli avoids the wait with its daemon; there is no daemon here."""
+    started = time.monotonic()
+    settle(node, spin_time)
+    last = _graph_snapshot(node)
+    last_change = time.monotonic()
+    while time.monotonic() - started < max_time and time.monotonic() - last_change < quiet_time:
+        settle(node, 0.05)
+        snapshot = _graph_snapshot(node)
+        if snapshot != last:
+            last, last_change = snapshot, time.monotonic()
+
+
+def topic_names_and_types(node, include_hidden: bool = False) -> list[tuple[str, list[str]]]:
+    return [(name, types) for name, types in node.get_topic_names_and_types()
+            if include_hidden or not is_hidden_name(name)]
+
+
+def service_names_and_types(node, include_hidden: bool = False) -> list[tuple[str, list[str]]]:
+    return [(name, types) for name, types in node.get_service_names_and_types()
+            if include_hidden or not is_hidden_name(name)]
+
+
+def node_full_names(node, include_hidden: bool = False) -> list[str]:
+    names = []
+    for name, namespace in node.get_node_names_and_namespaces():
+        if not include_hidden and name.startswith("_"):
+            continue
+        names.append(namespace.rstrip("/") + "/" + name)
+    return sorted(names)

@@ -1,0 +1,59 @@
+"""`ros2 service call` and `ros2 service list`."""
+
+from __future__ import annotations
+
+import sys
+import time
+
+from hiviscont_ros2.convert import message_from_yaml
+from hiviscont_ros2.interfaces import parse_interface_name
+from hiviscont_ros2.node import NODE_NAME_PREFIX, cli_node, service_names_and_types, settle_graph
+
+
+class ServiceCallError(RuntimeError):
+    pass
+
+
+def call(service_name: str, service_type: str, values: str, rate: float | None,
+         timeout: float | None, response_timeout: float | None) -> int:
+    import rclpy
+
+    from hiviscont_ros2.interfaces import get_service_class
+
+    srv_class = get_service_class(service_type)
+    request = message_from_yaml(srv_class.Request, values)
+    name = parse_interface_name(service_type, default_kind="srv")
+    with cli_node(f"{NODE_NAME_PREFIX}_requester_{name.package}_{name.name}") as node:
+        client = node.create_client(srv_class, service_name)
+        if not client.service_is_ready():
+            print("waiting for service to become available...", flush=True)
+            if not client.wait_for_service(timeout_sec=timeout):
+                raise ServiceCallError(f"service '{service_name}' did not become available "
+                                       f"within {timeout:g} s")
+        while True:
+            print(f"requester: making request: {request!r}\n", flush=True)
+            started = time.monotonic()
+            future = client.call_async(request)
+            rclpy.spin_until_future_complete(node, future, timeout_sec=response_timeout)
+            if not future.done():
+                client.remove_pending_request(future)
+                raise ServiceCallError(f"no response from '{service_name}' within {response_timeout:g} s")
+            if future.exception() is not None:
+                raise ServiceCallError(f"Exception while calling service: {future.exception()!r}")
+            print(f"response:\n{future.result()!r}\n", flush=True)
+            if rate is None or not rclpy.ok():
+                return 0
+            time.sleep(max(0.0, 1.0 / rate - (time.monotonic() - started)))
+
+
+def list_services(show_types: bool, count: bool, include_hidden: bool, spin_time: float) -> int:
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        services = service_names_and_types(node, include_hidden)
+    if count:
+        print(len(services))
+        return 0
+    for name, types in services:
+        print(f"{name} [{', '.join(types)}]" if show_types else name)
+    sys.stdout.flush()
+    return 0

@@ -1,0 +1,216 @@
+"""`ros2 topic pub`, `ros2 topic echo` and `ros2 topic list`."""
+
+from __future__ import annotations
+
+import sys
+import time
+from dataclasses import dataclass
+
+from hiviscont_ros2.convert import DEFAULT_TRUNCATE_LENGTH, dump_yaml, fill_message, message_to_yaml, \
+    parse_values, value_to_plain
+from hiviscont_ros2.interfaces import get_message_class
+from hiviscont_ros2.node import cli_node, default_node_name, settle, settle_graph, topic_names_and_types
+
+
+class TopicError(RuntimeError):
+    pass
+
+
+@dataclass
+class QosChoice:
+    """QoS options from the command line; None means 'not given'."""
+
+    reliability: str | None = None   # reliable | best_effort
+    durability: str | None = None    # transient_local | volatile
+    depth: int | None = None
+    history: str | None = None       # keep_last | keep_all
+
+
+def _qos_profile(base_depth: int, reliable: bool, transient_local: bool, choice: QosChoice):
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+    if choice.reliability is not None:
+        reliable = choice.reliability == "reliable"
+    if choice.durability is not None:
+        transient_local = choice.durability == "transient_local"
+    history = HistoryPolicy.KEEP_ALL if choice.history == "keep_all" else HistoryPolicy.KEEP_LAST
+    return QoSProfile(
+        history=history,
+        depth=choice.depth if choice.depth is not None else base_depth,
+        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
+        durability=DurabilityPolicy.TRANSIENT_LOCAL if transient_local else DurabilityPolicy.VOLATILE,
+    )
+
+
+# --- pub ----------------------------------------------------------------------------------------
+
+def publish(topic: str, type_name: str, values: str, *, rate: float, once: bool, times: int,
+            wait_matching: int | None, max_wait: float | None, keep_alive: float, print_nth: int,
+            node_name: str | None, qos: QosChoice) -> int:
+    import rclpy
+    from rclpy.duration import Duration
+
+    msg_class = get_message_class(type_name)
+    values_dict = parse_values(values)
+    if once:
+        times = 1
+    if wait_matching is None:
+        wait_matching = 1 if times else 0
+    # Validate the values before touching the graph (errors exit before anything is published).
+    fill_message(msg_class(), values_dict, stamp=_zero_time())
+    with cli_node(node_name or default_node_name()) as node:
+        profile = _qos_profile(10, reliable=True, transient_local=False, choice=qos)
+        publisher = node.create_publisher(msg_class, topic, profile)
+        started = time.monotonic()
+        ticks = 0
+        while publisher.get_subscription_count() < wait_matching:
+            if ticks % 10 == 0:
+                print(f"Waiting for at least {wait_matching} matching subscription(s)...", flush=True)
+            if max_wait is not None and time.monotonic() - started > max_wait:
+                raise TopicError(f"no {wait_matching} matching subscription(s) on '{topic}' within {max_wait:g} s")
+            ticks += 1
+            time.sleep(0.1)
+        msg = fill_message(msg_class(), values_dict, stamp=node.get_clock().now().to_msg())
+        print("publisher: beginning loop", flush=True)
+        period = 1.0 / rate if rate > 0 else 0.0
+        count = 0
+        next_time = time.monotonic()
+        while rclpy.ok():
+            publisher.publish(msg)
+            count += 1
+            if print_nth and count % print_nth == 0:
+                print(f"publishing #{count}: {msg!r}\n", flush=True)
+            if times and count >= times:
+                break
+            next_time += period
+            delay = next_time - time.monotonic()
+            rclpy.spin_once(node, timeout_sec=max(0.0, delay))
+            while time.monotonic() < next_time:
+                time.sleep(min(0.01, max(0.0, next_time - time.monotonic())))
+        # Stay up until reliable subscribers acknowledged the last message, so it is delivered.
+        if keep_alive > 0:
+            publisher.wait_for_all_acked(Duration(seconds=keep_alive))
+            time.sleep(min(keep_alive, 0.1))
+        node.destroy_publisher(publisher)
+    return 0
+
+
+def _zero_time():
+    from builtin_interfaces.msg import Time
+
+    return Time()
+
+
+# --- echo ---------------------------------------------------------------------------------------
+
+def _wait_for_type(node, topic: str, wait: float) -> str:
+    deadline = time.monotonic() + wait
+    while True:
+        types = dict(node.get_topic_names_and_types()).get(topic)
+        if types:
+            if len(types) > 1:
+                raise TopicError(f"Cannot echo topic '{topic}', as it contains more than one type: "
+                                 f"[{', '.join(types)}]")
+            return types[0]
+        if time.monotonic() >= deadline:
+            raise TopicError(f"Could not determine the type for the passed topic '{topic}' "
+                             f"(no publisher seen within {wait:g} s; give the type explicitly)")
+        settle(node, 0.1)
+
+
+def _publisher_qos(node, topic: str, choice: QosChoice, wait: float):
+    """Subscribe with QoS that matches the publishers (as ros2cli): reliable when all publishers are
+    reliable, transient local when all are transient local, so latched topics are received."""
+    from rclpy.qos import DurabilityPolicy, ReliabilityPolicy
+
+    deadline = time.monotonic() + wait
+    infos = node.get_publishers_info_by_topic(topic)
+    while not infos and time.monotonic() < deadline:
+        settle(node, 0.1)
+        infos = node.get_publishers_info_by_topic(topic)
+    if not infos:
+        return _qos_profile(5, reliable=False, transient_local=False, choice=choice)
+    reliable = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
+    latched = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
+    if not reliable and any(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos):
+        print("Some, but not all, publishers are offering RELIABLE reliability. Falling back to "
+              "BEST_EFFORT as it will connect to all publishers.", file=sys.stderr)
+    if not latched and any(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos):
+        print("Some, but not all, publishers are offering TRANSIENT_LOCAL durability. Falling back to "
+              "VOLATILE as it will connect to all publishers.", file=sys.stderr)
+    return _qos_profile(5, reliable=reliable, transient_local=latched, choice=choice)
+
+
+def _select_field(msg, field: str):
+    value = msg
+    for part in field.split("."):
+        if not hasattr(value, "get_fields_and_field_types") or part not in value.get_fields_and_field_types():
+            raise TopicError(f"Invalid field value '{field}'")
+        value = getattr(value, part)
+    return value
+
+
+def echo(topic: str, type_name: str | None, *, once: bool, timeout: float | None, full_length: bool,
+         truncate_length: int, no_arr: bool, no_str: bool, flow_style: bool, field: str | None,
+         discovery_wait: float, qos: QosChoice) -> int:
+    import rclpy
+
+    with cli_node() as node:
+        started = time.monotonic()
+        wait = discovery_wait if timeout is None else min(discovery_wait, timeout)
+        if type_name is None:
+            type_name = _wait_for_type(node, topic, wait)
+        msg_class = get_message_class(type_name)
+        if qos.durability is None or qos.reliability is None:
+            profile = _publisher_qos(node, topic, qos, wait=min(wait, 2.0))
+        else:
+            profile = _qos_profile(5, reliable=True, transient_local=False, choice=qos)
+        truncate = None if full_length else truncate_length
+        received = 0
+
+        def on_message(msg) -> None:
+            nonlocal received
+            if once and received:
+                return
+            received += 1
+            if field is not None:
+                value = _select_field(msg, field)
+                if hasattr(value, "get_fields_and_field_types"):
+                    text = message_to_yaml(value, truncate, no_arr, no_str, flow_style)
+                else:
+                    text = dump_yaml(value_to_plain(value, truncate), flow_style)
+            else:
+                text = message_to_yaml(msg, truncate, no_arr, no_str, flow_style)
+            sys.stdout.write(text + "---\n")
+            sys.stdout.flush()
+
+        node.create_subscription(msg_class, topic, on_message, profile)
+        while rclpy.ok() and not (once and received):
+            if timeout is not None:
+                left = timeout - (time.monotonic() - started)
+                if left <= 0:
+                    break
+                rclpy.spin_once(node, timeout_sec=min(0.1, left))
+            else:
+                rclpy.spin_once(node, timeout_sec=0.1)
+    if timeout is not None and not received:
+        raise TopicError(f"no message received on '{topic}' within {timeout:g} s")
+    return 0
+
+
+# --- list ---------------------------------------------------------------------------------------
+
+def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: float) -> int:
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        topics = topic_names_and_types(node, include_hidden)
+    if count:
+        print(len(topics))
+        return 0
+    for name, types in topics:
+        print(f"{name} [{', '.join(types)}]" if show_types else name)
+    sys.stdout.flush()
+    return 0
+
+
+DEFAULT_TRUNCATE = DEFAULT_TRUNCATE_LENGTH
