@@ -246,6 +246,9 @@ def record_from_score(score: SessionScore, error: str = "", wall_s: float = 0.0)
 
 def summarise_model(records: list[SessionRecord]) -> dict:
     """success_rate and node_accuracy (means) with their sample std over the scored sessions."""
+    if not records:
+        return {"success_rate": None, "success_rate_std": None, "node_accuracy": None,
+                "node_accuracy_std": None, "n_sessions": 0, "n_errors": 0}
     success = [1.0 if record.success else 0.0 for record in records]
     accuracy = [record.node_accuracy for record in records]
     success_mean, success_std = mean_std(success)
@@ -275,8 +278,8 @@ def compare_models(records_by_model: dict[str, list[SessionRecord]]) -> list[dic
 MODEL_TITLES = {"hiviscont": "Hi-Viscont", "falcon": "FALCON"}
 
 
-def _percent(mean: float, std: float) -> str:
-    if math.isnan(mean):
+def _percent(mean: float | None, std: float | None) -> str:
+    if mean is None or math.isnan(mean):
         return "n/a"
     return f"${mean * 100:.2f}\\pm{std * 100:.2f}$"
 

@@ -1,0 +1,162 @@
+"""`hiviscont study` (the simulated user study) and `hiviscont train --split study`."""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import json
+import sys
+import time
+from pathlib import Path
+
+from hiviscont.paths import sim_assets_dir
+
+DEFAULT_MODELS = "hiviscont,falcon"
+
+# Where the trainers of other areas are looked for (first one present wins). The concepts area
+# trains a model's study-split memory; the language area trains the scene-graph node classifier.
+STUDY_MEMORY_TRAINERS = (("hiviscont.concepts.training", "train_study_memories"),
+                         ("hiviscont.concepts.study", "train_study_memories"))
+NODE_CLASSIFIER_TRAINERS = (("hiviscont.language.node_classifier", "ensure_node_classifier"),
+                            ("hiviscont.language.classifier", "ensure_node_classifier"))
+
+
+def _models(text: str) -> list[str]:
+    models = [name.strip() for name in text.split(",") if name.strip()]
+    unknown = [name for name in models if name not in ("hiviscont", "falcon")]
+    if unknown:
+        raise argparse.ArgumentTypeError(f"unknown model(s) {', '.join(unknown)} (hiviscont, falcon)")
+    return models
+
+
+def _memory_overrides(items: list[str]) -> dict[str, Path]:
+    overrides = {}
+    for item in items or []:
+        model, _, path = item.partition("=")
+        if not path:
+            raise SystemExit(f"--memory expects MODEL=PATH, got {item!r}")
+        overrides[model] = Path(path)
+    return overrides
+
+
+def _run_study(args: argparse.Namespace) -> int:
+    from hiviscont.study.runner import (RunnerTimeouts, StudyConfig, check_entries, run_study_live,
+                                        study_memory_path)
+    from hiviscont.study.session import load_session_entries
+
+    sessions = [Path(p) for p in (args.sessions or [sim_assets_dir() / "study"])]
+    entries = load_session_entries(sessions)
+    if not entries:
+        print(f"study: no sessions found in {', '.join(map(str, sessions))}", file=sys.stderr)
+        return 2
+    plans, invalid = check_entries(entries)
+    print(f"study: {len(entries)} sessions, {len(plans)} valid, {len(invalid)} invalid; models {', '.join(args.models)}")
+    for report in invalid:
+        print(f"  invalid {report['id']} ({report['source']}): {'; '.join(report['problems'])}")
+    if args.check_only:
+        for plan in plans:
+            print(f"  {plan.session.id}: {plan.session.node_count} nodes, "
+                  f"{len(plan.inventory)} inventory objects, teach {plan.session.teach.object_type}")
+        return 0 if not invalid else 1
+    out_dir = Path(args.out)
+    memories = _memory_overrides(args.memory)
+    for model in args.models:
+        path = memories.get(model) or study_memory_path(model)
+        if not Path(path).exists():
+            print(f"study: no trained study memory for {model} at {path}; run "
+                  f"`hiviscont train --domain house --split study --models {','.join(args.models)}`",
+                  file=sys.stderr)
+            return 2
+    config = StudyConfig(models=args.models, out_dir=out_dir,
+                         timeouts=RunnerTimeouts(build_s=args.timeout, ready_s=args.ready_timeout),
+                         real_time_factor=args.real_time_factor, memory_paths=memories)
+    started = time.monotonic()
+    payload = run_study_live(entries, config)
+    print()
+    print(payload["table_markdown"])
+    for model, result in payload["models"].items():
+        for session in result["sessions"]:
+            status = "ok " if session["success"] else "FAIL"
+            print(f"  {model:9s} {session['id']:8s} {status} node accuracy {session['node_accuracy'] * 100:5.1f}% "
+                  f"{session['wall_s']:6.1f} s {session['error']}")
+    print(f"study: wrote {out_dir / 'study.json'}, {out_dir / 'study_table.md'} and {out_dir / 'figures'} "
+          f"in {time.monotonic() - started:.0f} s")
+    return 0
+
+
+def _resolve(candidates: tuple[tuple[str, str], ...]):
+    for module_name, function in candidates:
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as error:
+            if error.name and module_name.startswith(error.name):
+                continue
+            raise
+        if hasattr(module, function):
+            return getattr(module, function)
+    return None
+
+
+def _run_train(args: argparse.Namespace) -> int:
+    if args.split != "study":
+        print(f"train: only --split study is handled here (got {args.split!r}); the concepts area trains "
+              f"the VQA folds (`hiviscont vqa`)", file=sys.stderr)
+        return 2
+    from hiviscont.study.runner import study_memory_path
+
+    missing = []
+    status = 0
+    train_memories = _resolve(STUDY_MEMORY_TRAINERS)
+    if train_memories is None:
+        missing.append("the study-memory trainer (" + " or ".join(f"{m}.{f}" for m, f in STUDY_MEMORY_TRAINERS)
+                       + ") from the concepts area")
+    else:
+        targets = {model: study_memory_path(model, args.domain) for model in args.models}
+        todo = [model for model, path in targets.items() if args.force or not path.exists()]
+        for model in args.models:
+            print(f"train: {model} study memory {'(cached) ' if model not in todo else ''}{targets[model]}")
+        if todo:
+            started = time.monotonic()
+            written = train_memories(domain=args.domain, models=todo, config=args.config,
+                                     out_paths={model: targets[model] for model in todo})
+            print(f"train: memories for {', '.join(todo)} in {time.monotonic() - started:.0f} s: "
+                  f"{json.dumps({k: str(v) for k, v in (written or {}).items()})}")
+    ensure_classifier = _resolve(NODE_CLASSIFIER_TRAINERS)
+    if ensure_classifier is None:
+        missing.append("the node-classifier trainer (" + " or ".join(f"{m}.{f}" for m, f in NODE_CLASSIFIER_TRAINERS)
+                       + ") from the language area")
+    else:
+        started = time.monotonic()
+        path = ensure_classifier(config=args.config, force=args.force)
+        print(f"train: node classifier {path} ({time.monotonic() - started:.0f} s)")
+    if missing:
+        print("train: not available yet: " + "; ".join(missing), file=sys.stderr)
+        status = 3
+    return status
+
+
+def register(subparsers: argparse._SubParsersAction) -> None:
+    study = subparsers.add_parser("study", help="replay the user study in simulation through the ROS 2 graph")
+    study.add_argument("--sessions", nargs="+", default=None,
+                       help="session files or folders (default: sim_assets/study, the public sessions)")
+    study.add_argument("--models", type=_models, default=_models(DEFAULT_MODELS),
+                       help="comma-separated: hiviscont,falcon")
+    study.add_argument("--out", default="out/study", help="output folder for study.json, the table and figures")
+    study.add_argument("--timeout", type=float, default=150.0, help="seconds a build may take (default 150)")
+    study.add_argument("--ready-timeout", type=float, default=120.0,
+                       help="seconds for the graph to come up per session (default 120)")
+    study.add_argument("--real-time-factor", type=float, default=0.0,
+                       help="simulator speed: 0 as fast as possible (default), 1 wall clock")
+    study.add_argument("--memory", action="append", metavar="MODEL=PATH",
+                       help="use this trained memory for a model instead of the study-split default")
+    study.add_argument("--check-only", action="store_true", help="validate the sessions and stop")
+    study.set_defaults(handler=_run_study)
+    if "train" in subparsers.choices:  # another area owns a `train` command; do not shadow it
+        return
+    train = subparsers.add_parser("train", help="train the study-split concept memories and the node classifier")
+    train.add_argument("--domain", default="house")
+    train.add_argument("--split", default="study")
+    train.add_argument("--models", type=_models, default=_models(DEFAULT_MODELS))
+    train.add_argument("--config", default="fast", help="fast (minutes) or paper (the full protocol)")
+    train.add_argument("--force", action="store_true", help="retrain even when cached")
+    train.set_defaults(handler=_run_train)

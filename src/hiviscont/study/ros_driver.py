@@ -1,0 +1,265 @@
+"""The study's one ROS-facing module: a small rclpy client of the graph for the study runner.
+
+The core library has no ROS imports; this module is the documented exception for the study
+runner (glue, not logic): rclpy and hiviscont_msgs are imported only inside ``RosStudyGraph``
+when it is created, so importing hiviscont.study never needs ROS. It implements
+``hiviscont.study.runner.StudyGraph`` with the graph's fixed names (team CONTRACTS.md):
+/sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth, /task/start_demonstration,
+/task/finish_demonstration, /task/cancel_build, /concepts/teach, /utterance, /task/scene_graph,
+/task/goal_graph, /task/build_status.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from collections.abc import Sequence
+
+from hiviscont.study.runner import TERMINAL_BUILD_STATES, BuildOutcome, GraphError
+from hiviscont.study.scoring import PlacedObject
+from hiviscont.study.session import InventoryItem, SpawnPose
+
+SERVICE_CALL_TIMEOUT_S = 30.0
+TEACH_TIMEOUT_S = 60.0
+
+
+def _yaw_of(orientation) -> float:
+    w, x, y, z = orientation.w, orientation.x, orientation.y, orientation.z
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+
+
+def _graph_to_dict(message) -> dict:
+    return {"kind": message.kind, "request": message.request, "nodes": [
+        {"index": int(node.index), "description": node.description, "object_type": node.object_type,
+         "concepts": list(node.concepts), "changed": bool(node.changed), "reference": int(node.reference),
+         "relation": node.relation,
+         "position": [round(node.position.x, 4), round(node.position.y, 4), round(node.position.z, 4)],
+         "footprint": [round(node.footprint.length, 4), round(node.footprint.width, 4),
+                       round(node.footprint.height, 4), round(node.footprint.yaw, 4)]}
+        for node in message.nodes]}
+
+
+def _status_to_dict(message) -> dict:
+    return {"state": message.state, "node_index": int(message.node_index), "node_count": int(message.node_count),
+            "concepts": list(message.concepts), "chosen_object": message.chosen_object,
+            "attempts": int(message.attempts), "message": message.message}
+
+
+class RosStudyGraph:
+    """rclpy client of the running graph; its own context, executor thread and node."""
+
+    def __init__(self, node_name: str = "study_runner") -> None:
+        import rclpy
+        from rclpy.callback_groups import ReentrantCallbackGroup
+        from rclpy.context import Context
+        from rclpy.executors import MultiThreadedExecutor
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from std_msgs.msg import String
+        from std_srvs.srv import Trigger
+
+        from hiviscont_msgs.msg import BuildStatus, SceneGraph
+        from hiviscont_msgs.srv import (GetGroundTruth, ListConcepts, RemoveObjects, ResetSimulation,
+                                        SpawnObjects, TeachConcept)
+
+        self._rclpy = rclpy
+        self._context = Context()
+        rclpy.init(context=self._context)
+        self._node = rclpy.create_node(node_name, context=self._context)
+        group = ReentrantCallbackGroup()
+        self._clients = {
+            "/sim/reset": self._node.create_client(ResetSimulation, "/sim/reset", callback_group=group),
+            "/sim/spawn_objects": self._node.create_client(SpawnObjects, "/sim/spawn_objects", callback_group=group),
+            "/sim/remove_objects": self._node.create_client(RemoveObjects, "/sim/remove_objects",
+                                                            callback_group=group),
+            "/sim/ground_truth": self._node.create_client(GetGroundTruth, "/sim/ground_truth", callback_group=group),
+            "/task/start_demonstration": self._node.create_client(Trigger, "/task/start_demonstration",
+                                                                  callback_group=group),
+            "/task/finish_demonstration": self._node.create_client(Trigger, "/task/finish_demonstration",
+                                                                   callback_group=group),
+            "/task/cancel_build": self._node.create_client(Trigger, "/task/cancel_build", callback_group=group),
+            "/concepts/teach": self._node.create_client(TeachConcept, "/concepts/teach", callback_group=group),
+            "/concepts/list": self._node.create_client(ListConcepts, "/concepts/list", callback_group=group),
+        }
+        self._types = {"ResetSimulation": ResetSimulation, "SpawnObjects": SpawnObjects,
+                       "RemoveObjects": RemoveObjects, "GetGroundTruth": GetGroundTruth, "Trigger": Trigger,
+                       "TeachConcept": TeachConcept, "ListConcepts": ListConcepts}
+        self._utterance = self._node.create_publisher(String, "/utterance", 10)
+        self._string = String
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                             reliability=ReliabilityPolicy.RELIABLE)
+        self._lock = threading.Condition()
+        self._scene_graph: dict | None = None
+        self._goal_graph: dict | None = None
+        self._statuses: list[dict] = []
+        self._node.create_subscription(SceneGraph, "/task/scene_graph", self._on_scene_graph, latched,
+                                       callback_group=group)
+        self._node.create_subscription(SceneGraph, "/task/goal_graph", self._on_goal_graph, latched,
+                                       callback_group=group)
+        self._node.create_subscription(BuildStatus, "/task/build_status", self._on_status, 50,
+                                       callback_group=group)
+        self._executor = MultiThreadedExecutor(num_threads=3, context=self._context)
+        self._executor.add_node(self._node)
+        self._thread = threading.Thread(target=self._executor.spin, daemon=True)
+        self._thread.start()
+
+    # --------------------------------------------------------------------------- callbacks
+    def _on_scene_graph(self, message) -> None:
+        with self._lock:
+            self._scene_graph = _graph_to_dict(message)
+            self._lock.notify_all()
+
+    def _on_goal_graph(self, message) -> None:
+        with self._lock:
+            self._goal_graph = _graph_to_dict(message)
+            self._lock.notify_all()
+
+    def _on_status(self, message) -> None:
+        with self._lock:
+            self._statuses.append(_status_to_dict(message))
+            self._lock.notify_all()
+
+    # ------------------------------------------------------------------------------ plumbing
+    def close(self) -> None:
+        self._executor.shutdown(timeout_sec=2.0)
+        self._thread.join(timeout=5.0)
+        self._node.destroy_node()
+        self._rclpy.try_shutdown(context=self._context)
+
+    def _call(self, service: str, request, timeout_s: float = SERVICE_CALL_TIMEOUT_S):
+        client = self._clients[service]
+        if not client.wait_for_service(timeout_sec=min(timeout_s, 10.0)):
+            raise GraphError(f"{service} is not available (is its node running?)")
+        future = client.call_async(request)
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(timeout_s):
+            client.remove_pending_request(future)
+            raise GraphError(f"{service} did not answer within {timeout_s:.0f} s")
+        response = future.result()
+        if response is None:
+            raise GraphError(f"{service} failed: {future.exception()}")
+        if hasattr(response, "success") and not response.success:
+            raise GraphError(f"{service} refused: {response.message}")
+        return response
+
+    def wait_until_ready(self, timeout_s: float, model: str | None = None) -> str:
+        """Every service up, /utterance heard, and the concept server answering for `model`.
+
+        Asking /concepts/list (rather than only waiting for the service name) makes sure a
+        restarted concept server is the new one, holding the expected model.
+        """
+        deadline = time.monotonic() + timeout_s
+        for service, client in self._clients.items():
+            while not client.wait_for_service(timeout_sec=0.5):
+                if time.monotonic() > deadline:
+                    raise GraphError(f"{service} did not come up within {timeout_s:.0f} s")
+        while self._utterance.get_subscription_count() == 0:
+            if time.monotonic() > deadline:
+                raise GraphError("nobody subscribes to /utterance (task_node not running?)")
+            time.sleep(0.1)
+        last = ""
+        while time.monotonic() < deadline:
+            try:
+                response = self._call("/concepts/list", self._types["ListConcepts"].Request(),
+                                      timeout_s=max(1.0, min(10.0, deadline - time.monotonic())))
+            except GraphError as failure:
+                last = str(failure)
+                time.sleep(0.5)
+                continue
+            if model is None or response.model == model:
+                return f"concept server: {response.model}, {len(response.concepts)} concepts"
+            last = f"concept server holds model {response.model!r}, expected {model!r}"
+            time.sleep(0.5)
+        raise GraphError(f"the concept server is not ready within {timeout_s:.0f} s: {last}")
+
+    # -------------------------------------------------------------------------- StudyGraph
+    def reset(self, seed: int) -> None:
+        self._call("/sim/reset", self._types["ResetSimulation"].Request(seed=int(seed)))
+        with self._lock:
+            self._statuses.clear()
+
+    def spawn(self, objects: Sequence[SpawnPose | InventoryItem]) -> None:
+        from hiviscont_msgs.msg import ObjectState
+
+        request = self._types["SpawnObjects"].Request()
+        for item in objects:
+            state = ObjectState(name=item.name, object_type=item.object_type)
+            state.pose.position.x, state.pose.position.y, state.pose.position.z = (
+                float(item.x), float(item.y), float(item.z))
+            state.pose.orientation.w = math.cos(item.yaw / 2)
+            state.pose.orientation.z = math.sin(item.yaw / 2)
+            request.objects.append(state)
+        self._call("/sim/spawn_objects", request)
+
+    def remove_all(self) -> None:
+        self._call("/sim/remove_objects", self._types["RemoveObjects"].Request(all=True))
+
+    def ground_truth(self) -> list[PlacedObject]:
+        response = self._call("/sim/ground_truth", self._types["GetGroundTruth"].Request())
+        return [PlacedObject(item.name, item.object_type, item.pose.position.x, item.pose.position.y,
+                             _yaw_of(item.pose.orientation), item.pose.position.z)
+                for item in response.objects]
+
+    def start_demonstration(self) -> None:
+        with self._lock:
+            self._scene_graph = None
+        self._call("/task/start_demonstration", self._types["Trigger"].Request())
+
+    def finish_demonstration(self) -> None:
+        self._call("/task/finish_demonstration", self._types["Trigger"].Request())
+
+    def say(self, text: str) -> None:
+        self._utterance.publish(self._string(data=text))
+
+    def _demonstrated_nodes(self) -> int:
+        graph = self._scene_graph
+        if not graph:
+            return 0
+        return sum(1 for node in graph["nodes"] if node["index"] > 0)
+
+    def wait_scene_graph_nodes(self, count: int, timeout_s: float) -> dict:
+        deadline = time.monotonic() + timeout_s
+        with self._lock:
+            while self._demonstrated_nodes() < count:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    statuses = [s["message"] for s in self._statuses[-2:] if s["message"]]
+                    raise GraphError(f"the scene graph did not reach {count} nodes within {timeout_s:.0f} s "
+                                     f"(has {self._demonstrated_nodes()})"
+                                     + (f"; task node said: {' | '.join(statuses)}" if statuses else ""))
+                self._lock.wait(timeout=min(left, 0.5))
+            return self._scene_graph
+
+    def teach(self, name: str, description: str, camera: str) -> str:
+        request = self._types["TeachConcept"].Request(name=name, description=description,
+                                                      use_detection=False, camera=camera,
+                                                      update_existing=False)
+        response = self._call("/concepts/teach", request, timeout_s=TEACH_TIMEOUT_S)
+        relations = ", ".join(f"{kind}({concept})" for kind, concept in
+                              zip(response.relation_types, response.related_concepts))
+        return f"{response.message} [{relations}]" if relations else response.message
+
+    def request_build(self, text: str, timeout_s: float) -> BuildOutcome:
+        with self._lock:
+            self._statuses.clear()
+            self._goal_graph = None
+        self.say(text)
+        deadline = time.monotonic() + timeout_s
+        with self._lock:
+            while True:
+                terminal = [s for s in self._statuses if s["state"] in TERMINAL_BUILD_STATES]
+                if terminal:
+                    return BuildOutcome(terminal[-1]["state"], terminal[-1]["message"], list(self._statuses))
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    last = self._statuses[-1]["message"] if self._statuses else "no build status received"
+                    return BuildOutcome("timeout", last, list(self._statuses))
+                self._lock.wait(timeout=min(left, 0.5))
+
+    def cancel_build(self) -> None:
+        self._call("/task/cancel_build", self._types["Trigger"].Request())
+
+    def goal_graph(self) -> dict | None:
+        with self._lock:
+            return self._goal_graph

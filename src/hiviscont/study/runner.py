@@ -1,0 +1,451 @@
+"""The study runner's orchestration: one session through the graph, then every session per model.
+
+This module holds no ROS code. It drives a ``StudyGraph`` (the operations the runner needs from
+the ROS 2 graph); ``hiviscont.study.ros_driver`` is the one ROS-facing implementation and
+``GraphProcesses`` starts the nodes with ``ros2 run``, every node in its own process.
+
+Per session (shared/study/FORMAT.md "Running one session"):
+ 1. reset the simulator; the model's concept server is (re)started on a fresh copy of the
+    trained study memory;
+ 2. demonstration: start it, then per node spawn the object at its nominal pose in the task
+    area, say its sentence on /utterance and wait for the scene graph to grow; finish it;
+ 3. teaching: clear the table, spawn the taught object alone in the pick camera's view, teach it
+    with its sentence;
+ 4. request: clear the table, spawn the inventory on its seeded grid, say the request and wait
+    for the build to end (timeout: cancel and record the error);
+ 5. score the simulator's ground truth.
+A session whose graph call fails is recorded with the error and the run goes on.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import subprocess
+import tempfile
+import time
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Protocol
+
+from hiviscont.study.figures import draw_session
+from hiviscont.study.scoring import (
+    PlacedObject,
+    SessionRecord,
+    compare_models,
+    markdown_table,
+    record_from_score,
+    score_build,
+    summarise_model,
+    to_task_objects,
+)
+from hiviscont.study.session import (
+    InventoryItem,
+    LoadedSession,
+    SessionPlan,
+    SpawnPose,
+    check_entry,
+    duplicate_ids,
+    plan_session,
+)
+from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
+
+TERMINAL_BUILD_STATES = ("succeeded", "failed", "cancelled", "refused")
+
+
+class GraphError(RuntimeError):
+    """A graph operation that failed or timed out (the message says which and why)."""
+
+
+@dataclass(frozen=True)
+class BuildOutcome:
+    state: str  # one of TERMINAL_BUILD_STATES, or "timeout"
+    message: str
+    statuses: list[dict] = field(default_factory=list)  # every BuildStatus seen, oldest first
+
+
+class StudyGraph(Protocol):
+    """What the runner needs from the graph. Every method raises GraphError on failure."""
+
+    def wait_until_ready(self, timeout_s: float, model: str | None = None) -> str: ...
+    def reset(self, seed: int) -> None: ...
+    def spawn(self, objects: Sequence[SpawnPose | InventoryItem]) -> None: ...
+    def remove_all(self) -> None: ...
+    def ground_truth(self) -> list[PlacedObject]: ...
+    def start_demonstration(self) -> None: ...
+    def finish_demonstration(self) -> None: ...
+    def say(self, text: str) -> None: ...
+    def wait_scene_graph_nodes(self, count: int, timeout_s: float) -> dict: ...
+    def teach(self, name: str, description: str, camera: str) -> str: ...
+    def request_build(self, text: str, timeout_s: float) -> BuildOutcome: ...
+    def cancel_build(self) -> None: ...
+    def goal_graph(self) -> dict | None: ...
+
+
+@dataclass(frozen=True)
+class RunnerTimeouts:
+    ready_s: float = 120.0  # nodes up and services available (model loading included)
+    scene_node_s: float = 30.0  # one demonstration node recorded after its sentence
+    build_s: float = 150.0  # the whole build after the request
+    settle_s: float = 0.3  # after spawning, so the cameras publish a frame with the new objects
+
+
+@dataclass
+class SessionRun:
+    """Everything one session produced for one model."""
+
+    record: SessionRecord
+    placed: list[PlacedObject] = field(default_factory=list)
+    scene_graph: dict | None = None
+    goal_graph: dict | None = None
+    teach_message: str = ""
+    build: BuildOutcome | None = None
+    phases_s: dict[str, float] = field(default_factory=dict)
+
+
+def _phase(log: Callable[[str], None], session_id: str, text: str) -> None:
+    log(f"[{session_id}] {text}")
+
+
+def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: RunnerTimeouts,
+                log: Callable[[str], None] = print, workcell: Workcell = DEFAULT_WORKCELL) -> SessionRun:
+    """Run one checked session through the graph and score it; never raises for graph failures."""
+    session = plan.session
+    started = time.monotonic()
+    phases: dict[str, float] = {}
+    error = ""
+    scene_graph = goal = None
+    teach_message = ""
+    build = None
+    mark = time.monotonic()
+
+    def lap(name: str) -> None:
+        nonlocal mark
+        now = time.monotonic()
+        phases[name] = round(now - mark, 3)
+        mark = now
+
+    try:
+        graph.reset(session.seed)
+        lap("reset")
+        _phase(log, session.id, f"demonstration: {session.node_count} nodes")
+        graph.start_demonstration()
+        for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
+            graph.spawn([pose])
+            time.sleep(timeouts.settle_s)
+            graph.say(step.say)
+            scene_graph = graph.wait_scene_graph_nodes(index, timeouts.scene_node_s)
+            node = _scene_node(scene_graph, index)
+            _phase(log, session.id, f"  node {index}: placed {step.object_type}, said {step.say!r} -> "
+                   f"recorded {node.get('object_type', '?')} {node.get('relation', '')} of "
+                   f"{node.get('reference', '?')}")
+        graph.finish_demonstration()
+        lap("demonstration")
+
+        graph.remove_all()
+        graph.spawn([plan.teach])
+        time.sleep(timeouts.settle_s)
+        try:
+            teach_message = graph.teach(session.teach.object_type, session.teach.say, "pick_camera")
+            _phase(log, session.id, f"teaching {session.teach.object_type}: {teach_message}")
+        except GraphError as failure:
+            # The model then meets the request without the novel concept; that is scored, not hidden.
+            error = f"teaching failed: {failure}"
+            _phase(log, session.id, error)
+        lap("teaching")
+
+        graph.remove_all()
+        graph.spawn(plan.inventory)
+        time.sleep(timeouts.settle_s)
+        _phase(log, session.id, f"request: {session.request_say!r} ({len(plan.inventory)} objects in the pick area)")
+        build = graph.request_build(session.request_say, timeouts.build_s)
+        goal = graph.goal_graph()
+        if build.state == "timeout":
+            error = _join(error, f"build timed out after {timeouts.build_s:.0f} s ({build.message})")
+            try:
+                graph.cancel_build()
+            except GraphError as failure:
+                error = _join(error, f"cancel failed: {failure}")
+        elif build.state != "succeeded":
+            error = _join(error, f"build {build.state}: {build.message}")
+        _phase(log, session.id, f"build {build.state}: {build.message}")
+        lap("build")
+    except GraphError as failure:
+        error = _join(error, str(failure))
+        _phase(log, session.id, f"error: {failure}")
+
+    placed: list[PlacedObject] = []
+    try:
+        placed = graph.ground_truth()
+    except GraphError as failure:
+        error = _join(error, f"ground truth unavailable: {failure}")
+    score = score_build(session, placed, workcell)
+    record = record_from_score(score, error=error, wall_s=round(time.monotonic() - started, 2))
+    _phase(log, session.id, f"{model}: {'SUCCESS' if record.success else 'failure'}, node accuracy "
+           f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
+    return SessionRun(record, placed, scene_graph, goal, teach_message, build, phases)
+
+
+def _join(first: str, second: str) -> str:
+    return f"{first}; {second}" if first else second
+
+
+def _scene_node(scene_graph: dict | None, index: int) -> dict:
+    for node in (scene_graph or {}).get("nodes", []):
+        if node.get("index") == index:
+            return node
+    return {}
+
+
+# ------------------------------------------------------------------------------------- processes
+
+@dataclass
+class NodeSpec:
+    package: str
+    executable: str
+    parameters: dict[str, str] = field(default_factory=dict)
+
+    def argv(self, ros2: str = "ros2") -> list[str]:
+        argv = [ros2, "run", self.package, self.executable]
+        if self.parameters:
+            argv.append("--ros-args")
+            for key, value in self.parameters.items():
+                argv += ["-p", f"{key}:={value}"]
+        return argv
+
+
+class GraphProcesses:
+    """Nodes started with `ros2 run`, each in its own process group, logs under a folder."""
+
+    def __init__(self, log_dir: Path, env: dict[str, str] | None = None, ros2: str = "ros2") -> None:
+        self.log_dir = Path(log_dir)
+        self.log_dir.mkdir(parents=True, exist_ok=True)
+        self.env = {**os.environ, **(env or {}), "PYTHONUNBUFFERED": "1"}
+        self.ros2 = ros2
+        self._running: dict[str, subprocess.Popen] = {}
+        self._starts = 0
+
+    def start(self, spec: NodeSpec) -> None:
+        self.stop(spec.executable)
+        self._starts += 1
+        log = open(self.log_dir / f"{self._starts:03d}_{spec.executable}.log", "w")
+        self._running[spec.executable] = subprocess.Popen(
+            spec.argv(self.ros2), stdout=log, stderr=subprocess.STDOUT, env=self.env,
+            start_new_session=True)
+        log.close()  # the child holds its own descriptor
+
+    def dead(self) -> list[str]:
+        return [name for name, process in self._running.items() if process.poll() is not None]
+
+    def stop(self, executable: str, timeout_s: float = 10.0) -> None:
+        process = self._running.pop(executable, None)
+        if process is None or process.poll() is not None:
+            return
+        for sig, wait in ((signal.SIGINT, timeout_s), (signal.SIGKILL, 5.0)):
+            try:
+                os.killpg(process.pid, sig)
+            except ProcessLookupError:
+                return
+            try:
+                process.wait(timeout=wait)
+                return
+            except subprocess.TimeoutExpired:
+                continue
+
+    def stop_all(self) -> None:
+        for name in reversed(list(self._running)):
+            self.stop(name)
+
+
+def fresh_memory_copy(memory_path: Path, into: Path) -> Path:
+    """Copy a trained memory (a file with its same-stem siblings, or a folder) into `into`."""
+    memory_path = Path(memory_path)
+    into.mkdir(parents=True, exist_ok=True)
+    if memory_path.is_dir():
+        target = into / memory_path.name
+        shutil.copytree(memory_path, target)
+        return target
+    if not memory_path.exists():
+        raise FileNotFoundError(f"no trained memory at {memory_path}: run `hiviscont train --domain house "
+                                f"--split study --models ...` first")
+    for sibling in memory_path.parent.glob(memory_path.stem + "*"):
+        if sibling.is_file():
+            shutil.copy2(sibling, into / sibling.name)
+    return into / memory_path.name
+
+
+def study_memory_path(model: str, domain: str = "house") -> Path:
+    """Where `hiviscont train --split study` leaves a model's memory (the path run_nodes.sh reads)."""
+    from hiviscont.paths import data_dir
+
+    return data_dir() / "memories" / f"study-{domain}-{model}.json"
+
+
+# ---------------------------------------------------------------------------------------- study
+
+@dataclass
+class StudyConfig:
+    models: list[str]
+    out_dir: Path
+    timeouts: RunnerTimeouts = field(default_factory=RunnerTimeouts)
+    real_time_factor: float = 0.0
+    memory_paths: dict[str, Path] = field(default_factory=dict)
+
+
+def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL):
+    """(runnable plans, invalid reports) of the loaded sessions; duplicate ids are invalid."""
+    duplicates = set(duplicate_ids(entries))
+    plans, invalid = [], []
+    for entry in entries:
+        check = check_entry(entry, workcell)
+        problems = list(check.problems)
+        if entry.session_id in duplicates:
+            problems.append(f"duplicate session id {entry.session_id!r}")
+        if problems:
+            invalid.append({"id": entry.session_id, "source": entry.source, "problems": problems})
+        else:
+            plans.append(plan_session(entry.session, workcell))
+    return plans, invalid
+
+
+def write_study_results(out_dir: Path, runs_by_model: dict[str, list[SessionRun]], invalid: list[dict],
+                        extra: dict | None = None) -> dict:
+    """DIR/study.json, DIR/study_table.md; returns the JSON payload."""
+    records = {model: [run.record for run in runs] for model, runs in runs_by_model.items()}
+    summaries = {model: summarise_model(items) for model, items in records.items()}
+    tests = compare_models(records)
+    table = markdown_table(summaries, tests)
+    payload = {
+        "models": {model: {**summaries[model],
+                           "sessions": [_session_json(run) for run in runs_by_model[model]]}
+                   for model in runs_by_model},
+        "wilcoxon": tests,
+        "invalid_sessions": invalid,
+        "table_markdown": table,
+        **(extra or {}),
+    }
+    out_dir.mkdir(parents=True, exist_ok=True)
+    _write_atomic(out_dir / "study_table.md", table)
+    _write_atomic(out_dir / "study.json", json.dumps(payload, indent=2) + "\n")
+    return payload
+
+
+def _session_json(run: SessionRun) -> dict:
+    record = run.record
+    return {"id": record.session_id, "success": record.success, "node_accuracy": record.node_accuracy,
+            "expected": record.expected, "built": record.built, "error": record.error,
+            "wall_s": record.wall_s, "phases_s": run.phases_s, "figure": record.figure,
+            "teach_message": run.teach_message,
+            "build_state": run.build.state if run.build else None,
+            "build_message": run.build.message if run.build else None,
+            "scene_graph": run.scene_graph, "goal_graph": run.goal_graph,
+            "build_statuses": run.build.statuses if run.build else [],
+            "score": record.score}
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    handle, temporary = tempfile.mkstemp(dir=path.parent, prefix=path.name, suffix=".tmp")
+    with os.fdopen(handle, "w") as stream:
+        stream.write(text)
+    os.replace(temporary, path)
+
+
+def picture(run: SessionRun, plan: SessionPlan, model: str, out_dir: Path,
+            workcell: Workcell = DEFAULT_WORKCELL) -> Path:
+    session = plan.session
+    from hiviscont.study.scoring import SessionScore, NodeScore
+
+    score = None
+    if run.record.score is not None:
+        data = run.record.score
+        score = SessionScore(data["session_id"], data["success"], data["node_accuracy"],
+                             [NodeScore(**{**node, "nominal_xy": tuple(node["nominal_xy"])})
+                              for node in data["nodes"]],
+                             [tuple(item) for item in data["overlaps"]], data["unmatched_placed"])
+    path = out_dir / "figures" / f"{session.id}_{model}.png"
+    draw_session(session, plan.nodes, to_task_objects(session, run.placed, workcell), score, model, path,
+                 error=run.record.error)
+    run.record.figure = str(path.relative_to(out_dir))
+    return path
+
+
+def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], plans: list[SessionPlan],
+                   invalid: list[dict], config: StudyConfig, log: Callable[[str], None] = print,
+                   workcell: Workcell = DEFAULT_WORKCELL) -> dict:
+    """Every plan for every model; `graph_for_model(model, plan)` prepares the graph for a session.
+
+    Results are written after every session, so an interrupted study keeps what it measured.
+    """
+    runs: dict[str, list[SessionRun]] = {model: [] for model in config.models}
+    started = time.monotonic()
+    for model in config.models:
+        for plan in plans:
+            log(f"=== {model} / {plan.session.id} ===")
+            try:
+                graph = graph_for_model(model, plan)
+                run = run_session(graph, plan, model, config.timeouts, log, workcell)
+            except (GraphError, OSError) as failure:
+                log(f"[{plan.session.id}] could not prepare the graph: {failure}")
+                score = score_build(plan.session, [], workcell)
+                run = SessionRun(record_from_score(score, error=f"graph not ready: {failure}"))
+            picture(run, plan, model, config.out_dir, workcell)
+            runs[model].append(run)
+            write_study_results(config.out_dir, runs, invalid,
+                                {"wall_s": round(time.monotonic() - started, 1), "complete": False})
+    return write_study_results(config.out_dir, runs, invalid,
+                               {"wall_s": round(time.monotonic() - started, 1), "complete": True})
+
+
+LIVE_NODES = (NodeSpec("hiviscont_perception", "perception"), NodeSpec("hiviscont_tasks", "task_node"))
+
+
+def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Callable[[str], None] = print,
+                   workcell: Workcell = DEFAULT_WORKCELL) -> dict:
+    """The study through the real graph: nodes via `ros2 run`, the runner as an rclpy client.
+
+    sim_robot, perception and task_node run for the whole study; the concept server is restarted
+    for every session and model on a fresh copy of that model's trained study memory, so what one
+    session teaches never leaks into the next.
+    """
+    plans, invalid = check_entries(entries, workcell)
+    for report in invalid:
+        log(f"invalid session {report['id']}: {'; '.join(report['problems'])}")
+    memories = {model: Path(config.memory_paths.get(model) or study_memory_path(model))
+                for model in config.models}
+    missing = [f"{model}: {path}" for model, path in memories.items() if not path.exists()]
+    if missing:
+        raise FileNotFoundError("no trained study memory for " + ", ".join(missing)
+                                + " (run `hiviscont train --domain house --split study`)")
+    processes = GraphProcesses(config.out_dir / "logs")
+    processes.start(NodeSpec("hiviscont_robot", "sim_robot",
+                             {"real_time_factor": repr(float(config.real_time_factor))}))
+    for spec in LIVE_NODES:
+        processes.start(spec)
+    from hiviscont.study.ros_driver import RosStudyGraph  # the one ROS-facing module of the study
+
+    driver = RosStudyGraph()
+
+    def graph_for(model: str, plan: SessionPlan) -> StudyGraph:
+        copy = fresh_memory_copy(memories[model], config.out_dir / "memories" / model / plan.session.id)
+        processes.start(NodeSpec("hiviscont_concepts", "concept_server",
+                                 {"model": model, "memory_path": str(copy)}))
+        started = time.monotonic()
+        try:
+            ready = driver.wait_until_ready(config.timeouts.ready_s, model=model)
+        except GraphError as failure:
+            raise GraphError(f"{failure}; stopped nodes: {processes.dead() or 'none'} "
+                             f"(logs in {processes.log_dir})") from failure
+        dead = processes.dead()
+        if dead:
+            raise GraphError(f"nodes exited: {', '.join(dead)} (logs in {processes.log_dir})")
+        log(f"[{plan.session.id}] graph ready in {time.monotonic() - started:.1f} s ({ready})")
+        return driver
+
+    try:
+        return run_study_with(graph_for, plans, invalid, config, log, workcell)
+    finally:
+        driver.close()
+        processes.stop_all()
