@@ -277,7 +277,7 @@ def _giraffe(f: Figure) -> None:
 
 
 def _gorilla(f: Figure) -> None:
-    fur, face, silver = rgb(0.11, 0.11, 0.12), rgb(0.30, 0.28, 0.28), rgb(0.62, 0.62, 0.64)
+    fur, face, silver = rgb(0.11, 0.11, 0.12), rgb(0.45, 0.38, 0.34), rgb(0.66, 0.66, 0.68)
     f.ellipsoid((0.2, 0, 3.3), (1.9, 1.45, 1.5), fur, euler=(0, -28, 0))
     f.ellipsoid((-0.5, 0, 3.85), (1.2, 1.0, 0.6), silver, euler=(0, -20, 0), collides=False)
     for side in (1, -1):

@@ -61,14 +61,16 @@ def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_D
     bodies = "\n".join(object_body_xml(domain, o.leaf, f"obj{i}", o.position, o.quat)
                        for i, o in enumerate(objects))
     return f"""<mujoco model="dataset_scene">
+  <statistic extent="1.2" center="0 0 0.03"/>
   <visual>
+    <map znear="0.01" zfar="10" shadowclip="0.3"/>
     <global fovy="{fovy_deg:g}" offwidth="1280" offheight="960"/>
     <quality shadowsize="1024" offsamples="4"/>
     <headlight active="1" ambient="0.25 0.25 0.25" diffuse="0.2 0.2 0.2" specular="0 0 0"/>
   </visual>
   <worldbody>
-    <geom name="table" type="box" pos="0 0 -0.02" size="3 3 0.02" rgba="{r} {g} {b} {a}"/>
-    <light name="key" directional="true" pos="0 0 1" dir="0.3 0.3 -1" diffuse="0.7 0.7 0.7"
+    <geom name="table" type="box" pos="0 0 -0.02" size="1 1 0.02" rgba="{r} {g} {b} {a}"/>
+    <light name="key" directional="true" pos="0 0 2" dir="0.3 0.3 -1" diffuse="0.7 0.7 0.7"
            specular="0.1 0.1 0.1" castshadow="true"/>
     <light name="fill" directional="true" pos="0 0 1" dir="-0.4 -0.2 -1" diffuse="0.3 0.3 0.3"
            specular="0 0 0" castshadow="false"/>
@@ -90,6 +92,7 @@ class SceneRenderer:
         self._renderer = mujoco.Renderer(self.model, height, width)
         # geom -> object index (-1 for the table): object bodies are the world's children in order.
         roots = [b for b in range(1, self.model.nbody) if self.model.body_parentid[b] == 0]
+        self._roots = roots
         root_index = {body: i for i, body in enumerate(roots)}
         self._geom_object = np.array(
             [root_index.get(int(self.model.body_rootid[self.model.geom_bodyid[g]]), -1)
@@ -103,6 +106,17 @@ class SceneRenderer:
 
     def __exit__(self, *exc) -> None:
         self.close()
+
+    def move_object(self, index: int, placed: PlacedObject) -> None:
+        """Re-pose object `index` (same leaf) without rebuilding the model."""
+        if placed.leaf != self.objects[index].leaf:
+            raise ValueError(f"object {index} is a {self.objects[index].leaf}, not a {placed.leaf}")
+        joint = self.model.body_jntadr[self._roots[index]]
+        address = self.model.jnt_qposadr[joint]
+        self.data.qpos[address:address + 3] = placed.position
+        self.data.qpos[address + 3:address + 7] = placed.quat
+        self.objects[index] = placed
+        mujoco.mj_forward(self.model, self.data)
 
     def set_lighting(self, lighting: Lighting) -> None:
         m = self.model
