@@ -1,0 +1,46 @@
+"""FALCON and Hi-Viscont learners: shapes, and the ancestor update containing the child's example."""
+
+import torch
+
+from hiviscont.concepts.box import membership_probabilities, object_box, stack_box
+from hiviscont.concepts.learners import LearnerConfig, make_learner
+
+
+def test_ancestor_update_moves_parent_box_to_contain_the_new_childs_example():
+    torch.manual_seed(0)
+    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4))
+    parent = stack_box(torch.zeros(100), torch.full((100,), 0.5))  # the known concept "green"
+    example = torch.zeros(100)
+    example[:10] = 2.0  # the new child's object lies outside the parent box in ten dimensions
+    before = float(membership_probabilities(object_box(example[None]), parent[None])[0, 0])
+    updated = learner.update_ancestor(example, "has_color", parent)
+    after = float(membership_probabilities(object_box(example[None]), updated.detach()[None])[0, 0])
+    assert before < 1e-6
+    assert after > 0.99
+    # the parent still covers what it covered: old members stay members
+    old_member = object_box(torch.full((1, 100), 0.3))
+    assert float(membership_probabilities(old_member, updated[None])[0, 0]) > 0.99
+    # the update is differentiable: ARGNN parameters receive gradient from a validation question
+    loss = -torch.log(membership_probabilities(object_box(example[None]), updated[None])[0, 0] + 1e-9)
+    loss.backward()
+    assert learner.argnn_log_margin.grad is not None
+
+
+def test_falcon_never_changes_related_concepts():
+    learner = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=4))
+    parent = stack_box(torch.zeros(100), torch.full((100,), 0.5))
+    assert torch.equal(learner.update_ancestor(torch.full((100,), 2.0), "has_color", parent), parent)
+
+
+def test_new_concept_box_is_valid_and_near_its_example():
+    torch.manual_seed(0)
+    learner = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=6))
+    example = torch.randn(100) * 0.5
+    related = [("has_color", stack_box(torch.zeros(100), torch.ones(100)))]
+    soft = learner.new_concept(example, related)
+    hard = learner.new_concept(example, related, hard=True)
+    for box in (soft, hard):
+        assert box.shape == (2, 100)
+        assert float(box[1].min()) > 0
+    # the example GNN pulls the box centre towards the example
+    assert float((hard[0] - example).abs().mean()) < float(example.abs().mean())
