@@ -5,6 +5,8 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -15,8 +17,7 @@ DEFAULT_MODELS = "hiviscont,falcon"
 
 # Where the trainers of other areas are looked for (first one present wins). The concepts area
 # trains a model's study-split memory; the language area trains the scene-graph node classifier.
-STUDY_MEMORY_TRAINERS = (("hiviscont.concepts.training", "train_study_memories"),
-                         ("hiviscont.concepts.study", "train_study_memories"))
+STUDY_MEMORY_TRAINERS = (("hiviscont.concepts.memories", "train_study_memories"),)
 NODE_CLASSIFIER_TRAINERS = (("hiviscont.language.node_classifier", "ensure_node_classifier"),
                             ("hiviscont.language.classifier", "ensure_node_classifier"))
 
@@ -97,6 +98,29 @@ def _resolve(candidates: tuple[tuple[str, str], ...]):
     return None
 
 
+def _memory_config(directory: Path) -> str | None:
+    """The training configuration a memory directory came from (None when there is none)."""
+    try:
+        manifest = json.loads((directory / "memory.json").read_text())
+    except (OSError, ValueError):
+        return None
+    return manifest.get("info", {}).get("config")
+
+
+def install_memory(trained: Path, target: Path) -> None:
+    """Put a trained memory at the study's stable path (weights hard-linked, the rest copied)."""
+    from hiviscont.study.runner import fresh_memory_copy
+
+    staging = target.parent / f".{target.name}.staging"
+    if staging.exists():
+        shutil.rmtree(staging)
+    copied = fresh_memory_copy(trained, staging)
+    if target.exists():
+        shutil.rmtree(target)
+    os.replace(copied, target)
+    shutil.rmtree(staging, ignore_errors=True)
+
+
 def _run_train(args: argparse.Namespace) -> int:
     if args.split != "study":
         print(f"train: only --split study is handled here (got {args.split!r}); the concepts area trains "
@@ -112,15 +136,17 @@ def _run_train(args: argparse.Namespace) -> int:
                        + ") from the concepts area")
     else:
         targets = {model: study_memory_path(model, args.domain) for model in args.models}
-        todo = [model for model, path in targets.items() if args.force or not path.exists()]
+        todo = [model for model, path in targets.items()
+                if args.force or _memory_config(path) != args.config]
         for model in args.models:
-            print(f"train: {model} study memory {'(cached) ' if model not in todo else ''}{targets[model]}")
+            state = "cached" if model not in todo else f"training ({args.config} configuration)"
+            print(f"train: {model} study memory {targets[model]}: {state}", flush=True)
         if todo:
             started = time.monotonic()
-            written = train_memories(domain=args.domain, models=todo, config=args.config,
-                                     out_paths={model: targets[model] for model in todo})
-            print(f"train: memories for {', '.join(todo)} in {time.monotonic() - started:.0f} s: "
-                  f"{json.dumps({k: str(v) for k, v in (written or {}).items()})}")
+            trained = train_memories(domain=args.domain, models=tuple(todo), config=args.config, progress=True)
+            for model in todo:
+                install_memory(Path(trained[model]), targets[model])
+            print(f"train: memories for {', '.join(todo)} ready in {time.monotonic() - started:.0f} s")
     ensure_classifier = _resolve(NODE_CLASSIFIER_TRAINERS)
     if ensure_classifier is None:
         missing.append("the node-classifier trainer (" + " or ".join(f"{m}.{f}" for m, f in NODE_CLASSIFIER_TRAINERS)

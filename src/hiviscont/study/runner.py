@@ -260,17 +260,38 @@ class GraphProcesses:
             self.stop(name)
 
 
+def _link_or_copy(source: str, target: str) -> str:
+    """Hard-link large read-only files (model weights), copy what a concept server rewrites."""
+    name = os.path.basename(source)
+    if name != "memory.json" and not name.startswith("boxes-"):
+        try:
+            os.link(source, target)
+            return target
+        except OSError:
+            pass
+    return shutil.copy2(source, target)
+
+
 def fresh_memory_copy(memory_path: Path, into: Path) -> Path:
-    """Copy a trained memory (a file with its same-stem siblings, or a folder) into `into`."""
+    """A private copy of a trained memory that a session may change (teaching persists).
+
+    A memory directory (hiviscont.concepts.memory) is copied with its weights hard-linked (the
+    server replaces files atomically, so the original stays intact); a single memory file is
+    copied with its same-stem siblings.
+    """
     memory_path = Path(memory_path)
-    into.mkdir(parents=True, exist_ok=True)
-    if memory_path.is_dir():
-        target = into / memory_path.name
-        shutil.copytree(memory_path, target)
-        return target
     if not memory_path.exists():
         raise FileNotFoundError(f"no trained memory at {memory_path}: run `hiviscont train --domain house "
                                 f"--split study --models ...` first")
+    into = Path(into)
+    if memory_path.is_dir():
+        target = into / memory_path.name
+        if target.exists():
+            shutil.rmtree(target)
+        into.mkdir(parents=True, exist_ok=True)
+        shutil.copytree(memory_path, target, copy_function=_link_or_copy)
+        return target
+    into.mkdir(parents=True, exist_ok=True)
     for sibling in memory_path.parent.glob(memory_path.stem + "*"):
         if sibling.is_file():
             shutil.copy2(sibling, into / sibling.name)
@@ -278,10 +299,10 @@ def fresh_memory_copy(memory_path: Path, into: Path) -> Path:
 
 
 def study_memory_path(model: str, domain: str = "house") -> Path:
-    """Where `hiviscont train --split study` leaves a model's memory (the path run_nodes.sh reads)."""
+    """Where `hiviscont train --split study` leaves a model's memory directory (the server's memory_path)."""
     from hiviscont.paths import data_dir
 
-    return data_dir() / "memories" / f"study-{domain}-{model}.json"
+    return data_dir() / "memories" / f"study-{domain}-{model}"
 
 
 # ---------------------------------------------------------------------------------------- study
