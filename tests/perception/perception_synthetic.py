@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from hiviscont.perception.camera import CameraIntrinsics, look_at_pose, pixel_rays
+from hiviscont.perception.camera import CameraIntrinsics, look_at_pose, pixel_rays, project_base
 
 TABLE_RGB = np.array([92.0, 107.0, 128.0])  # the work cell's slate table, 0..255
 
@@ -58,26 +58,37 @@ def render(boxes: list[Box], camera_pose: np.ndarray, cam: CameraIntrinsics,
     hit = t_table > 0
     best_t[hit], best_id[hit] = t_table[hit], -1
     best_normal[hit] = (0.0, 0.0, 1.0)
+    width = cam.width
     for index, box in enumerate(boxes):
         c, s = np.cos(box.yaw), np.sin(box.yaw)
         to_local = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-        origin = to_local @ (eye - box.centroid)
-        d = directions @ to_local.T
         half = np.asarray(box.size_xyz) / 2
+        # Only the pixels inside the image box of the projected corners can see the box.
+        signs = np.array(np.meshgrid([-1, 1], [-1, 1], [-1, 1])).reshape(3, -1).T
+        corners = box.centroid + (signs * half) @ to_local
+        uv, _ = project_base(corners, cam, camera_pose)
+        u0, v0 = np.clip(np.floor(uv.min(axis=0)).astype(int) - 1, 0, [cam.width - 1, cam.height - 1])
+        u1, v1 = np.clip(np.ceil(uv.max(axis=0)).astype(int) + 1, 0, [cam.width - 1, cam.height - 1])
+        rows, cols = np.mgrid[v0:v1 + 1, u0:u1 + 1]
+        pixels = (rows * width + cols).reshape(-1)
+        origin = to_local @ (eye - box.centroid)
+        d = directions[pixels] @ to_local.T
         with np.errstate(divide="ignore", invalid="ignore"):
             t1 = (-half - origin) / d
             t2 = (half - origin) / d
         t_near = np.minimum(t1, t2)
         t_enter = np.nanmax(t_near, axis=1)
         t_exit = np.nanmin(np.maximum(t1, t2), axis=1)
-        hits = (t_enter <= t_exit) & (t_enter > 0) & (t_enter < best_t)
+        hits = (t_enter <= t_exit) & (t_enter > 0) & (t_enter < best_t[pixels])
         if not hits.any():
             continue
         axis = np.nanargmax(t_near[hits], axis=1)
-        local_normal = np.zeros((hits.sum(), 3))
-        local_normal[np.arange(hits.sum()), axis] = -np.sign(d[hits][np.arange(hits.sum()), axis])
-        best_t[hits], best_id[hits] = t_enter[hits], index
-        best_normal[hits] = local_normal @ to_local  # back to base
+        k = int(hits.sum())
+        local_normal = np.zeros((k, 3))
+        local_normal[np.arange(k), axis] = -np.sign(d[hits][np.arange(k), axis])
+        hit_pixels = pixels[hits]
+        best_t[hit_pixels], best_id[hit_pixels] = t_enter[hits], index
+        best_normal[hit_pixels] = local_normal @ to_local  # back to base
     light = np.asarray(light) / np.linalg.norm(light)
     shade = 0.45 + 0.55 * np.clip(best_normal @ light, 0.0, 1.0)
     colours = np.array([b.rgb for b in boxes] + [tuple(TABLE_RGB)], dtype=np.float64)

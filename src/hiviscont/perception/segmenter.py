@@ -394,10 +394,14 @@ class TableSegmenter:
         r = min(config.grid_dilation_cells, max(0, int(config.separation_m / cell / 2) - 1))
         if r > 0:
             occupancy = cv2.dilate(occupancy, cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * r + 1,) * 2))
-        count, grid_labels, stats, _ = cv2.connectedComponentsWithStats(occupancy, connectivity=8)
+        count, grid_labels = cv2.connectedComponents(occupancy, connectivity=8)
+        # Footprint area from the cells the seeds really occupy, not the dilated ones.
+        occupied = np.zeros(grid_labels.shape, dtype=bool)
+        occupied[grid_ij[:, 1], grid_ij[:, 0]] = True
+        area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
-        keep[1:] = stats[1:, cv2.CC_STAT_AREA] >= min_cells
+        keep[1:] = area_cells[1:] >= min_cells
         remap = np.zeros(count, dtype=np.int32)
         remap[keep] = np.arange(1, int(keep.sum()) + 1)
         grid_labels = remap[grid_labels]

@@ -1,0 +1,160 @@
+"""TableSegmenter on exact synthetic RGB-D scenes (boxes on the plane z = 0) with known answers."""
+
+from __future__ import annotations
+
+import cv2
+import numpy as np
+import pytest
+from perception_synthetic import (Box, intrinsics, pick_camera_pose, random_boxes, render,
+                                  task_camera_pose)
+
+from hiviscont.perception.crops import crop_pair
+from hiviscont.perception.evaluation import yaw_error_deg
+from hiviscont.perception.segmenter import (ObjectDetection, SegmentationError, Segmenter, SegmenterConfig,
+                                            TableSegmenter, make_segmenter)
+
+CAM = intrinsics()
+AREAS = {"pick": ((0.48, -0.24), (0.28, 0.30)), "task": ((0.45, 0.22), (0.30, 0.30))}
+POSES = {"pick": pick_camera_pose(), "task": task_camera_pose()}
+
+
+def match(detections: list[ObjectDetection], boxes: list[Box]) -> dict[int, ObjectDetection]:
+    """Box index -> the detection nearest its centroid."""
+    out = {}
+    for index, box in enumerate(boxes):
+        errors = [np.linalg.norm(d.centroid_base - box.centroid) for d in detections]
+        out[index] = detections[int(np.argmin(errors))]
+    return out
+
+
+@pytest.mark.parametrize("camera", ["pick", "task"])
+@pytest.mark.parametrize("seed", [0, 1])
+def test_random_scenes_are_segmented_and_localised_exactly(camera, seed):
+    rng = np.random.default_rng(seed)
+    boxes = random_boxes(rng, 10, *AREAS[camera])
+    assert len(boxes) >= 8
+    rgb, depth, ids = render(boxes, POSES[camera], CAM)
+    detections = TableSegmenter().segment(rgb, depth, CAM, POSES[camera])
+    assert len(detections) == len(boxes)
+    assert [d.id for d in detections] == list(range(len(boxes)))
+    for index, det in match(detections, boxes).items():
+        box, truth = boxes[index], ids == index
+        iou = (truth & det.mask).sum() / (truth | det.mask).sum()
+        assert iou > 0.98
+        assert np.linalg.norm(det.centroid_base - box.centroid) < 0.001
+        assert det.footprint.height == pytest.approx(box.size_xyz[2], abs=0.001)
+        assert det.footprint.length == pytest.approx(max(box.size_xyz[:2]), abs=0.002)
+        assert det.footprint.width == pytest.approx(min(box.size_xyz[:2]), abs=0.002)
+        assert det.footprint.length >= det.footprint.width
+        assert -np.pi / 2 < det.footprint.yaw <= np.pi / 2
+        if box.size_xyz[0] != box.size_xyz[1]:
+            assert yaw_error_deg(det.footprint.yaw, box.yaw) < 1.0
+        assert 0.0 < det.confidence <= 1.0
+        ys, xs = np.nonzero(det.mask)
+        assert det.bbox_xyxy == (xs.min(), ys.min(), xs.max() + 1, ys.max() + 1)
+
+
+def test_objects_overlapping_in_the_oblique_image_are_separated_on_the_table():
+    pose = POSES["pick"]
+    view = pose[:2, 2] / np.linalg.norm(pose[:2, 2])  # horizontal viewing direction
+    front_xy = np.array([0.44, -0.28])
+    back_xy = front_xy + view * (0.030 + 0.026)  # 26 mm gap between the footprints, along the view
+    yaw = float(np.arctan2(view[1], view[0]) + np.pi / 2)  # long side across the view
+    boxes = [Box(tuple(front_xy), (0.06, 0.03, 0.06), yaw, (200, 40, 40)),
+             Box(tuple(back_xy), (0.06, 0.03, 0.03), yaw, (200, 40, 40))]
+    rgb, depth, ids = render(boxes, pose, CAM)
+    count, _ = cv2.connectedComponents((ids >= 0).astype(np.uint8))
+    assert count - 1 == 1, "the scene must merge in image space for this test to mean anything"
+    detections = TableSegmenter().segment(rgb, depth, CAM, pose)
+    assert len(detections) == 2
+    for index, det in match(detections, boxes).items():
+        assert np.linalg.norm(det.centroid_base - boxes[index].centroid) < 0.001
+
+
+def test_empty_table_gives_no_detections():
+    for camera in ("pick", "task"):
+        rgb, depth, _ = render([], POSES[camera], CAM)
+        assert TableSegmenter().segment(rgb, depth, CAM, POSES[camera]) == []
+
+
+def test_flat_marker_tall_fixture_and_specks_are_not_objects():
+    boxes = [Box((0.40, -0.20), (0.02, 0.02, 0.0005), 0.0, (10, 10, 10)),   # the origin tape
+             Box((0.55, -0.30), (0.05, 0.05, 0.30), 0.0, (200, 200, 200)),  # an arm-like post
+             Box((0.45, -0.30), (0.004, 0.004, 0.02), 0.0, (200, 40, 40)),  # a 4 mm speck
+             Box((0.50, -0.15), (0.06, 0.03, 0.03), 0.4, (40, 80, 200))]
+    rgb, depth, _ = render(boxes, POSES["pick"], CAM)
+    detections = TableSegmenter().segment(rgb, depth, CAM, POSES["pick"])
+    assert len(detections) == 1
+    assert np.linalg.norm(detections[0].centroid_base - boxes[3].centroid) < 0.001
+
+
+def test_depth_noise_and_holes_are_tolerated():
+    rng = np.random.default_rng(5)
+    boxes = random_boxes(rng, 8, *AREAS["pick"])
+    rgb, depth, ids = render(boxes, POSES["pick"], CAM)
+    noisy = depth + rng.normal(0.0, 0.0004, depth.shape).astype(np.float32)
+    holes = rng.random(depth.shape) < 0.02
+    noisy[holes] = np.nan
+    detections = TableSegmenter().segment(rgb, noisy, CAM, POSES["pick"])
+    assert len(detections) == len(boxes)
+    for index, det in match(detections, boxes).items():
+        truth = ids == index
+        assert (truth & det.mask).sum() / (truth | det.mask).sum() > 0.9
+        assert np.linalg.norm(det.centroid_base - boxes[index].centroid) < 0.003
+
+
+def test_crops_are_the_shared_crop_pair_of_the_mask():
+    rng = np.random.default_rng(7)
+    boxes = random_boxes(rng, 5, *AREAS["task"])
+    rgb, depth, _ = render(boxes, POSES["task"], CAM)
+    for det in TableSegmenter().segment(rgb, depth, CAM, POSES["task"]):
+        reference = crop_pair(rgb, det.mask)
+        assert det.crops.box_xyxy == reference.box_xyxy
+        np.testing.assert_array_equal(det.crops.object_rgb, reference.object_rgb)
+        np.testing.assert_array_equal(det.crops.context_rgb, reference.context_rgb)
+        assert det.crops.six_channel().shape == (6, 64, 64)
+
+
+def test_bad_inputs_raise_a_clear_segmentation_error():
+    rgb, depth, _ = render([Box((0.48, -0.24), (0.03, 0.03, 0.03), 0.0, (200, 40, 40))], POSES["pick"], CAM)
+    segmenter = TableSegmenter()
+    with pytest.raises(SegmentationError, match="uint8"):
+        segmenter.segment(rgb.astype(np.float32), depth, CAM, POSES["pick"])
+    with pytest.raises(SegmentationError, match="same camera"):
+        segmenter.segment(rgb, depth[:, :-2], CAM, POSES["pick"])
+    with pytest.raises(SegmentationError, match="camera info"):
+        segmenter.segment(rgb[:-2], depth[:-2], CAM, POSES["pick"])
+    with pytest.raises(SegmentationError, match="float"):
+        segmenter.segment(rgb, (depth * 1000).astype(np.uint16), CAM, POSES["pick"])
+    with pytest.raises(SegmentationError, match="no table"):
+        segmenter.segment(rgb, np.full_like(depth, np.inf), CAM, POSES["pick"])
+    with pytest.raises(SegmentationError, match="rotation"):
+        segmenter.segment(rgb, depth, CAM, np.diag([1.0, 1.0, -1.0, 1.0]))
+
+
+class ErodingRefiner:
+    """A stand-in mask model: shrinks each coarse mask by one pixel."""
+
+    def __init__(self):
+        self.calls = 0
+
+    def refine(self, rgb, boxes_xyxy, coarse_masks):
+        self.calls += 1
+        assert len(boxes_xyxy) == len(coarse_masks)
+        return [cv2.erode(m.astype(np.uint8), np.ones((3, 3), np.uint8)).astype(bool) for m in coarse_masks]
+
+
+def test_mask_refiner_hook_changes_masks_not_localisation():
+    rng = np.random.default_rng(9)
+    boxes = random_boxes(rng, 6, *AREAS["task"])
+    rgb, depth, _ = render(boxes, POSES["task"], CAM)
+    plain = TableSegmenter().segment(rgb, depth, CAM, POSES["task"])
+    refiner = ErodingRefiner()
+    refined = make_segmenter("table", SegmenterConfig(), refiner=refiner).segment(rgb, depth, CAM, POSES["task"])
+    assert refiner.calls == 1 and len(refined) == len(plain)
+    for a, b in zip(plain, refined):
+        assert b.mask.sum() < a.mask.sum() and not (b.mask & ~a.mask).any()
+        np.testing.assert_allclose(a.centroid_base, b.centroid_base)
+    assert isinstance(TableSegmenter(), Segmenter)
+    with pytest.raises(ValueError, match="unknown segmenter"):
+        make_segmenter("sam-without-weights")
