@@ -167,7 +167,8 @@ class Simulation:
         self._arm_act = np.array([model.actuator(a).id for a in ARM_ACTUATORS])
         self._gripper_act = model.actuator(GRIPPER_ACTUATOR).id
         self._tcp_site = model.site(TCP_SITE).id
-        self._pad_geoms = {model.geom(n).id for n in ("left_pad", "right_pad", "left_finger", "right_finger")}
+        finger_bodies = {model.body(n).id for n in ("fr3_left_finger", "fr3_right_finger")}
+        self._pad_geoms = {g for g in range(model.ngeom) if model.geom_bodyid[g] in finger_bodies}
         self._hand_bodies = {model.body(n).id for n in ("fr3_hand", "fr3_left_finger", "fr3_right_finger")}
         if saved is not None:
             self._restore_state(saved)
@@ -396,7 +397,7 @@ class Simulation:
                         root = m.body_rootid[m.geom_bodyid[other]]
                         name = m.body(root).name
                         if name in self._objects:
-                            side = "left" if "left" in m.geom(finger_geom).name else "right"
+                            side = "left" if m.body(m.geom_bodyid[finger_geom]).name == "fr3_left_finger" else "right"
                             touching.setdefault(name, set()).add(side)
             return touching
 

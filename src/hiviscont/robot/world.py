@@ -85,9 +85,11 @@ def world_xml(config: WorldConfig, object_bodies: list[str]) -> str:
     wc = config.workcell
     root = ET.Element("mujoco", model="hiviscont_workcell")
     ET.SubElement(root, "compiler", angle="radian", autolimits="true")
-    # Elliptic cones with a high impratio and a few noslip iterations hold blocks in the grasp.
+    # Elliptic cones with a high impratio hold blocks in the grasp. No noslip iterations: measured
+    # here, noslip made a held block turn in the jaws during transport (2.5 deg per 0.4 m move),
+    # without it the block turned 0.05 deg and did not creep during a 2 s hold.
     ET.SubElement(root, "option", timestep=f"{config.timestep:g}", integrator="implicitfast",
-                  cone="elliptic", impratio="10", noslip_iterations="3")
+                  cone="elliptic", impratio="10", noslip_iterations="0")
     size = max(config.image_width, config.image_height, 1280)
     visual = ET.SubElement(root, "visual")
     ET.SubElement(visual, "global", offwidth=str(size), offheight=str(size))

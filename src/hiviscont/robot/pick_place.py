@@ -1,0 +1,301 @@
+"""Pick-and-place with grasp verification and retries, independent of ROS.
+
+Sequence: approach above the object, descend, close, verify (the fingers stopped on something and
+both touch one object; the object rises with the hand), lift, transport, place at the requested
+position and yaw, release, retreat, go home. On a failed grasp the object is re-perceived through
+the `perceive` hook (the paper's robot looks again) and the grasp retried, up to max_attempts.
+
+Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked, invalid.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from hiviscont.robot.controller import ArmController, MotionLog
+from hiviscont.robot.ik import pose_matrix
+from hiviscont.robot.simulation import (GRIPPER_OPEN, ObjectPose, Simulation, footprint_corners,
+                                        rectangles_overlap)
+
+PAD_HALF_HEIGHT = 0.009  # finger pads reach this far below the TCP
+FINGERTIP_CLEARANCE = 0.002  # keep the fingertips this far above the table
+MIN_GRASP_OPENING = 0.003  # a finger closing further than this holds nothing (m per finger)
+
+
+@dataclass(frozen=True)
+class ObjectEstimate:
+    """A perceived object: centre (base frame), yaw about the vertical, optional size (l, w, h)."""
+
+    position: tuple[float, float, float]
+    yaw: float
+    size: tuple[float, float, float] | None = None
+
+
+@dataclass(frozen=True)
+class PickPlaceRequest:
+    pick: ObjectEstimate
+    place_position: tuple[float, float, float]
+    place_yaw: float
+    max_attempts: int = 3
+
+
+@dataclass
+class PickPlaceResult:
+    success: bool
+    message: str
+    failure_reason: str = ""
+    attempts: int = 0
+    placed_pose: ObjectPose | None = None
+    object_name: str = ""
+    sim_time_s: float = 0.0
+    wall_time_s: float = 0.0
+    lower_bound_s: float = 0.0
+    attempt_log: list[str] = field(default_factory=list)
+
+
+@dataclass(frozen=True)
+class SkillConfig:
+    approach_height: float = 0.10  # above the grasp/place TCP height
+    lift_check_height: float = 0.03
+    transport_height: float = 0.12  # TCP clearance above the table while transporting
+    close_time_s: float = 0.5
+    release_drop: float = 0.001  # place the object this far above its target before releasing
+    reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
+    yaw_symmetric: bool = True  # blocks look the same turned by 180 degrees
+
+
+Perceive = Callable[[ObjectEstimate], ObjectEstimate | None]
+Occupancy = Callable[[tuple[float, float, float], float, tuple[float, float, float], str], list[str]]
+
+
+def wrap_angle(angle: float) -> float:
+    return math.atan2(math.sin(angle), math.cos(angle))
+
+
+def tcp_down_rotation(yaw: float) -> np.ndarray:
+    """TCP pointing down with the hand's x axis (the grasped object's length) at yaw."""
+    c, s = math.cos(yaw), math.sin(yaw)
+    return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ np.diag([1.0, -1.0, -1.0])
+
+
+def nearest_object_perceiver(sim: Simulation, radius: float = 0.08) -> Perceive:
+    """Simulated perception: the spawned object nearest to the estimate within radius."""
+
+    def perceive(estimate: ObjectEstimate) -> ObjectEstimate | None:
+        best, best_distance = None, radius
+        for pose in sim.ground_truth():
+            distance = math.dist(pose.position[:2], estimate.position[:2])
+            if distance < best_distance:
+                best, best_distance = pose, distance
+        if best is None:
+            return None
+        return ObjectEstimate(best.position, best.yaw, sim.object_size(best.name))
+
+    return perceive
+
+
+def simulation_occupancy(sim: Simulation) -> Occupancy:
+    """Objects whose boxes a placed object of `size` at position/yaw would intersect."""
+
+    def blockers(position, yaw, size, exclude: str) -> list[str]:
+        corners = footprint_corners(position[0], position[1], yaw, size[0], size[1])
+        bottom, top = position[2] - size[2] / 2, position[2] + size[2] / 2
+        found = []
+        for pose in sim.ground_truth():
+            if pose.name == exclude:
+                continue
+            other = sim.object_size(pose.name)
+            other_bottom, other_top = pose.position[2] - other[2] / 2, pose.position[2] + other[2] / 2
+            if bottom < other_top - 0.002 and other_bottom < top - 0.002 and rectangles_overlap(
+                    corners, footprint_corners(pose.position[0], pose.position[1], pose.yaw, other[0], other[1]),
+                    margin=-0.001):
+                found.append(pose.name)
+        return found
+
+    return blockers
+
+
+class PickPlaceSkill:
+    def __init__(self, sim: Simulation, controller: ArmController, perceive: Perceive | None = None,
+                 occupancy: Occupancy | None = None, config: SkillConfig | None = None):
+        self.sim = sim
+        self.controller = controller
+        self.perceive = perceive or nearest_object_perceiver(sim)
+        self.occupancy = occupancy or simulation_occupancy(sim)
+        self.config = config or SkillConfig()
+        # Hook for tests: called once after the first grasp approach is planned (e.g. to move the
+        # object after perception).
+        self.before_grasp: Callable[[int], None] | None = None
+
+    # ------------------------------------------------------------------ geometry
+    def _grasp_tcp_z(self, estimate: ObjectEstimate) -> float:
+        x, y, z = estimate.position
+        height = estimate.size[2] if estimate.size else 2 * z
+        top = z + height / 2
+        bottom = z - height / 2
+        # Pads high on the object (grips the arch's solid top, the tiles' full edge), tips off the table.
+        return max(top - PAD_HALF_HEIGHT - 0.001, bottom + PAD_HALF_HEIGHT + FINGERTIP_CLEARANCE)
+
+    def _hand_yaw_for(self, object_yaw: float, reference: float = 0.0) -> float:
+        """Hand yaw aligned with the object, the 180-degree twin closest to reference."""
+        candidates = [wrap_angle(object_yaw), wrap_angle(object_yaw + math.pi)]
+        return min(candidates, key=lambda yaw: abs(wrap_angle(yaw - reference)))
+
+    def _reachable(self, poses: list[np.ndarray]) -> str:
+        q = self.controller.ik.q
+        for pose in poses:
+            position = pose[:3, 3]
+            if math.dist(position, (0.0, 0.0, 0.333)) > self.config.reach_radius or math.hypot(*position[:2]) < 0.25:
+                return f"({position[0]:.3f}, {position[1]:.3f}, {position[2]:.3f}) is outside the arm's reach"
+            q, ok = self.controller.ik.solve(pose, q)
+            if not ok:
+                return f"no IK solution within the FR3 joint limits at ({position[0]:.3f}, {position[1]:.3f}, {position[2]:.3f})"
+        return ""
+
+    # ------------------------------------------------------------------ the skill
+    def run(self, request: PickPlaceRequest) -> PickPlaceResult:
+        wall_start = time.perf_counter()
+        sim_start = self.sim.time
+        log_start = len(self.controller.log.joint_path)
+        result = self._run(request)
+        result.sim_time_s = self.sim.time - sim_start
+        result.wall_time_s = time.perf_counter() - wall_start
+        path = self.controller.log.joint_path[log_start:]
+        result.lower_bound_s = MotionLog(joint_path=path).lower_bound_s()
+        return result
+
+    def _run(self, request: PickPlaceRequest) -> PickPlaceResult:
+        cfg = self.config
+        values = [*request.pick.position, request.pick.yaw, *request.place_position, request.place_yaw]
+        if not all(math.isfinite(float(v)) for v in values):
+            return PickPlaceResult(False, "pick and place poses must be finite numbers", "invalid")
+        if request.max_attempts < 1:
+            return PickPlaceResult(False, "max_attempts must be at least 1", "invalid")
+        estimate = request.pick
+        place_z = float(request.place_position[2])
+        attempts = 0
+        attempt_log: list[str] = []
+        self.controller.sync()
+        # Check the place first: never pick what cannot be put down.
+        size = estimate.size or (0.03, 0.03, 2 * estimate.position[2])
+        failure = self._check_place(request, size, estimate)
+        if failure is not None:
+            return failure
+        while attempts < request.max_attempts:
+            attempts += 1
+            outcome, name, grasp = self._attempt_grasp(estimate, attempts)
+            attempt_log.append(f"attempt {attempts}: {outcome}")
+            if outcome == "unreachable":
+                self._go_home()
+                return PickPlaceResult(False, f"pick pose unreachable: {name}", "unreachable", attempts,
+                                       attempt_log=attempt_log)
+            if outcome == "ok":
+                placed = self._transport_and_place(request, name, grasp)
+                return PickPlaceResult(True, f"placed {name} after {attempts} attempt(s)", "", attempts,
+                                       placed, name, attempt_log=attempt_log)
+            # Failed grasp: look again where the object was believed to be.
+            new_estimate = self.perceive(estimate)
+            if new_estimate is None:
+                self._go_home()
+                return PickPlaceResult(False, f"no object found near ({estimate.position[0]:.3f}, "
+                                       f"{estimate.position[1]:.3f}) after attempt {attempts}", "no_object",
+                                       attempts, attempt_log=attempt_log)
+            estimate = ObjectEstimate(new_estimate.position, new_estimate.yaw, new_estimate.size or estimate.size)
+        self._go_home()
+        return PickPlaceResult(False, f"grasp failed after {attempts} attempts", "grasp_failed", attempts,
+                               attempt_log=attempt_log)
+
+    def _check_place(self, request: PickPlaceRequest, size, estimate: ObjectEstimate) -> PickPlaceResult | None:
+        place = (float(request.place_position[0]), float(request.place_position[1]), float(request.place_position[2]))
+        if place[2] < size[2] / 2 - 0.003:
+            return PickPlaceResult(False, f"place height {place[2]:.3f} m puts the object into the table "
+                                   f"(centre must be at least {size[2] / 2:.3f} m)", "invalid")
+        exclude = ""
+        perceived = nearest_object_perceiver(self.sim, radius=0.02)(estimate)
+        if perceived is not None:
+            for pose in self.sim.ground_truth():
+                if math.dist(pose.position, perceived.position) < 1e-6:
+                    exclude = pose.name
+        blockers = self.occupancy(place, float(request.place_yaw), size, exclude)
+        if blockers:
+            return PickPlaceResult(False, f"place pose ({place[0]:.3f}, {place[1]:.3f}) is occupied by "
+                                   f"{', '.join(blockers)}", "placement_blocked")
+        grasp_z = self._grasp_tcp_z(estimate)
+        tcp_above_centre = grasp_z - estimate.position[2]
+        place_tcp = pose_matrix((place[0], place[1], place[2] + tcp_above_centre),
+                                tcp_down_rotation(self._hand_yaw_for(request.place_yaw)))
+        reason = self._reachable([place_tcp])
+        if reason:
+            return PickPlaceResult(False, f"place pose unreachable: {reason}", "unreachable")
+        return None
+
+    def _attempt_grasp(self, estimate: ObjectEstimate, attempt: int):
+        cfg = self.config
+        ctrl = self.controller
+        x, y, _ = estimate.position
+        hand_yaw = self._hand_yaw_for(estimate.yaw)
+        rotation = tcp_down_rotation(hand_yaw)
+        grasp_z = self._grasp_tcp_z(estimate)
+        grasp = pose_matrix((x, y, grasp_z), rotation)
+        above = pose_matrix((x, y, grasp_z + cfg.approach_height), rotation)
+        reason = self._reachable([above, grasp])
+        if reason:
+            return "unreachable", reason, None
+        if self.before_grasp is not None:
+            self.before_grasp(attempt)
+        ctrl.move_to(above, gripper=GRIPPER_OPEN)
+        ctrl.move_to(grasp, linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+        ctrl.hold(cfg.close_time_s, gripper=0.0)
+        opening = self.sim.gripper_opening()
+        touching = {name: sides for name, sides in self.sim.objects_touching_fingers().items() if len(sides) == 2}
+        if opening < MIN_GRASP_OPENING or not touching:
+            self._release_and_rise(above)
+            return "fingers closed on nothing", "", None
+        name = next(iter(touching))
+        z_before = self.sim.object_pose(name).position[2]
+        lift = pose_matrix((x, y, grasp_z + cfg.lift_check_height), rotation)
+        ctrl.move_to(lift, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
+        risen = self.sim.object_pose(name).position[2] - z_before
+        if risen < 0.7 * cfg.lift_check_height or self.sim.gripper_opening() < MIN_GRASP_OPENING:
+            self._release_and_rise(above)
+            return f"{name} did not rise with the hand ({risen * 1000:.1f} mm)", "", None
+        # The object sits in the hand as planned: grasped at its perceived centre, and the coupled
+        # fingers centre it across the jaws.
+        return "ok", name, {"hand_yaw": hand_yaw, "object_yaw": estimate.yaw,
+                            "tcp_above_centre": grasp_z - estimate.position[2], "rotation": rotation}
+
+    def _release_and_rise(self, above: np.ndarray) -> None:
+        self.controller.hold(0.3, gripper=GRIPPER_OPEN)
+        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+
+    def _transport_and_place(self, request: PickPlaceRequest, name: str, grasp: dict) -> ObjectPose:
+        cfg = self.config
+        ctrl = self.controller
+        # The hand turns by the same angle as the object; for 180-degree-symmetric blocks pick the
+        # twin closest to the grasp yaw so the wrist turns as little as possible.
+        delta = wrap_angle(grasp["hand_yaw"] - grasp["object_yaw"])
+        place_hand_yaw = wrap_angle(request.place_yaw + delta)
+        if cfg.yaw_symmetric:
+            place_hand_yaw = self._hand_yaw_for(place_hand_yaw, reference=grasp["hand_yaw"])
+        rotation = tcp_down_rotation(place_hand_yaw)
+        px, py, pz = (float(v) for v in request.place_position)
+        tcp_z = pz + grasp["tcp_above_centre"] + cfg.release_drop
+        place = pose_matrix((px, py, tcp_z), rotation)
+        carry_z = max(cfg.transport_height, tcp_z + cfg.approach_height)
+        tcp_now = self.sim.tcp_pose()[0]
+        ctrl.move_to(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0)
+        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation), gripper=0.0)
+        ctrl.move_to(place, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
+        ctrl.hold(0.3, gripper=GRIPPER_OPEN)
+        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation),
+                     linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+        self._go_home()
+        return self.sim.object_pose(name)
+
+    def _go_home(self) -> None:
+        self.controller.move_joints(self.sim.config.home_q, gripper=GRIPPER_OPEN)
