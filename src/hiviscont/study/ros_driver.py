@@ -21,6 +21,9 @@ from hiviscont.study.scoring import PlacedObject
 from hiviscont.study.session import InventoryItem, SpawnPose
 
 SERVICE_CALL_TIMEOUT_S = 30.0
+CAMERAS = ("pick_camera", "task_camera")
+FRESH_FRAMES = 2
+FRESH_FRAME_TIMEOUT_S = 5.0
 TEACH_TIMEOUT_S = 60.0
 
 
@@ -54,7 +57,8 @@ class RosStudyGraph:
         from rclpy.callback_groups import ReentrantCallbackGroup
         from rclpy.context import Context
         from rclpy.executors import MultiThreadedExecutor
-        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
+        from sensor_msgs.msg import CameraInfo
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
@@ -98,6 +102,12 @@ class RosStudyGraph:
                                        callback_group=group)
         self._node.create_subscription(BuildStatus, "/task/build_status", self._on_status, 50,
                                        callback_group=group)
+        # Frames published per camera, so that a spawn can wait for views that show its objects.
+        self._frames = {camera: 0 for camera in CAMERAS}
+        for camera in CAMERAS:
+            self._node.create_subscription(CameraInfo, f"/{camera}/camera_info",
+                                           lambda _msg, camera=camera: self._on_frame(camera),
+                                           qos_profile_sensor_data, callback_group=group)
         self._executor = MultiThreadedExecutor(num_threads=3, context=self._context)
         self._executor.add_node(self._node)
         self._thread = threading.Thread(target=self._executor.spin, daemon=True)
@@ -113,6 +123,27 @@ class RosStudyGraph:
         with self._lock:
             self._goal_graph = _graph_to_dict(message)
             self._lock.notify_all()
+
+    def _on_frame(self, camera: str) -> None:
+        with self._lock:
+            self._frames[camera] += 1
+            self._lock.notify_all()
+
+    def wait_fresh_frames(self, frames: int = FRESH_FRAMES, timeout_s: float = FRESH_FRAME_TIMEOUT_S) -> bool:
+        """Wait until every camera has published `frames` more frames (False: a camera is silent).
+
+        Perception segments the latest image; a sentence sent before a frame with the new object
+        would be paired with an old view.
+        """
+        deadline = time.monotonic() + timeout_s
+        with self._lock:
+            target = {camera: count + frames for camera, count in self._frames.items()}
+            while any(self._frames[c] < target[c] for c in target):
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    return False
+                self._lock.wait(timeout=min(left, 0.2))
+        return True
 
     def _on_status(self, message) -> None:
         with self._lock:
@@ -143,6 +174,13 @@ class RosStudyGraph:
             raise GraphError(f"{service} refused: {response.message}")
         return response
 
+    def wait_for_services(self, services: list[str], timeout_s: float) -> None:
+        deadline = time.monotonic() + timeout_s
+        for service in services:
+            while not self._clients[service].wait_for_service(timeout_sec=0.5):
+                if time.monotonic() > deadline:
+                    raise GraphError(f"{service} did not come up within {timeout_s:.0f} s")
+
     def wait_until_ready(self, timeout_s: float, model: str | None = None) -> str:
         """Every service up, /utterance heard, and the concept server answering for `model`.
 
@@ -150,10 +188,7 @@ class RosStudyGraph:
         restarted concept server is the new one, holding the expected model.
         """
         deadline = time.monotonic() + timeout_s
-        for service, client in self._clients.items():
-            while not client.wait_for_service(timeout_sec=0.5):
-                if time.monotonic() > deadline:
-                    raise GraphError(f"{service} did not come up within {timeout_s:.0f} s")
+        self.wait_for_services(list(self._clients), timeout_s)
         while self._utterance.get_subscription_count() == 0:
             if time.monotonic() > deadline:
                 raise GraphError("nobody subscribes to /utterance (task_node not running?)")
@@ -191,6 +226,7 @@ class RosStudyGraph:
             state.pose.orientation.z = math.sin(item.yaw / 2)
             request.objects.append(state)
         self._call("/sim/spawn_objects", request)
+        self.wait_fresh_frames()
 
     def remove_all(self) -> None:
         self._call("/sim/remove_objects", self._types["RemoveObjects"].Request(all=True))
