@@ -1,0 +1,80 @@
+"""The running concept server: list, teach from a detection, and each bad input refused with the
+memory unchanged (no object in view: no perception running; wrong encoding; unknown description;
+existing name)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from ros_helpers import wait_until
+
+pytestmark = pytest.mark.ros
+
+
+def _image(array: np.ndarray, encoding: str = "rgb8"):
+    from sensor_msgs.msg import Image
+    height, width = array.shape[:2]
+    return Image(height=height, width=width, encoding=encoding, step=width * 3, data=array.tobytes())
+
+
+def test_concept_server_teach_and_refusals(ros_context, ros_executor, start_node, tmp_path):
+    import torch
+    from hiviscont_msgs.msg import Detection
+    from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, TeachConcept
+    from rclpy.node import Node
+
+    from hiviscont.concepts.memories import train_memory
+    from hiviscont.concepts.synthetic import draw_object
+    from hiviscont.concepts.training import load_config
+    from hiviscont.perception.crops import crop_pair
+
+    torch.set_num_threads(1)
+    memory = train_memory("house", ("hiviscont",), load_config("tiny"), tmp_path / "mem",
+                          ["green_curve_block"], progress=False)["hiviscont"]
+    process = start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
+                         "-p", "model:=hiviscont", "-p", "segment_timeout_s:=2.0")
+    node = Node("concept_probe", context=ros_context)
+    ros_executor.add_node(node)
+    clients = {"teach": node.create_client(TeachConcept, "/concepts/teach"),
+               "list": node.create_client(ListConcepts, "/concepts/list"),
+               "classify": node.create_client(ClassifyDetections, "/concepts/classify")}
+    for name, client in clients.items():
+        assert client.wait_for_service(timeout_sec=60.0), f"{name} missing\n{process.output()}"
+
+    def call(name, request):
+        future = clients[name].call_async(request)
+        wait_until(future.done, 30.0, what=f"{name}\n{process.output()}")
+        return future.result()
+
+    listed = call("list", ListConcepts.Request())
+    assert listed.success and listed.model == "hiviscont" and len(listed.concepts) == 39
+    version = listed.memory_version
+    rgb, mask = draw_object("green_curve_block", np.random.default_rng(3))
+    pair = crop_pair(rgb, mask, size=32)
+    detection = Detection(id="pick_camera/0", camera="pick_camera",
+                          crop_object=_image(pair.object_rgb), crop_context=_image(pair.context_rgb))
+
+    refusals = [
+        TeachConcept.Request(name="green curve block", description="It is green.", use_detection=False),
+        TeachConcept.Request(name="green curve block", description="It is green.", use_detection=True,
+                             detection=Detection(id="x", crop_object=_image(pair.object_rgb, "bgr8"),
+                                                 crop_context=_image(pair.context_rgb, "bgr8"))),
+        TeachConcept.Request(name="green curve block", description="It is lovely.", use_detection=True,
+                             detection=detection),
+        TeachConcept.Request(name="green", description="It is green.", use_detection=True, detection=detection),
+    ]
+    expected_words = ["perception", "rgb8", "no known concept", "already"]
+    for request, words in zip(refusals, expected_words):
+        response = call("teach", request)
+        assert not response.success and words in response.message, response.message
+        assert response.memory_version == version
+    taught = call("teach", TeachConcept.Request(name="green curve block", use_detection=True, detection=detection,
+                                                description="It is green and it can be used as a roof."))
+    assert taught.success, taught.message
+    assert taught.memory_version == version + 1
+    assert sorted(taught.related_concepts) == ["green", "sheltering"]
+    scores = call("classify", ClassifyDetections.Request(detections=[detection], concepts=["green", "green_curve_block"]))
+    assert scores.success and len(scores.scores) == 1 and len(scores.scores[0].probabilities) == 2
+    listed = call("list", ListConcepts.Request())
+    assert any(c.name == "green_curve_block" and c.taught_in_session for c in listed.concepts)
+    assert process.alive(), process.output()
