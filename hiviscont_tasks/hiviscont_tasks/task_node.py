@@ -1,0 +1,394 @@
+"""The task node: records a demonstration as a scene graph and builds variants on request.
+
+/utterance (std_msgs/String): during a demonstration every sentence records the object that
+appeared since the last one; otherwise a sentence is a request that is turned into a goal graph
+and built node by node through /perception/segment, /concepts/classify and /robot/pick_place.
+Services /task/start_demonstration, /task/finish_demonstration, /task/cancel_build (Trigger).
+Publishes /task/scene_graph, /task/goal_graph (transient local) and /task/build_status.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+import time
+from pathlib import Path
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point, Pose
+from hiviscont_msgs.msg import BuildStatus
+from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
+from hiviscont_msgs.srv import ClassifyDetections, PickPlace, SegmentView
+from rclpy.callback_groups import ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+from std_msgs.msg import String
+from std_srvs.srv import Trigger
+
+from hiviscont.language.requests import demonstration_command, is_intelligible_request
+from hiviscont.language.vocabulary import DomainFacts
+from hiviscont.paths import data_dir
+from hiviscont.tasks.demonstration import TaskDetection, record_step
+from hiviscont.tasks.goals import choose_object, infer_goal_graph
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph
+from hiviscont.workcell import DEFAULT_WORKCELL
+from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
+
+
+class CallFailed(RuntimeError):
+    pass
+
+
+class BuildCancelled(RuntimeError):
+    pass
+
+
+class TaskNode(Node):
+    def __init__(self) -> None:
+        super().__init__("task_node")
+        self.declare_parameter("domain", "house")
+        self.declare_parameter("classifier_path", str(data_dir() / "node_classifier"))
+        self.declare_parameter("service_timeout_s", 30.0)
+        self.declare_parameter("pick_place_timeout_s", 180.0)
+        self.declare_parameter("max_attempts", 3)
+        self.declare_parameter("choice_threshold", 0.3)
+        self.declare_parameter("classify_demonstrated_objects", True)
+        self.facts = DomainFacts.load(self.get_parameter("domain").value)
+        self.workcell = DEFAULT_WORKCELL
+        self.group = ReentrantCallbackGroup()
+        latched = QoSProfile(depth=1, durability=DurabilityPolicy.TRANSIENT_LOCAL,
+                             reliability=ReliabilityPolicy.RELIABLE)
+        self.scene_pub = self.create_publisher(SceneGraphMsg, "/task/scene_graph", latched)
+        self.goal_pub = self.create_publisher(SceneGraphMsg, "/task/goal_graph", latched)
+        self.status_pub = self.create_publisher(BuildStatus, "/task/build_status", 10)
+        self.create_subscription(String, "/utterance", self.on_utterance, 10, callback_group=self.group)
+        self.create_service(Trigger, "/task/start_demonstration", self.on_start_demonstration, callback_group=self.group)
+        self.create_service(Trigger, "/task/finish_demonstration", self.on_finish_demonstration, callback_group=self.group)
+        self.create_service(Trigger, "/task/cancel_build", self.on_cancel_build, callback_group=self.group)
+        self.segment_client = self.create_client(SegmentView, "/perception/segment", callback_group=self.group)
+        self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
+        self.pick_place_client = self.create_client(PickPlace, "/robot/pick_place", callback_group=self.group)
+        self.lock = threading.Lock()
+        self.mode = "idle"  # idle, demonstrating, building
+        self.graph = SceneGraph.with_origin()
+        self.demonstrated = False
+        self.cancel_event = threading.Event()
+        self.build_thread: threading.Thread | None = None
+        self.classifier = None
+        self.publish_graph()
+        self.get_logger().info("task node ready")
+
+    # --- publishing -------------------------------------------------------------------------
+    def status(self, state: str, message: str, node_index: int = 0, node_count: int = 0,
+               concepts: list[str] | None = None, chosen: str = "", attempts: int = 0) -> None:
+        msg = BuildStatus(state=state, node_index=node_index, node_count=node_count, concepts=list(concepts or []),
+                          chosen_object=chosen, attempts=attempts, message=message)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self.status_pub.publish(msg)
+        # rclpy loggers insist on one severity per call site, hence two calls.
+        if state in ("refused", "failed"):
+            self.get_logger().warning(f"[{state}] {message}")
+        else:
+            self.get_logger().info(f"[{state}] {message}")
+
+    def publish_graph(self) -> None:
+        self.scene_pub.publish(scene_graph_to_msg(self.graph, self.get_clock().now().to_msg(), self.workcell))
+
+    # --- demonstration ----------------------------------------------------------------------
+    def on_start_demonstration(self, request, response):
+        with self.lock:
+            if self.mode == "building":
+                response.success, response.message = False, "a build is running; cancel it first (/task/cancel_build)"
+                return response
+            self.mode = "demonstrating"
+            self.graph = SceneGraph.with_origin()
+            self.demonstrated = False
+        self.publish_graph()
+        self.status("demonstrating", "demonstration started: place one object at a time and describe it")
+        response.success, response.message = True, "demonstration started; node 0 is the origin marker"
+        return response
+
+    def on_finish_demonstration(self, request, response):
+        with self.lock:
+            if self.mode != "demonstrating":
+                response.success, response.message = False, "no demonstration is running (call /task/start_demonstration)"
+                return response
+            self.mode = "idle"
+            count = len(self.graph.objects)
+            self.demonstrated = count > 0
+        self.publish_graph()
+        message = (f"demonstration finished with {count} objects" if count
+                   else "demonstration finished without any object: nothing to build from")
+        self.status("idle", message, node_count=count)
+        response.success, response.message = True, message
+        return response
+
+    def on_cancel_build(self, request, response):
+        with self.lock:
+            building = self.mode == "building"
+        if not building:
+            response.success, response.message = True, "no build is running"
+            return response
+        self.cancel_event.set()
+        response.success, response.message = True, "cancelling: the robot stops after its current motion"
+        return response
+
+    def on_utterance(self, msg: String) -> None:
+        text = (msg.data or "").strip()
+        with self.lock:
+            mode = self.mode
+        if not text:
+            self.status("refused", "I heard an empty utterance; please say what you want")
+            return
+        command = demonstration_command(text)
+        if command == "start" and mode != "building":
+            self.on_start_demonstration(None, Trigger.Response())
+            return
+        if mode == "demonstrating":
+            if command == "finish":
+                self.on_finish_demonstration(None, Trigger.Response())
+                return
+            self.record_demonstration_step(text)
+            return
+        if mode == "building":
+            self.status("refused", f"I am still building; cancel the current build before asking again ({text!r} ignored)")
+            return
+        self.start_build(text)
+
+    def record_demonstration_step(self, sentence: str) -> None:
+        try:
+            detections_msg = self.segment("task_camera")
+        except CallFailed as error:
+            self.status("demonstrating", f"could not see the task area, node not recorded: {error}")
+            return
+        detections = [self.task_detection(d) for d in detections_msg]
+        object_type = None
+        with self.lock:
+            graph = self.graph
+        from hiviscont.tasks.demonstration import find_new_detection
+
+        found = find_new_detection(detections, graph, self.workcell)
+        if found.detection is not None and self.get_parameter("classify_demonstrated_objects").value:
+            object_type = self.classify_leaf(next(d for d in detections_msg if d.id == found.detection.id), sentence)
+        with self.lock:
+            node, message = record_step(self.graph, sentence, detections, self.facts, object_type, self.workcell)
+        self.publish_graph()
+        self.status("demonstrating", message if node else f"node not recorded: {message}",
+                    node_index=node.index if node else 0, node_count=len(self.graph.objects),
+                    chosen=node.object_type if node else "")
+
+    def classify_leaf(self, detection_msg, sentence: str) -> str | None:
+        """The demonstrated object's leaf concept: the sentence's object name when the concept
+        learner does not contradict it, else the learner's most probable leaf."""
+        from hiviscont.language.description import parse_concept_name
+
+        said = parse_concept_name(sentence, self.facts)
+        try:
+            scores = self.classify([detection_msg], list(self.facts.leaves))
+        except CallFailed as error:
+            self.get_logger().warning(f"concept server unavailable ({error}); using the sentence's object name")
+            return said
+        probabilities = scores[0]
+        if said and probabilities.get(said, 0.0) >= 0.2:
+            return said
+        best = max(probabilities, key=probabilities.get) if probabilities else None
+        return best or said
+
+    # --- service calls ----------------------------------------------------------------------
+    def call(self, client, request, timeout: float):
+        if not client.wait_for_service(timeout_sec=min(timeout, 5.0)):
+            raise CallFailed(f"service {client.srv_name} is not available")
+        future = client.call_async(request)
+        done = threading.Event()
+        future.add_done_callback(lambda _: done.set())
+        if not done.wait(timeout):
+            client.remove_pending_request(future)
+            raise CallFailed(f"service {client.srv_name} did not answer within {timeout:.0f} s")
+        result = future.result()
+        if result is None:
+            raise CallFailed(f"service {client.srv_name} failed: {future.exception()}")
+        return result
+
+    def segment(self, camera: str):
+        response = self.call(self.segment_client, SegmentView.Request(camera=camera),
+                             self.get_parameter("service_timeout_s").value)
+        if not response.success:
+            raise CallFailed(f"segmentation of {camera} failed: {response.message}")
+        return list(response.detections)
+
+    def classify(self, detections, concepts: list[str]) -> list[dict[str, float]]:
+        response = self.call(self.classify_client, ClassifyDetections.Request(detections=detections, concepts=concepts),
+                             self.get_parameter("service_timeout_s").value)
+        if not response.success:
+            raise CallFailed(f"classification failed: {response.message}")
+        by_id = {s.detection_id: dict(zip(s.concepts, (float(p) for p in s.probabilities))) for s in response.scores}
+        return [by_id.get(d.id, {}) for d in detections]
+
+    @staticmethod
+    def task_detection(msg) -> TaskDetection:
+        return TaskDetection(id=msg.id, position_base=(msg.centroid.x, msg.centroid.y, msg.centroid.z),
+                             footprint=footprint_from_msg(msg.footprint), confidence=float(msg.confidence))
+
+    # --- building ---------------------------------------------------------------------------
+    def load_classifier(self):
+        if self.classifier is None:
+            from hiviscont.language.node_classifier import NodeClassifier
+
+            path = Path(self.get_parameter("classifier_path").value)
+            self.classifier = NodeClassifier.load(path)
+        return self.classifier
+
+    def start_build(self, request: str) -> None:
+        with self.lock:
+            if not self.demonstrated or not self.graph.objects:
+                self.status("refused", "I have not been shown a structure yet: start a demonstration first "
+                            "(/task/start_demonstration), place and describe each object, then finish it")
+                return
+            if not is_intelligible_request(request, self.facts):
+                self.status("refused", f"I did not understand the request {request!r}; say what to build, "
+                            "e.g. 'build the house with a green roof'")
+                return
+            self.mode = "building"
+            self.cancel_event.clear()
+            graph = self.graph
+        self.build_thread = threading.Thread(target=self.build, args=(graph, request), daemon=True)
+        self.build_thread.start()
+
+    def build(self, graph: SceneGraph, request: str) -> None:
+        count = len(graph.objects)
+        try:
+            self.status("planning", f"inferring the goal graph for {request!r}", node_count=count)
+            try:
+                classifier = self.load_classifier()
+            except (OSError, ValueError, KeyError) as error:
+                self.status("failed", f"no node classifier available ({error}); train one with "
+                            "`hiviscont train-node-classifier`", node_count=count)
+                return
+            goal = infer_goal_graph(graph, request, classifier, self.facts)
+            self.goal_pub.publish(scene_graph_to_msg(goal, self.get_clock().now().to_msg(), self.workcell))
+            self.build_goal(goal)
+        except BuildCancelled:
+            self.status("cancelled", "build cancelled; the robot has stopped", node_count=count)
+        except Exception as error:  # a bug must not leave the node stuck in "building"
+            self.get_logger().error(f"build crashed: {error!r}")
+            self.status("failed", f"build stopped by an internal error: {error}", node_count=count)
+        finally:
+            with self.lock:
+                self.mode = "idle"
+
+    def check_cancel(self) -> None:
+        if self.cancel_event.is_set():
+            raise BuildCancelled()
+
+    def build_goal(self, goal: SceneGraph) -> None:
+        count = len(goal.objects)
+        used: set[str] = set()
+        placed_task: dict[int, tuple[float, float]] = {0: (0.0, 0.0)}
+        placed_footprints: dict[int, Footprint] = {}
+        max_attempts = int(self.get_parameter("max_attempts").value)
+        for node in goal.objects:
+            self.check_cancel()
+            attempts, last_error = 0, ""
+            while attempts < max_attempts:
+                attempts += 1
+                self.check_cancel()
+                self.status("building", f"node {node.index}: looking for {' and '.join(node.concepts)}",
+                            node.index, count, node.concepts, attempts=attempts)
+                try:
+                    detections = [d for d in self.segment("pick_camera")
+                                  if self.workcell.pick_area.contains(d.centroid.x, d.centroid.y, margin=-0.03)]
+                except CallFailed as error:
+                    last_error = str(error)
+                    continue
+                if not detections:
+                    last_error = "the pick area is empty"
+                    break
+                if not node.concepts:
+                    last_error = "I do not know which object this node needs"
+                    break
+                try:
+                    scores = self.classify(detections, node.concepts)
+                except CallFailed as error:
+                    last_error = str(error)
+                    continue
+                by_id = {d.id: d for d in detections}
+                ids = [d.id for d in detections]
+                score_table = {d.id: s for d, s in zip(detections, scores)}
+
+                def score(candidates, concepts, table=score_table):
+                    return np.array([[table[i].get(c, 0.0) for c in concepts] for i in candidates])
+
+                # Physical objects already placed are gone from the pick area; ids are per view.
+                choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value)
+                if choice.detection_id is None:
+                    last_error = choice.message
+                    break
+                detection = by_id[choice.detection_id]
+                chosen_fp = footprint_from_msg(detection.footprint)
+                place_fp = node.footprint.with_size_of(chosen_fp)
+                ref = placed_task[node.reference]
+                from hiviscont.tasks.scene_graph import offset
+
+                ref_extents = (0.0, 0.0) if node.reference == 0 else placed_footprints[node.reference].task_extents(self.workcell)
+                ox, oy = offset(node.relation, ref_extents, place_fp.task_extents(self.workcell))
+                target_task = (ref[0] + ox, ref[1] + oy)
+                x, y = self.workcell.task_to_base(*target_task)
+                self.status("building", f"node {node.index}: {choice.message}; placing it {node.relation} of node "
+                            f"{node.reference}", node.index, count, node.concepts, choice.detection_id, attempts)
+                pick_pose = Pose()
+                pick_pose.position = Point(x=detection.centroid.x, y=detection.centroid.y, z=detection.centroid.z)
+                pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
+                pick_pose.orientation.z = math.sin(detection.footprint.yaw / 2)
+                request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(detection.footprint.yaw),
+                                            place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
+                                            place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
+                try:
+                    result = self.call(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
+                except CallFailed as error:
+                    last_error = str(error)
+                    continue
+                if not result.success:
+                    last_error = f"pick and place failed ({result.failure_reason or 'unknown'}): {result.message}"
+                    if result.failure_reason in ("unreachable", "invalid", "placement_blocked"):
+                        break
+                    continue
+                placed = result.placed_pose.position
+                placed_task[node.index] = self.workcell.base_to_task(placed.x, placed.y) if (placed.x or placed.y) else target_task
+                placed_footprints[node.index] = place_fp
+                used.add(choice.detection_id)
+                node.object_type = choice.detection_id
+                self.status("building", f"node {node.index} placed", node.index, count, node.concepts,
+                            choice.detection_id, attempts)
+                break
+            else:
+                self.status("failed", f"node {node.index}: gave up after {attempts} attempts: {last_error}; "
+                            "the robot has stopped", node.index, count, node.concepts, attempts=attempts)
+                return
+            if node.index not in placed_task:
+                self.status("failed", f"node {node.index}: {last_error}; the robot has stopped safely",
+                            node.index, count, node.concepts, attempts=attempts)
+                return
+        self.status("succeeded", f"built all {count} nodes", count, count)
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = TaskNode()
+        executor = MultiThreadedExecutor(num_threads=4)
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.cancel_event.set()
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

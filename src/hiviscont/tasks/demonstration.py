@@ -1,0 +1,75 @@
+"""One demonstration step: the object that appeared since the last step becomes the next node."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from hiviscont.language.description import parse_concept_name
+from hiviscont.language.vocabulary import DomainFacts
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode
+from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
+
+# A detection this close (task frame, m) to a recorded node is that node's object seen again.
+SAME_OBJECT_M = 0.02
+
+
+@dataclass(frozen=True)
+class TaskDetection:
+    """A detection reduced to what the task side needs (base frame, metres)."""
+
+    id: str
+    position_base: tuple[float, float, float]
+    footprint: Footprint
+    confidence: float = 1.0
+
+    def position_task(self, workcell: Workcell = DEFAULT_WORKCELL) -> tuple[float, float]:
+        return workcell.base_to_task(self.position_base[0], self.position_base[1])
+
+
+@dataclass(frozen=True)
+class NewObject:
+    detection: TaskDetection | None
+    message: str
+
+
+def find_new_detection(detections: list[TaskDetection], graph: SceneGraph,
+                       workcell: Workcell = DEFAULT_WORKCELL) -> NewObject:
+    """The detection not explained by any recorded node (the origin marker included)."""
+    fresh = []
+    for detection in detections:
+        if not workcell.task_area.contains(detection.position_base[0], detection.position_base[1]):
+            continue
+        p = detection.position_task(workcell)
+        nearest = min(math.dist(p, n.position_task) for n in graph.nodes)
+        tolerance = max(SAME_OBJECT_M, 0.5 * min(detection.footprint.length or 1, detection.footprint.width or 1))
+        if nearest > tolerance and not _is_origin_marker(detection, workcell):
+            fresh.append((nearest, detection))
+    if not fresh:
+        return NewObject(None, "I do not see a new object in the task area since the last step")
+    if len(fresh) > 1:
+        # Several objects appeared at once: take the one closest to the structure so far.
+        fresh.sort(key=lambda item: item[0])
+        return NewObject(fresh[0][1], f"{len(fresh)} new objects appeared; recorded the one nearest the structure")
+    return NewObject(fresh[0][1], "recorded the new object")
+
+
+def _is_origin_marker(detection: TaskDetection, workcell: Workcell) -> bool:
+    ox, oy = workcell.origin_marker_xy
+    size = max(workcell.origin_marker_size_xy)
+    near = math.hypot(detection.position_base[0] - ox, detection.position_base[1] - oy) < size
+    return near and detection.footprint.height < 0.005
+
+
+def record_step(graph: SceneGraph, sentence: str, detections: list[TaskDetection], facts: DomainFacts,
+                object_type: str | None = None, workcell: Workcell = DEFAULT_WORKCELL) -> tuple[SceneNode | None, str]:
+    """Add the new object with the sentence said about it; object type from the classifier when
+    given, else from the sentence's object name."""
+    found = find_new_detection(detections, graph, workcell)
+    if found.detection is None:
+        return None, found.message
+    detection = found.detection
+    kind = object_type or parse_concept_name(sentence, facts) or ""
+    node = graph.add_object(sentence, detection.position_task(workcell), detection.footprint, object_type=kind,
+                            height_base=detection.position_base[2], detection_id=detection.id, workcell=workcell)
+    return node, f"node {node.index}: {found.message}, {node.relation} of node {node.reference}"
