@@ -98,13 +98,16 @@ def _resolve(candidates: tuple[tuple[str, str], ...]):
     return None
 
 
+def _memory_info(directory: Path) -> dict:
+    try:
+        return json.loads((directory / "memory.json").read_text()).get("info", {})
+    except (OSError, ValueError):
+        return {}
+
+
 def _memory_config(directory: Path) -> str | None:
     """The training configuration a memory directory came from (None when there is none)."""
-    try:
-        manifest = json.loads((directory / "memory.json").read_text())
-    except (OSError, ValueError):
-        return None
-    return manifest.get("info", {}).get("config")
+    return _memory_info(directory).get("config")
 
 
 def install_memory(trained: Path, target: Path) -> None:
@@ -147,6 +150,12 @@ def _run_train(args: argparse.Namespace) -> int:
             for model in todo:
                 install_memory(Path(trained[model]), targets[model])
             print(f"train: memories for {', '.join(todo)} ready in {time.monotonic() - started:.0f} s")
+        for model, path in targets.items():
+            source = _memory_info(path).get("data_source")
+            if source == "synthetic":
+                print(f"train: WARNING {model}'s memory was trained on synthetic stand-in images, not on "
+                      f"renders of the simulator's blocks; the study needs rendered data "
+                      f"(retrain with --force once hiviscont.domains.dataset provides it)", file=sys.stderr)
     ensure_classifier = _resolve(NODE_CLASSIFIER_TRAINERS)
     if ensure_classifier is None:
         missing.append("the node-classifier trainer (" + " or ".join(f"{m}.{f}" for m, f in NODE_CLASSIFIER_TRAINERS)

@@ -163,6 +163,8 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         _phase(log, session.id, f"request: {session.request_say!r} ({len(plan.inventory)} objects in the pick area)")
         build = graph.request_build(session.request_say, timeouts.build_s)
         goal = graph.goal_graph()
+        for line in describe_build(goal, build):
+            _phase(log, session.id, "  " + line)
         if build.state == "timeout":
             error = _join(error, f"build timed out after {timeouts.build_s:.0f} s ({build.message})")
             try:
@@ -187,6 +189,23 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     _phase(log, session.id, f"{model}: {'SUCCESS' if record.success else 'failure'}, node accuracy "
            f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
     return SessionRun(record, placed, scene_graph, goal, teach_message, build, phases)
+
+
+def describe_build(goal: dict | None, build: BuildOutcome) -> list[str]:
+    """What the robot understood from the request and what it chose, for a person to read."""
+    lines = []
+    for node in (goal or {}).get("nodes", []):
+        if node.get("index", 0) == 0:
+            continue
+        change = "CHANGED" if node.get("changed") else "kept"
+        lines.append(f"goal node {node['index']}: {change}, needs {' and '.join(node.get('concepts') or ['?'])}")
+    chosen: dict[int, str] = {}
+    for status in build.statuses:
+        if status.get("chosen_object") and status.get("node_index"):
+            chosen[int(status["node_index"])] = status["chosen_object"]
+    for index in sorted(chosen):
+        lines.append(f"node {index}: chose {chosen[index]}")
+    return lines
 
 
 def _join(first: str, second: str) -> str:
