@@ -293,8 +293,19 @@ class RosStudyGraph:
                     return BuildOutcome("timeout", last, list(self._statuses))
                 self._lock.wait(timeout=min(left, 0.5))
 
-    def cancel_build(self) -> None:
-        self._call("/task/cancel_build", self._types["Trigger"].Request())
+    def cancel_build(self, wait_s: float = 60.0) -> None:
+        """Cancel a running build and wait until the task node says it stopped (the arm finishes
+        its current motion first), so that the next session does not meet a busy robot."""
+        response = self._call("/task/cancel_build", self._types["Trigger"].Request())
+        if "no build is running" in response.message:
+            return
+        deadline = time.monotonic() + wait_s
+        with self._lock:
+            while not any(s["state"] in TERMINAL_BUILD_STATES for s in self._statuses):
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    raise GraphError(f"the build did not stop within {wait_s:.0f} s of being cancelled")
+                self._lock.wait(timeout=min(left, 0.5))
 
     def goal_graph(self) -> dict | None:
         with self._lock:
