@@ -158,6 +158,8 @@ def test_request_with_two_indistinguishable_candidates_is_ambiguous():
     assert request_ambiguities(parse_session(raw)) == []
     raw["inventory"].append("red_square_tile")  # red + flooring too, but the request names "square block"
     assert request_ambiguities(parse_session(raw)) == []
+    raw["request"]["say"] = "Build it with red blocks for the floor."  # "block" sets it apart from tiles
+    assert request_ambiguities(parse_session(raw)) == []
     raw["request"]["say"] = "Build it with a red floor."
     problems = request_ambiguities(parse_session(raw))
     assert len(problems) == 1 and "red_square_tile" in problems[0]

@@ -395,19 +395,25 @@ def _words(text: str) -> str:
     return " " + " ".join(re.findall(r"[a-z]+", text.lower())) + " "
 
 
+def _shape_words(shape: str) -> set[str]:
+    return set(shape.split("_"))
+
+
 def request_ambiguities(session: Session) -> list[str]:
     """Why the request is ambiguous given the inventory (empty: not ambiguous). House domain only.
 
     Conservative rule (it only flags what no reading of the request could settle): for each node
     the request changes (expected type != demonstrated type), the inventory must not hold another
-    type that is a different object with the *same* colour and affordance as the expected type
-    (e.g. green_square_tile beside green_square_block for "a green floor"), unless the request
-    names the expected type's shape ("square block") or the leaf itself. Colour and affordance
-    are everything a request speaks of; two such types cannot be told apart by it.
+    type, other than the demonstrated one, with the *same* colour and affordance as the expected
+    type (e.g. green_square_tile beside green_square_block for "a green floor"), unless the
+    request says a word of the expected shape that the rival's shape lacks ("tile", "block",
+    "square", "curve", ..., plurals included). Colour and affordance are everything else a request
+    can speak of, so two such types cannot be told apart by it.
     """
     if session.domain != "house":
         return []
-    words = _words(session.request_say)
+    said = set(_words(session.request_say).split())
+    said |= {word[:-1] for word in said if word.endswith("s")}
     problems = []
     seen: set[tuple[str, str]] = set()
     for index, (shown, wanted) in enumerate(zip((s.object_type for s in session.demonstration),
@@ -416,17 +422,17 @@ def request_ambiguities(session: Session) -> list[str]:
             continue
         colour, shape = house_leaf_parts(wanted)
         affordance = house_leaf_affordance(wanted)
-        if f" {_phrase(shape)} " in words or f" {_phrase(wanted)} " in words:
-            continue
         rivals = sorted({leaf for leaf in session.inventory
                          if leaf not in (wanted, shown) and house_leaf_parts(leaf)[0] == colour
                          and house_leaf_affordance(leaf) == affordance})
         for rival in rivals:
+            if (_shape_words(shape) - _shape_words(house_leaf_parts(rival)[1])) & said:
+                continue  # the request names what sets the wanted shape apart
             if (wanted, rival) not in seen:
                 seen.add((wanted, rival))
                 problems.append(f"ambiguous request: node {index} should become {wanted}, but the "
                                 f"inventory also holds {rival} ({colour}, {affordance}) and the "
-                                f"request does not name the shape")
+                                f"request does not say which")
     return problems
 
 
