@@ -1,8 +1,8 @@
 """The images and splits concept learning trains and evaluates on.
 
 Source "rendered": hiviscont.domains.dataset (MuJoCo renders with GT masks, the domains engineer's
-splits) when importable; "synthetic": procedural stand-ins (hiviscont.concepts.synthetic) with our own
-splits (70/30 images per leaf, five concept folds of leaves). "auto" prefers rendered.
+splits); "synthetic": procedural stand-ins (hiviscont.concepts.synthetic) with our own
+splits (70/30 images per leaf, five concept folds of leaves). "auto" uses rendered when it is cached.
 """
 
 from __future__ import annotations
@@ -58,15 +58,32 @@ def concept_folds(graph: ConceptGraph, count: int = 5, seed: int = 0) -> list[Fo
     return folds
 
 
-def _rendered(domain: str, image_size: int, seed: int) -> DomainData | None:
+def rendered_available(domain: str) -> bool:
+    """True when the rendered dataset is importable and already in the cache (no render needed)."""
     try:
-        from hiviscont.domains import dataset as rendered  # type: ignore
+        from hiviscont.domains.dataset import DatasetConfig, dataset_dir
     except ImportError:
-        return None
-    loader = getattr(rendered, "concept_learning_data", None)
-    if loader is None:
-        return None
-    return loader(domain, image_size=image_size, seed=seed)  # contract to agree with domains
+        return False
+    return (dataset_dir(DatasetConfig(domain)) / "index.json").exists()
+
+
+def rendered_data(domain: str, image_size: int, seed: int = 0, progress: bool = True) -> DomainData:
+    """The MuJoCo renders of hiviscont.domains.dataset (rendered on first use, then cached), with the
+    domains engineer's image splits (70/30 per leaf) and hierarchy-respecting concept folds."""
+    from hiviscont.domains.dataset import DatasetConfig, build_dataset, object_input
+    from hiviscont.domains.splits import concept_folds as domain_folds
+
+    dataset = build_dataset(DatasetConfig(domain), progress=progress)
+    graph = load_graph(domain)
+    parts: dict[str, tuple[list[np.ndarray], list[str]]] = {"train": ([], []), "test": ([], [])}
+    for record in dataset.object_records():
+        images, leaves = parts[record.split]
+        images.append(object_input(record, 0, size=image_size).six_channel())
+        leaves.append(record.objects[0].leaf)
+    folds = [Fold(list(f.train_concepts), list(f.test_concepts))
+             for f in domain_folds(dataset.domain, n_folds=5, seed=seed)]
+    return DomainData(graph, ObjectImages(np.stack(parts["train"][0]), parts["train"][1]),
+                      ObjectImages(np.stack(parts["test"][0]), parts["test"][1]), folds, "rendered")
 
 
 def synthetic_data(domain: str, image_size: int, seed: int = 0, per_leaf: int = IMAGES_PER_LEAF,
@@ -81,10 +98,9 @@ def synthetic_data(domain: str, image_size: int, seed: int = 0, per_leaf: int = 
 
 
 def load_domain_data(domain: str, image_size: int, seed: int = 0, source: str = "auto") -> DomainData:
-    if source in ("auto", "rendered"):
-        data = _rendered(domain, image_size, seed)
-        if data is not None:
-            return data
-        if source == "rendered":
-            raise RuntimeError("rendered datasets (hiviscont.domains.dataset) are not available yet")
+    """auto: the rendered dataset when it is already cached, else the synthetic stand-in."""
+    if source == "rendered" or (source == "auto" and rendered_available(domain)):
+        return rendered_data(domain, image_size, seed)
+    if source not in ("auto", "synthetic"):
+        raise ValueError(f"unknown data source {source!r}; expected auto, rendered or synthetic")
     return synthetic_data(domain, image_size, seed)
