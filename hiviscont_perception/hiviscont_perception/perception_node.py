@@ -1,0 +1,191 @@
+"""The perception node: keeps each camera's latest RGB-D view and segments it on request.
+
+Subscribes, per camera C: /C/image_raw (rgb8), /C/depth (32FC1), /C/camera_info and /C/pose
+(PoseStamped, transient local). Serves /perception/segment (hiviscont_msgs/SegmentView).
+Thresholds are parameters, read at every request, so `ros2 param set` takes effect at once.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from dataclasses import dataclass, fields
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point, PoseStamped
+from hiviscont_msgs.msg import Detection, Footprint
+from hiviscont_msgs.srv import SegmentView
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from sensor_msgs.msg import CameraInfo, Image, RegionOfInterest
+
+from hiviscont.perception.segmenter import ObjectDetection, SegmentationError, SegmenterConfig, TableSegmenter
+from hiviscont_perception.image_conversion import (ImageFormatError, colour_from_msg, depth_from_msg,
+                                                   image_msg, intrinsics_from_msg, pose_from_msg)
+
+DEFAULT_CAMERAS = ["pick_camera", "task_camera"]
+# Segmenter settings exposed as parameters (name -> SegmenterConfig field of the same name).
+TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height_cap_m",
+           "colour_chroma_distance", "colour_brightness_ratio", "rim_radius_px", "grid_cell_m",
+           "grid_dilation_cells", "separation_m", "min_footprint_area_m2", "min_area_px",
+           "table_prior_band_m", "plane_inlier_m", "height_quantile", "crop_size", "crop_padding")
+
+
+@dataclass
+class CameraView:
+    """The latest messages of one camera."""
+
+    image: Image | None = None
+    depth: Image | None = None
+    info: CameraInfo | None = None
+    pose: PoseStamped | None = None
+
+
+class PerceptionNode(Node):
+    def __init__(self) -> None:
+        super().__init__("perception")
+        defaults = SegmenterConfig()
+        self.declare_parameter("cameras", DEFAULT_CAMERAS)
+        self.declare_parameter("max_stamp_skew_s", 0.5)
+        self.declare_parameter("best_effort_images", False)
+        for name in TUNABLE:
+            self.declare_parameter(name, getattr(defaults, name))
+        self._lock = threading.Lock()
+        self._views: dict[str, CameraView] = {}
+        self._segmenter = TableSegmenter(defaults)
+
+        reliability = ReliabilityPolicy.BEST_EFFORT if self.get_parameter("best_effort_images").value \
+            else ReliabilityPolicy.RELIABLE
+        image_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=reliability)
+        latched_qos = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                                 durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        topics = MutuallyExclusiveCallbackGroup()
+        for camera in self.get_parameter("cameras").value:
+            self._views[camera] = CameraView()
+            self.create_subscription(Image, f"/{camera}/image_raw", self._keeper(camera, "image"), image_qos,
+                                     callback_group=topics)
+            self.create_subscription(Image, f"/{camera}/depth", self._keeper(camera, "depth"), image_qos,
+                                     callback_group=topics)
+            self.create_subscription(CameraInfo, f"/{camera}/camera_info", self._keeper(camera, "info"),
+                                     image_qos, callback_group=topics)
+            self.create_subscription(PoseStamped, f"/{camera}/pose", self._keeper(camera, "pose"), latched_qos,
+                                     callback_group=topics)
+        self.create_service(SegmentView, "/perception/segment", self._on_segment,
+                            callback_group=ReentrantCallbackGroup())
+        self.get_logger().info(f"perception ready for cameras: {', '.join(self._views)}")
+
+    # -- topics -----------------------------------------------------------------------------
+
+    def _keeper(self, camera: str, slot: str):
+        def keep(msg) -> None:
+            with self._lock:
+                setattr(self._views[camera], slot, msg)
+        return keep
+
+    # -- service ----------------------------------------------------------------------------
+
+    def _segmenter_config(self) -> SegmenterConfig:
+        values = {}
+        types = {f.name: f.type for f in fields(SegmenterConfig)}
+        for name in TUNABLE:
+            value = self.get_parameter(name).value
+            values[name] = int(value) if types[name] in ("int", int) else float(value)
+        if values["min_object_height_m"] <= 0 or values["min_area_px"] < 1 or values["crop_size"] < 4:
+            raise SegmentationError("perception parameters out of range: min_object_height_m must be > 0, "
+                                    "min_area_px >= 1 and crop_size >= 4")
+        return SegmenterConfig(**values)
+
+    def _on_segment(self, request: SegmentView.Request, response: SegmentView.Response) -> SegmentView.Response:
+        camera = request.camera.strip().strip("/")
+        started = time.perf_counter()
+        try:
+            detections, header = self._segment(camera)
+        except (SegmentationError, ImageFormatError) as error:
+            response.success = False
+            response.message = f"{camera or '(no camera given)'}: {error}"
+            self.get_logger().warning(response.message)
+            return response
+        except Exception as error:  # noqa: BLE001 - a service answers, it never takes the node down
+            response.success = False
+            response.message = f"{camera}: segmentation failed unexpectedly: {type(error).__name__}: {error}"
+            self.get_logger().error(response.message)
+            return response
+        response.header = header
+        response.detections = [self._detection_msg(camera, d, header) for d in detections]
+        response.success = True
+        elapsed_ms = (time.perf_counter() - started) * 1000.0
+        response.message = (f"{len(detections)} objects on the table in {camera}" if detections
+                            else f"the table in {camera} is empty") + f" ({elapsed_ms:.0f} ms)"
+        return response
+
+    def _segment(self, camera: str) -> tuple[list[ObjectDetection], object]:
+        with self._lock:
+            if camera not in self._views:
+                raise SegmentationError(f"unknown camera; known cameras: {', '.join(self._views)}")
+            view = CameraView(**vars(self._views[camera]))
+        missing = [f"/{camera}/{topic}" for topic, msg in
+                   (("image_raw", view.image), ("depth", view.depth), ("camera_info", view.info),
+                    ("pose", view.pose)) if msg is None]
+        if missing:
+            raise SegmentationError(f"nothing received yet on {', '.join(missing)}; is the camera "
+                                    f"(sim_robot) running?")
+        skew = abs(_seconds(view.image.header.stamp) - _seconds(view.depth.header.stamp))
+        if skew > float(self.get_parameter("max_stamp_skew_s").value):
+            raise SegmentationError(f"colour and depth images are {skew:.2f} s apart; they must show the "
+                                    f"same moment (raise max_stamp_skew_s to allow it)")
+        rgb = colour_from_msg(view.image)
+        depth = depth_from_msg(view.depth)
+        if depth.shape != rgb.shape[:2]:
+            raise SegmentationError(f"depth is {depth.shape[1]}x{depth.shape[0]} but colour is "
+                                    f"{rgb.shape[1]}x{rgb.shape[0]}; both must come from the same camera")
+        intrinsics = intrinsics_from_msg(view.info)
+        pose = pose_from_msg(view.pose.pose)
+        config = self._segmenter_config()
+        if config != self._segmenter.config:
+            self._segmenter = TableSegmenter(config)
+        return self._segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
+
+    @staticmethod
+    def _detection_msg(camera: str, detection: ObjectDetection, header) -> Detection:
+        msg = Detection()
+        msg.id = f"{camera}/{detection.id}"
+        msg.camera = camera
+        x0, y0, x1, y1 = detection.bbox_xyxy
+        msg.box = RegionOfInterest(x_offset=x0, y_offset=y0, height=y1 - y0, width=x1 - x0, do_rectify=False)
+        msg.mask = image_msg(detection.mask.astype(np.uint8) * np.uint8(255), "mono8", header)
+        msg.crop_object = image_msg(detection.crops.object_rgb, "rgb8", header)
+        msg.crop_context = image_msg(detection.crops.context_rgb, "rgb8", header)
+        x, y, z = (float(v) for v in detection.centroid_base)
+        msg.centroid = Point(x=x, y=y, z=z)
+        fp = detection.footprint
+        msg.footprint = Footprint(length=float(fp.length), width=float(fp.width), height=float(fp.height),
+                                  yaw=float(fp.yaw))
+        msg.confidence = float(detection.confidence)
+        return msg
+
+
+def _seconds(stamp) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = PerceptionNode()
+        executor = MultiThreadedExecutor(num_threads=3)
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
