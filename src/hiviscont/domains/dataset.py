@@ -42,7 +42,7 @@ from hiviscont.domains.render import (FOVY_DEG, CameraView, Lighting, PlacedObje
 from hiviscont.paths import data_dir
 from hiviscont.perception.crops import CropPair, bbox_of_mask, crop_pair
 
-RENDER_VERSION = 1  # bump when sampling or the render scene changes
+RENDER_VERSION = 2  # bump when sampling or the render scene changes
 OBJECT_KIND, SCENE_KIND = "object", "scene"
 TRAIN, TEST = "train", "test"
 SCENE_SEED_OFFSET = 1_000_003

@@ -5,6 +5,10 @@ as in the robot's world. Cameras are free cameras (look-at point, distance, azim
 placed obliquely like the robot's cameras, so that the height of an object shows: a tile and a
 block of the same footprint differ only in height. The segmentation render gives each object's
 visible pixels, mapped back to the object through the root body of every geom.
+
+Shadows are off: with the software (EGL/llvmpipe) renderer, the directional light's shadow map
+gave strong acne (moire) on the table under many sampled light directions, which would teach the
+learner artefacts; side faces still shade differently from tops, so heights stay visible.
 """
 
 from __future__ import annotations
@@ -65,13 +69,13 @@ def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_D
   <visual>
     <map znear="0.01" zfar="10" shadowclip="0.3"/>
     <global fovy="{fovy_deg:g}" offwidth="1280" offheight="960"/>
-    <quality shadowsize="1024" offsamples="4"/>
+    <quality shadowsize="0" offsamples="4"/>
     <headlight active="1" ambient="0.25 0.25 0.25" diffuse="0.2 0.2 0.2" specular="0 0 0"/>
   </visual>
   <worldbody>
     <geom name="table" type="box" pos="0 0 -0.02" size="1 1 0.02" rgba="{r} {g} {b} {a}"/>
     <light name="key" directional="true" pos="0 0 2" dir="0.3 0.3 -1" diffuse="0.7 0.7 0.7"
-           specular="0.1 0.1 0.1" castshadow="true"/>
+           specular="0.1 0.1 0.1" castshadow="false"/>
     <light name="fill" directional="true" pos="0 0 1" dir="-0.4 -0.2 -1" diffuse="0.3 0.3 0.3"
            specular="0 0 0" castshadow="false"/>
 {bodies}

@@ -21,6 +21,8 @@ from hiviscont.domains.hierarchy import Domain, load_spec
 
 # Test concepts per fold in the paper's dataset statistics (Table: House 34/6, Zoo 28/6).
 PAPER_TEST_CONCEPTS = {"house": 6, "zoo": 6}
+# CUB: 58.2 test concepts of 365 on average over the five splits.
+PAPER_TEST_FRACTION = {"cub": 58.2 / 365}
 DEFAULT_TEST_FRACTION = 0.2
 MIN_TRAIN_LEAVES_PER_CONCEPT = 2  # a training non-leaf keeps positives to learn from
 
@@ -74,6 +76,8 @@ def fold_violations(domain: Domain, fold: ConceptFold) -> list[str]:
 def default_test_size(domain: Domain, test_fraction: float | None = None) -> int:
     if test_fraction is None and domain.name in PAPER_TEST_CONCEPTS:
         return PAPER_TEST_CONCEPTS[domain.name]
+    if test_fraction is None and domain.name in PAPER_TEST_FRACTION:
+        test_fraction = PAPER_TEST_FRACTION[domain.name]
     return max(1, int(round(len(domain.concepts) * (test_fraction or DEFAULT_TEST_FRACTION))))
 
 
