@@ -10,7 +10,10 @@ import sys
 from hiviscont_ros2.convert import DEFAULT_TRUNCATE_LENGTH, MessageValueError
 from hiviscont_ros2.interfaces import InterfaceError
 
-DEFAULT_SPIN_TIME = 2.0
+# Fast DDS on one machine discovers a running node within 0.1 s, or (measured, 24 tries) only at
+# its next periodic announcement, up to 2.5 s later (the period is 3 s). ros2cli hides this with
+# its daemon; there is none here, so the list verbs wait long enough to see every node.
+DEFAULT_SPIN_TIME = 3.0
 
 
 def _positive_float(text: str) -> float:

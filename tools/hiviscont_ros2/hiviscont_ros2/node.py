@@ -48,10 +48,9 @@ def _graph_snapshot(node) -> tuple:
             tuple(sorted((n, tuple(t)) for n, t in node.get_service_names_and_types())))
 
 
-def settle_graph(node, spin_time: float, quiet_time: float = 0.5, max_time: float = 4.0) -> None:
-    """Wait spin_time for discovery, then on (up to max_time in all) while the graph still changes:
-    with Fast DDS on one loaded machine, a node is discovered within 0.1 s or after up to ~2.5 s
-    (measured). ros2cli avoids the wait with its daemon; there is no daemon here."""
+def settle_graph(node, spin_time: float, quiet_time: float = 0.3, max_time: float = 5.0) -> None:
+    """Wait spin_time for discovery, then on (up to max_time in all) while the graph still changes
+    (see cli.DEFAULT_SPIN_TIME for why the wait is seconds long)."""
     started = time.monotonic()
     settle(node, spin_time)
     last = _graph_snapshot(node)

@@ -162,7 +162,7 @@ def echo(topic: str, type_name: str | None, *, once: bool, timeout: float | None
             type_name = _wait_for_type(node, topic, wait)
         msg_class = get_message_class(type_name)
         if qos.durability is None or qos.reliability is None:
-            profile = _publisher_qos(node, topic, qos, wait=min(wait, 2.0))
+            profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
         else:
             profile = _qos_profile(5, reliable=True, transient_local=False, choice=qos)
         truncate = None if full_length else truncate_length
