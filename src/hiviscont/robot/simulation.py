@@ -10,6 +10,7 @@ Object positions are the centres of their bounding boxes.
 
 from __future__ import annotations
 
+import concurrent.futures
 import importlib
 import math
 import threading
@@ -150,6 +151,9 @@ class Simulation:
         self.lock = threading.RLock()
         self._objects: dict[str, _SpawnedObject] = {}
         self._renderer: mujoco.Renderer | None = None
+        # An OpenGL (EGL) context may be current in one thread only: all rendering runs on this
+        # single worker thread, while the calling thread holds the lock.
+        self._render_thread = concurrent.futures.ThreadPoolExecutor(max_workers=1, thread_name_prefix="render")
         self._name_counter = 0
         self._build(keep_state=False)
         self.teleport_arm(self.config.home_q, gripper=GRIPPER_OPEN)
@@ -173,9 +177,15 @@ class Simulation:
         if saved is not None:
             self._restore_state(saved)
         mujoco.mj_forward(model, data)
+        self._close_renderer()
+
+    def _close_renderer(self) -> None:
         if self._renderer is not None:
-            self._renderer.close()
-            self._renderer = None
+            renderer, self._renderer = self._renderer, None
+            self._render_thread.submit(renderer.close).result()
+
+    def _on_render_thread(self, function):
+        return self._render_thread.submit(function).result()
 
     def _save_state(self) -> dict:
         m, d = self.model, self.data
@@ -440,6 +450,7 @@ class Simulation:
             return pose
 
     def _get_renderer(self) -> mujoco.Renderer:
+        # Called on the render thread only.
         if self._renderer is None:
             world = self.config.world
             self._renderer = mujoco.Renderer(self.model, world.image_height, world.image_width)
@@ -448,27 +459,36 @@ class Simulation:
     def render_rgbd(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
         with self.lock:
             cam_id = self._check_camera(camera)
-            renderer = self._get_renderer()
-            renderer.disable_depth_rendering()
-            renderer.disable_segmentation_rendering()
-            renderer.update_scene(self.data, camera=cam_id)
-            rgb = renderer.render().copy()
-            renderer.enable_depth_rendering()
-            renderer.update_scene(self.data, camera=cam_id)
-            depth = renderer.render().astype(np.float32).copy()
-            renderer.disable_depth_rendering()
-            return rgb, depth
+
+            def render():
+                renderer = self._get_renderer()
+                renderer.disable_depth_rendering()
+                renderer.disable_segmentation_rendering()
+                renderer.update_scene(self.data, camera=cam_id)
+                rgb = renderer.render().copy()
+                renderer.enable_depth_rendering()
+                renderer.update_scene(self.data, camera=cam_id)
+                depth = renderer.render().astype(np.float32).copy()
+                renderer.disable_depth_rendering()
+                return rgb, depth
+
+            return self._on_render_thread(render)
 
     def render_instance_masks(self, camera: str) -> dict[str, np.ndarray]:
         """Instance name -> boolean mask of its visible pixels (objects with no pixels are left out)."""
         with self.lock:
             cam_id = self._check_camera(camera)
-            renderer = self._get_renderer()
-            renderer.disable_depth_rendering()
-            renderer.enable_segmentation_rendering()
-            renderer.update_scene(self.data, camera=cam_id)
-            seg = renderer.render().copy()
-            renderer.disable_segmentation_rendering()
+
+            def render():
+                renderer = self._get_renderer()
+                renderer.disable_depth_rendering()
+                renderer.enable_segmentation_rendering()
+                renderer.update_scene(self.data, camera=cam_id)
+                seg = renderer.render().copy()
+                renderer.disable_segmentation_rendering()
+                return seg
+
+            seg = self._on_render_thread(render)
             m = self.model
             geom_to_instance = np.full(m.ngeom + 1, -1, dtype=np.int64)
             names = list(self._objects)
@@ -489,6 +509,5 @@ class Simulation:
 
     def close(self) -> None:
         with self.lock:
-            if self._renderer is not None:
-                self._renderer.close()
-                self._renderer = None
+            self._close_renderer()
+            self._render_thread.shutdown(wait=True)

@@ -1,0 +1,381 @@
+"""The sim_robot node: the simulated FR3 work cell behind the project's ROS interfaces.
+
+Publishes /joint_states and, per camera C, /C/image_raw (rgb8), /C/depth (32FC1 metres),
+/C/camera_info and /C/pose (optical frame in "base", transient local). Serves /robot/pick_place,
+/robot/home, /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth and
+/sim/camera_pose. Images are rendered only while someone subscribes to them.
+
+A pick-and-place runs in its own executor thread (reentrant callback group) while the other
+services keep answering; the simulation's lock serialises physics, rendering and reads.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+import rclpy
+from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
+from hiviscont_msgs.msg import ObjectState
+from hiviscont_msgs.srv import (GetCameraPose, GetGroundTruth, PickPlace, RemoveObjects, ResetSimulation,
+                                SpawnObjects)
+from rcl_interfaces.msg import SetParametersResult
+from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
+from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+from scipy.spatial.transform import Rotation
+from sensor_msgs.msg import CameraInfo, Image, JointState
+from std_srvs.srv import Trigger
+
+from hiviscont.robot.controller import ArmController, RealTimePacer
+from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill,
+                                        nearest_object_perceiver)
+from hiviscont.robot.simulation import (GRIPPER_OPEN, CameraIntrinsics, ObjectPose, SimConfig, Simulation,
+                                        SimulationError, SpawnRequest, quat_to_yaw)
+from hiviscont.robot.world import WorldConfig
+
+BASE_FRAME = "base"
+DEFAULT_ATTEMPTS = 3
+WORKSPACE_Z = (-0.01, 0.5)
+
+
+def pose_msg_from_matrix(matrix: np.ndarray) -> Pose:
+    quat = Rotation.from_matrix(matrix[:3, :3]).as_quat()  # x, y, z, w
+    return Pose(position=Point(x=float(matrix[0, 3]), y=float(matrix[1, 3]), z=float(matrix[2, 3])),
+                orientation=Quaternion(x=float(quat[0]), y=float(quat[1]), z=float(quat[2]), w=float(quat[3])))
+
+
+def pose_msg_from_object(pose: ObjectPose) -> Pose:
+    w, x, y, z = pose.quat_wxyz
+    return Pose(position=Point(x=float(pose.position[0]), y=float(pose.position[1]), z=float(pose.position[2])),
+                orientation=Quaternion(x=float(x), y=float(y), z=float(z), w=float(w)))
+
+
+def camera_info_msg(intrinsics: CameraIntrinsics, frame_id: str, stamp) -> CameraInfo:
+    info = CameraInfo()
+    info.header.frame_id = frame_id
+    info.header.stamp = stamp
+    info.width, info.height = int(intrinsics.width), int(intrinsics.height)
+    info.distortion_model = "plumb_bob"
+    info.d = [0.0] * 5
+    info.k = [float(intrinsics.fx), 0.0, float(intrinsics.cx), 0.0, float(intrinsics.fy), float(intrinsics.cy),
+              0.0, 0.0, 1.0]
+    info.r = [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]
+    info.p = [float(intrinsics.fx), 0.0, float(intrinsics.cx), 0.0, 0.0, float(intrinsics.fy),
+              float(intrinsics.cy), 0.0, 0.0, 0.0, 1.0, 0.0]
+    return info
+
+
+def finite(*values: float) -> bool:
+    return all(math.isfinite(float(v)) for v in values)
+
+
+def yaw_from_quaternion_msg(q: Quaternion) -> float:
+    """Yaw of an orientation; an all-zero quaternion (unset) means no rotation."""
+    values = (q.w, q.x, q.y, q.z)
+    if not finite(*values):
+        raise SimulationError("orientation must be finite numbers")
+    norm = math.sqrt(sum(v * v for v in values))
+    if norm < 1e-9:
+        return 0.0
+    return quat_to_yaw(tuple(v / norm for v in values))
+
+
+class SimRobotNode(Node):
+    def __init__(self) -> None:
+        super().__init__("sim_robot")
+        self.declare_parameter("real_time_factor", 1.0)
+        self.declare_parameter("image_width", 640)
+        self.declare_parameter("image_height", 480)
+        self.declare_parameter("camera_rate_hz", 10.0)
+        self.declare_parameter("joint_state_rate_hz", 50.0)
+        self.declare_parameter("default_max_attempts", DEFAULT_ATTEMPTS)
+        width = int(self.get_parameter("image_width").value)
+        height = int(self.get_parameter("image_height").value)
+        self.sim = Simulation(SimConfig(world=WorldConfig(image_width=width, image_height=height)))
+        self.pacer = RealTimePacer(float(self.get_parameter("real_time_factor").value))
+        self.controller = ArmController(self.sim, pacer=self.pacer)
+        self.skill = PickPlaceSkill(self.sim, self.controller, perceive=self._perceive_in_view())
+        self._motion = threading.Lock()  # held while the arm moves (pick-place, home)
+        self._camera_for_perception = "pick_camera"
+        self.add_on_set_parameters_callback(self._on_parameters)
+
+        latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                             durability=DurabilityPolicy.TRANSIENT_LOCAL)
+        sensor = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
+        self.joint_pub = self.create_publisher(JointState, "/joint_states", 10)
+        self.cameras = {}
+        for camera in self.sim.camera_names:
+            self.cameras[camera] = {
+                "image": self.create_publisher(Image, f"/{camera}/image_raw", sensor),
+                "depth": self.create_publisher(Image, f"/{camera}/depth", sensor),
+                "info": self.create_publisher(CameraInfo, f"/{camera}/camera_info", sensor),
+                "pose": self.create_publisher(PoseStamped, f"/{camera}/pose", latched),
+            }
+            self._publish_camera_pose(camera)
+
+        timers = MutuallyExclusiveCallbackGroup()
+        cameras = MutuallyExclusiveCallbackGroup()
+        services = ReentrantCallbackGroup()
+        motion = ReentrantCallbackGroup()
+        self.create_timer(1.0 / float(self.get_parameter("joint_state_rate_hz").value), self._on_joint_timer,
+                          callback_group=timers)
+        self.create_timer(1.0 / float(self.get_parameter("camera_rate_hz").value), self._on_camera_timer,
+                          callback_group=cameras)
+        self.create_service(PickPlace, "/robot/pick_place", self._on_pick_place, callback_group=motion)
+        self.create_service(Trigger, "/robot/home", self._on_home, callback_group=motion)
+        self.create_service(ResetSimulation, "/sim/reset", self._on_reset, callback_group=services)
+        self.create_service(SpawnObjects, "/sim/spawn_objects", self._on_spawn, callback_group=services)
+        self.create_service(RemoveObjects, "/sim/remove_objects", self._on_remove, callback_group=services)
+        self.create_service(GetGroundTruth, "/sim/ground_truth", self._on_ground_truth, callback_group=services)
+        self.create_service(GetCameraPose, "/sim/camera_pose", self._on_camera_pose, callback_group=services)
+        self.get_logger().info(f"sim_robot ready: cameras {', '.join(self.cameras)}, "
+                               f"real_time_factor {self.pacer.real_time_factor:g}")
+
+    # ---------------------------------------------------------------- parameters
+    def _on_parameters(self, parameters) -> SetParametersResult:
+        for parameter in parameters:
+            if parameter.name == "real_time_factor":
+                value = parameter.value
+                if not isinstance(value, (int, float)) or not math.isfinite(float(value)) or value < 0:
+                    return SetParametersResult(successful=False,
+                                               reason="real_time_factor must be >= 0 (0: as fast as possible)")
+                self.pacer.real_time_factor = float(value)
+                self.pacer.start(self.sim.time)
+        return SetParametersResult(successful=True)
+
+    # ---------------------------------------------------------------- publishing
+    def _publish_camera_pose(self, camera: str) -> None:
+        message = PoseStamped()
+        message.header.frame_id = BASE_FRAME
+        message.header.stamp = self.get_clock().now().to_msg()
+        message.pose = pose_msg_from_matrix(self.sim.camera_pose(camera))
+        self.cameras[camera]["pose"].publish(message)
+
+    def _on_joint_timer(self) -> None:
+        if not self._motion.locked():
+            # Idle: let the world keep settling in (roughly) real time.
+            self.sim.step(0.02)
+        names, position, velocity = self.sim.joint_state()
+        message = JointState()
+        message.header.stamp = self.get_clock().now().to_msg()
+        message.name = list(names)
+        message.position = [float(v) for v in position]
+        message.velocity = [float(v) for v in velocity]
+        self.joint_pub.publish(message)
+
+    def _on_camera_timer(self) -> None:
+        stamp = self.get_clock().now().to_msg()
+        for camera, publishers in self.cameras.items():
+            frame = f"{camera}_optical_frame"
+            publishers["info"].publish(camera_info_msg(self.sim.camera_intrinsics(camera), frame, stamp))
+            wants_image = publishers["image"].get_subscription_count() > 0
+            wants_depth = publishers["depth"].get_subscription_count() > 0
+            if not (wants_image or wants_depth):
+                continue
+            rgb, depth = self.sim.render_rgbd(camera)
+            if wants_image:
+                publishers["image"].publish(self._image_msg(rgb, "rgb8", 3, frame, stamp))
+            if wants_depth:
+                publishers["depth"].publish(self._image_msg(depth.astype(np.float32), "32FC1", 4, frame, stamp))
+
+    @staticmethod
+    def _image_msg(array: np.ndarray, encoding: str, bytes_per_pixel: int, frame: str, stamp) -> Image:
+        message = Image()
+        message.header.frame_id = frame
+        message.header.stamp = stamp
+        message.height, message.width = int(array.shape[0]), int(array.shape[1])
+        message.encoding = encoding
+        message.is_bigendian = 0
+        message.step = int(array.shape[1] * bytes_per_pixel)
+        message.data = np.ascontiguousarray(array).tobytes()
+        return message
+
+    # ---------------------------------------------------------------- perception for retries
+    def _perceive_in_view(self):
+        """Simulated perception: the nearest object whose centre the chosen camera sees."""
+        nearest = nearest_object_perceiver(self.sim)
+
+        def perceive(estimate: ObjectEstimate) -> ObjectEstimate | None:
+            found = nearest(estimate)
+            if found is None:
+                return None
+            camera = self._camera_for_perception
+            if camera in self.sim.camera_names:
+                intrinsics = self.sim.camera_intrinsics(camera)
+                to_camera = np.linalg.inv(self.sim.camera_pose(camera))
+                point = to_camera[:3, :3] @ np.asarray(found.position) + to_camera[:3, 3]
+                if point[2] <= 0:
+                    return None
+                u = intrinsics.fx * point[0] / point[2] + intrinsics.cx
+                v = intrinsics.fy * point[1] / point[2] + intrinsics.cy
+                if not (0 <= u < intrinsics.width and 0 <= v < intrinsics.height):
+                    return None
+            return found
+
+        return perceive
+
+    # ---------------------------------------------------------------- services
+    def _within_table(self, x: float, y: float) -> bool:
+        workcell = self.sim.config.world.workcell
+        (tx, ty), (sx, sy) = workcell.table_centre_xy, workcell.table_size_xy
+        return abs(x - tx) <= sx / 2 and abs(y - ty) <= sy / 2
+
+    def _on_pick_place(self, request: PickPlace.Request, response: PickPlace.Response) -> PickPlace.Response:
+        response.attempts = 0
+        pick, place = request.pick_pose.position, request.place_position
+        if not finite(pick.x, pick.y, pick.z, request.pick_yaw, place.x, place.y, place.z, request.place_yaw):
+            response.success, response.failure_reason = False, "invalid"
+            response.message = "pick_pose, pick_yaw, place_position and place_yaw must be finite numbers"
+            return response
+        for label, point in (("pick", pick), ("place", place)):
+            if not self._within_table(point.x, point.y) or not WORKSPACE_Z[0] <= point.z <= WORKSPACE_Z[1]:
+                response.success, response.failure_reason = False, "unreachable"
+                response.message = (f"{label} position ({point.x:.3f}, {point.y:.3f}, {point.z:.3f}) is outside "
+                                    f"the workspace (the table, z {WORKSPACE_Z[0]}..{WORKSPACE_Z[1]} m)")
+                return response
+        camera = request.camera or "pick_camera"
+        if camera not in self.sim.camera_names:
+            response.success, response.failure_reason = False, "invalid"
+            response.message = f"unknown camera {camera!r}; cameras: {', '.join(self.sim.camera_names)}"
+            return response
+        if not self._motion.acquire(blocking=False):
+            response.success, response.failure_reason = False, "busy"
+            response.message = "the arm is busy with another motion; try again when it finishes"
+            return response
+        try:
+            self._camera_for_perception = camera
+            attempts = int(request.max_attempts) or int(self.get_parameter("default_max_attempts").value)
+            size = self._size_near((pick.x, pick.y, pick.z))
+            estimate = ObjectEstimate((pick.x, pick.y, pick.z), float(request.pick_yaw), size)
+            self.pacer.start(self.sim.time)
+            result = self.skill.run(PickPlaceRequest(estimate, (place.x, place.y, place.z),
+                                                     float(request.place_yaw), attempts))
+        except Exception as error:  # noqa: BLE001 - the node must keep serving
+            self.get_logger().error(f"pick_place failed: {error!r}")
+            response.success, response.failure_reason = False, "invalid"
+            response.message = f"pick-and-place aborted: {error}"
+            return response
+        finally:
+            self._motion.release()
+        response.success = bool(result.success)
+        response.message = result.message
+        response.failure_reason = result.failure_reason
+        response.attempts = int(result.attempts)
+        if result.placed_pose is not None:
+            response.placed_pose = pose_msg_from_object(result.placed_pose)
+        self.get_logger().info(f"pick_place: {result.message} ({result.failure_reason or 'ok'})")
+        return response
+
+    def _size_near(self, position) -> tuple[float, float, float] | None:
+        nearest = nearest_object_perceiver(self.sim, radius=0.03)(ObjectEstimate(position, 0.0))
+        return nearest.size if nearest is not None else None
+
+    def _on_home(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        if not self._motion.acquire(blocking=False):
+            response.success, response.message = False, "busy: the arm is moving"
+            return response
+        try:
+            self.controller.sync()
+            self.pacer.start(self.sim.time)
+            self.controller.move_joints(self.sim.config.home_q, gripper=GRIPPER_OPEN)
+            response.success, response.message = True, "arm at home"
+        except Exception as error:  # noqa: BLE001
+            response.success, response.message = False, f"homing failed: {error}"
+        finally:
+            self._motion.release()
+        return response
+
+    def _busy(self) -> bool:
+        return self._motion.locked()
+
+    def _on_reset(self, request: ResetSimulation.Request, response: ResetSimulation.Response):
+        if self._busy():
+            response.success, response.message = False, "busy: wait for the running motion to finish"
+            return response
+        self.sim.reset()
+        self.controller.sync()
+        response.success, response.message = True, f"simulation reset (seed {request.seed}): no objects, arm home"
+        return response
+
+    def _on_spawn(self, request: SpawnObjects.Request, response: SpawnObjects.Response):
+        if self._busy():
+            response.success, response.message = False, "busy: wait for the running motion to finish"
+            return response
+        try:
+            spawns = []
+            for item in request.objects:
+                p = item.pose.position
+                if not finite(p.x, p.y, p.z):
+                    raise SimulationError(f"{item.name or item.object_type}: position must be finite numbers")
+                spawns.append(SpawnRequest(item.name, item.object_type, (p.x, p.y, p.z),
+                                           yaw_from_quaternion_msg(item.pose.orientation)))
+            if not spawns:
+                raise SimulationError("no objects given")
+            names = self.sim.spawn(spawns)
+        except SimulationError as error:
+            response.success, response.message = False, str(error)
+            return response
+        except Exception as error:  # noqa: BLE001
+            response.success, response.message = False, f"spawn failed: {error}"
+            return response
+        response.success, response.names = True, list(names)
+        response.message = f"spawned {len(names)} object(s)"
+        return response
+
+    def _on_remove(self, request: RemoveObjects.Request, response: RemoveObjects.Response):
+        if self._busy():
+            response.success, response.message = False, "busy: wait for the running motion to finish"
+            return response
+        try:
+            names = self.sim.object_names() if request.all else list(request.names)
+            removed = self.sim.remove(names)
+        except SimulationError as error:
+            response.success, response.message = False, str(error)
+            return response
+        response.success, response.removed = True, list(removed)
+        response.message = f"removed {len(removed)} object(s)"
+        return response
+
+    def _on_ground_truth(self, request: GetGroundTruth.Request, response: GetGroundTruth.Response):
+        response.objects = [ObjectState(name=pose.name, object_type=pose.object_type,
+                                        pose=pose_msg_from_object(pose)) for pose in self.sim.ground_truth()]
+        response.success, response.message = True, f"{len(response.objects)} object(s)"
+        return response
+
+    def _on_camera_pose(self, request: GetCameraPose.Request, response: GetCameraPose.Response):
+        camera = request.camera
+        if camera not in self.sim.camera_names:
+            response.success = False
+            response.message = f"unknown camera {camera!r}; cameras: {', '.join(self.sim.camera_names)}"
+            return response
+        response.pose = pose_msg_from_matrix(self.sim.camera_pose(camera))
+        response.camera_info = camera_info_msg(self.sim.camera_intrinsics(camera), f"{camera}_optical_frame",
+                                               self.get_clock().now().to_msg())
+        response.success, response.message = True, f"{camera} optical frame in {BASE_FRAME}"
+        return response
+
+    def destroy_node(self) -> None:
+        self.sim.close()
+        super().destroy_node()
+
+
+def main(args=None) -> None:
+    rclpy.init(args=args)
+    node = SimRobotNode()
+    executor = MultiThreadedExecutor(num_threads=6)
+    executor.add_node(node)
+    try:
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
