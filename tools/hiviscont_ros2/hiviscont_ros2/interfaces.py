@@ -153,8 +153,20 @@ def _expand(lines: list[str], package: str, depth: int, keep_comments: bool, out
 def show_interface(type_name: str, all_comments: bool = False, no_comments: bool = False) -> str:
     """The text `ros2 interface show` prints: the definition as written, with every nested message
     type expanded below its field, indented by a tab per level and without comments."""
-    name = parse_interface_name(type_name, default_kind="msg")
-    path = find_definition_file(name)
+    if type_name.count("/") == 1:
+        # `pkg/Name`: the first of msg, srv, action that exists
+        for kind in INTERFACE_KINDS:
+            name = parse_interface_name(type_name, default_kind=kind)
+            try:
+                path = find_definition_file(name)
+                break
+            except InterfaceError:
+                if kind == INTERFACE_KINDS[-1]:
+                    raise InterfaceError(f"Could not find the interface '{type_name}' "
+                                         "(no msg, srv or action of that name)") from None
+    else:
+        name = parse_interface_name(type_name, default_kind=None)
+        path = find_definition_file(name)
     lines = path.read_text().splitlines()
     out: list[str] = []
     if no_comments:
