@@ -46,6 +46,10 @@ def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_
     node.create_subscription(PoseStamped, "/task_camera/pose", lambda m: received.setdefault("pose", m), latched)
     node.create_subscription(CameraInfo, "/task_camera/camera_info", lambda m: received.setdefault("info", m), 1)
     node.create_subscription(JointState, "/joint_states", lambda m: received.setdefault("joints", m), 10)
+    from sensor_msgs.msg import Image
+
+    node.create_subscription(Image, "/pick_camera/image_raw", lambda m: received.setdefault("image", m), 1)
+    node.create_subscription(Image, "/pick_camera/depth", lambda m: received.setdefault("depth", m), 1)
 
     def state(name, object_type, x, y, z=0.0, yaw=0.0):
         pose = Pose(position=Point(x=x, y=y, z=z))
@@ -104,8 +108,11 @@ def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_
     assert result.success and result.attempts == 1, result.message
     assert math.dist((result.placed_pose.position.x, result.placed_pose.position.y), (0.42, 0.20)) < 0.005
 
-    wait_until(lambda: {"pose", "info", "joints"} <= set(received), timeout=20.0, what="topics")
+    wait_until(lambda: {"pose", "info", "joints", "image", "depth"} <= set(received), timeout=30.0, what="topics")
     assert received["pose"].header.frame_id == "base"
+    image, depth = received["image"], received["depth"]
+    assert (image.encoding, image.width, image.height, len(image.data)) == ("rgb8", 320, 240, 320 * 240 * 3)
+    assert (depth.encoding, depth.step, len(depth.data)) == ("32FC1", 320 * 4, 320 * 240 * 4)
     assert len(received["joints"].position) == 9
     final = call(node, truth, GetGroundTruth.Request())
     assert final.success and [o.name for o in final.objects] == ["cube"]
