@@ -152,8 +152,8 @@ def build_parser() -> argparse.ArgumentParser:
 
 def _missing_subcommand(parser: argparse.ArgumentParser):
     def handler(_args) -> int:
-        parser.print_help(sys.stderr)
-        return 1
+        parser.print_help()  # as ros2cli: help on stdout, exit 0
+        return 0
     return handler
 
 
@@ -240,7 +240,10 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         return int(signal.SIGINT)
     except RuntimeError as exc:  # RunError, ServiceCallError, TopicError: ros2cli prints the text
+        print(str(exc), file=sys.stderr)
+    except Exception as exc:
+        # rclpy's SIGINT handler shuts the context down; spinning then raises this
         if type(exc).__name__ == "ExternalShutdownException":
             return int(signal.SIGINT)
-        print(str(exc), file=sys.stderr)
+        raise
     return 1
