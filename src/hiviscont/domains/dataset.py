@@ -260,6 +260,8 @@ def _scene_leaves(rng: np.random.Generator, leaves: tuple[str, ...], count: int)
 def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ...]):
     rng = np.random.default_rng([config.seed, SCENE_SEED_OFFSET, index])
     lo, hi = config.scene_objects
+    # every object keeps a usable crop: 60 visible pixels at 480 x 360, in proportion otherwise
+    min_area = max(6.0, 60.0 * config.scene_width * config.scene_height / (480 * 360))
     for attempt in range(20):
         count = int(rng.integers(lo, hi + 1))
         chosen = _scene_leaves(rng, leaves, count)
@@ -286,7 +288,7 @@ def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ..
         with SceneRenderer(config.domain, placed, config.scene_width, config.scene_height) as renderer:
             renderer.set_lighting(lighting)
             rgb, masks = renderer.render(view)
-        if all(_inside(m, margin=2) and m.sum() >= 60 for m in masks):
+        if all(_inside(m, margin=2) and m.sum() >= min_area for m in masks):
             return rgb, masks, placed, view, lighting
     raise RuntimeError(f"could not lay out scene {index} with every object visible")
 

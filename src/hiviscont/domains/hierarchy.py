@@ -332,8 +332,13 @@ def _zoo(spec: dict) -> Domain:
 
 
 def load_domain(name: str, spec_path: Path | None = None) -> Domain:
-    """'house' (40 concepts, 31 leaves) or 'zoo' (34 concepts, 28 leaves)."""
-    spec = load_spec(spec_path)
+    """'house' (40 concepts, 31 leaves) or 'zoo' (34 concepts, 28 leaves). Cached: treat as read-only."""
+    return _load_domain_cached(name, str(spec_path or domains_yaml_path()))
+
+
+@lru_cache(maxsize=8)
+def _load_domain_cached(name: str, spec_path: str) -> Domain:
+    spec = load_spec(Path(spec_path))
     if name == "house":
         return _house(spec)
     if name == "zoo":
