@@ -73,11 +73,18 @@ def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifier
     for node, prediction in zip(objects, predictions):
         concepts = concepts_of_prediction(prediction, facts) if prediction.changed else []
         concepts = concepts_for_shape_only(prediction, node, facts) or concepts
-        if prediction.changed and concepts and concepts != [node.object_type]:
+        # A "change" the demonstrated object already satisfies is no change (a green roof asked of
+        # a green roof): keep the demonstrated object's concept.
+        satisfied = bool(node.object_type) and set(concepts) <= _concepts_of(facts, node.object_type)
+        if prediction.changed and concepts and not satisfied:
             node.changed, node.concepts = True, concepts
         else:
             node.changed, node.concepts = False, [node.object_type] if node.object_type else []
     return goal
+
+
+def _concepts_of(facts: DomainFacts, object_type: str) -> set[str]:
+    return facts.leaf_concepts(object_type) if object_type in facts.leaves else {object_type}
 
 
 # --- object choice ------------------------------------------------------------------------------

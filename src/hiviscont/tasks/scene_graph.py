@@ -23,8 +23,10 @@ RELATIONS: dict[str, tuple[int, int]] = {
     "top": (0, 1), "bottom": (0, -1), "left": (-1, 0), "right": (1, 0),
     "top right": (1, 1), "top left": (-1, 1), "bottom right": (1, -1), "bottom left": (-1, -1),
 }
-# References whose spacing rule fits within this much of the best are equally good; the
-# earliest of them wins (structures are described bottom-up: a pillar stands on its floor tile).
+# References whose spacing rule fits within this much of the best are equally good. On a regular
+# grid several fit exactly (top of the floor tile, right of the other pillar, top right of the
+# first tile): a straight relation beats a diagonal one, then the earliest node wins (structures
+# are described bottom-up: a pillar stands on its floor tile).
 REFERENCE_TIE_M = 0.012
 
 
@@ -110,7 +112,7 @@ class SceneGraph:
             fits.append((error, node.index, relation))
         best_error = min(f[0] for f in fits)
         error, index, relation = min((f for f in fits if f[0] <= best_error + REFERENCE_TIE_M),
-                                     key=lambda f: f[1])
+                                     key=lambda f: (" " in f[2], f[1]))
         return index, relation, error
 
     def add_object(self, description: str, position_task: tuple[float, float], footprint: Footprint,

@@ -1,0 +1,76 @@
+"""`hiviscont train-node-classifier`: generate the synthetic dataset and train the node classifier."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from pathlib import Path
+
+from hiviscont.paths import data_dir
+
+
+def default_classifier_dir() -> Path:
+    return data_dir() / "node_classifier"
+
+
+def _train(args: argparse.Namespace) -> int:
+    import torch
+
+    from hiviscont.language.node_classifier import house_candidates, save, train
+    from hiviscont.language.node_dataset import generate
+    from hiviscont.language.vocabulary import DomainFacts
+
+    torch.set_num_threads(args.threads)
+    facts = DomainFacts.load(args.domain)
+    started = time.monotonic()
+    train_set = generate(facts, args.train, seed=args.seed)
+    val_set = generate(facts, args.val, seed=args.seed + 1000)
+    model, result = train(train_set, val_set, house_candidates(facts),
+                          encoder_path=Path(args.encoder) if args.encoder else None, epochs=args.epochs,
+                          batch_size=args.batch_size, trainable_layers=args.trainable_layers,
+                          use_layers=args.use_layers, seed=args.seed,
+                          max_steps=args.max_steps)
+    model.config.metrics["wall_seconds_with_data"] = time.monotonic() - started
+    out = Path(args.out)
+    save(model, out)
+    _plot(result.history, out / "training_loss.png")
+    print(json.dumps(model.config.metrics, indent=2))
+    return 0
+
+
+def _plot(history: list[dict], path: Path) -> None:
+    if not history:
+        return
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(5, 3))
+    ax.plot([h["step"] for h in history], [h["loss"] for h in history])
+    ax.set_xlabel("step")
+    ax.set_ylabel("loss")
+    ax.set_title("node classifier training")
+    fig.tight_layout()
+    tmp = path.with_suffix(".tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("train-node-classifier", help="train the scene-graph node classifier")
+    parser.add_argument("--out", default=str(default_classifier_dir()), help="checkpoint directory")
+    parser.add_argument("--encoder", default="", help="local Hugging Face BERT directory (default: packaged MiniLM)")
+    parser.add_argument("--domain", default="house")
+    parser.add_argument("--train", type=int, default=7200, help="training examples (nodes)")
+    parser.add_argument("--val", type=int, default=3000, help="validation examples (nodes)")
+    parser.add_argument("--epochs", type=int, default=2)
+    parser.add_argument("--batch-size", type=int, default=32)
+    parser.add_argument("--use-layers", type=int, default=4, help="lower encoder layers kept")
+    parser.add_argument("--trainable-layers", type=int, default=1, help="top kept layers fine-tuned")
+    parser.add_argument("--max-steps", type=int, default=None)
+    parser.add_argument("--threads", type=int, default=2)
+    parser.add_argument("--seed", type=int, default=0)
+    parser.set_defaults(handler=_train)

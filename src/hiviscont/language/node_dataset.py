@@ -1,0 +1,386 @@
+"""Synthetic training data for the node classifier: demonstrated houses, requests, node labels.
+
+Each example is one node of a demonstrated structure paired with a request: the node context
+(the demonstrated object's name and the sentence said with it), the request, whether the request
+changes the node, and for a changed node the concepts per type (color, affordance, shape; None =
+not mentioned). A node changes exactly when its demonstrated object does not satisfy what the
+request asks of it, so "a green roof" leaves an already green roof alone.
+
+Variety comes from templates, synonyms for roles, colours and objects, informal speech (no
+punctuation, fillers), direct replacements, indirect requests by role, shape-only changes,
+several changes at once, distractor clauses and requests that change nothing.
+"""
+
+from __future__ import annotations
+
+import random
+from dataclasses import asdict, dataclass
+
+from hiviscont.language.vocabulary import DomainFacts, words
+
+ROLE_WORDS = {
+    "flooring": ["floor", "base", "foundation", "bottom", "ground floor", "floor tile", "bottom row", "platform",
+                 "floor piece", "footing"],
+    "supporting": ["pillar", "column", "wall", "support", "post", "leg", "side wall", "upright", "support piece",
+                   "standing piece"],
+    "sheltering": ["roof", "top", "cover", "rooftop", "roof piece", "roofing", "shelter", "top piece"],
+}
+ROLE_PLURALS = {"foundation": "foundation", "bottom": "bottom", "ground floor": "ground floor",
+                "bottom row": "bottom row", "roofing": "roofing", "top": "top", "shelter": "shelter"}
+PURPOSES = {
+    "flooring": ["because it is good for flooring", "it makes a nice floor", "so there is something to stand on",
+                 "because it is flat and good as a base", "for the flooring"],
+    "supporting": ["it holds up the roof", "to support the roof", "because it can hold things up",
+                   "it supports the top", "so the roof has something to rest on", "because it is good for supporting"],
+    "sheltering": ["because it can shelter", "it covers the house", "it keeps the rain out",
+                   "because it is good for sheltering", "to cover everything"],
+}
+COLOR_SAY = {"blue": ["blue"], "green": ["green"], "orange": ["orange"], "red": ["red"],
+             "wood": ["wood", "wooden", "wooden", "natural wood"], "yellow": ["yellow"]}
+SHAPE_SAY = {
+    "curve_block": ["curve block", "curved block", "curve block", "arch"],
+    "square_block": ["square block", "cube", "square block"],
+    "square_tile": ["square tile", "flat square tile", "square tile"],
+    "short_rectangular_block": ["short rectangular block", "rectangular block", "short block", "short rectangular block"],
+    "short_rectangular_tile": ["short rectangular tile", "short tile", "short rectangular tile"],
+    "long_rectangular_tile": ["long rectangular tile", "long tile", "long rectangular tile", "long plank"],
+}
+SHAPE_PLURAL = {"arch": "arches", "cube": "cubes", "long plank": "long planks"}
+GENERIC = ["block", "piece", "one", "tile", "thing"]
+FILLERS = ["um", "uh", "so", "okay", "like", "well", "alright", "hmm"]
+SIDES = ["left", "right"]
+
+NO_CHANGE_REQUESTS = [
+    "Build the house again exactly like I showed you.", "Build the same house.", "Can you make it again?",
+    "Do it one more time.", "Repeat the structure.", "Make me the same thing.", "Copy what I built.",
+    "build it again", "please rebuild what i just showed you", "Now you build it.", "Make the same house please.",
+    "Recreate the house I made.", "do exactly what i did", "Build that house for me.", "Same again please.",
+    "can you build the house", "Your turn, build it just like mine.", "Build the house I demonstrated.",
+    "Rebuild it the same way.", "I want the very same house.", "Build an identical house.",
+]
+COLOR_REQUESTS = [
+    "Build me a house with {a} {c} {r}.", "Now make the house with {a} {c} {r}.",
+    "I want the same house but with {c} {rs}.", "Build the same house but with {c} {rs}.",
+    "can you build it with {a} {c} {r}", "make the {r} {c}", "Change the {r} to {c}.",
+    "I'd like the {rs} to be {c}.", "paint the {r} {c}", "{c} {r} please", "same thing but the {r} should be {c}",
+    "Keep everything else, just make the {r} {c}.", "let's do {a} {c} {r} this time",
+    "Build a house with {a} {c} {r}.", "Please build a house with {c} {rs}.", "This time use {c} for the {r}.",
+    "make it with {a} {c} {r} instead", "How about {a} {c} {r}?", "Give the house {a} {c} {r}.",
+    "I want {c} {rs} now.", "The {r} should be {c} this time.", "Could you build it again with {c} {rs}?",
+    "build the house but the {r} is {c}", "use {c} pieces for the {r}", "Make the {r} out of {c} pieces.",
+    "Can I get a house with {a} {c} {r}?", "I would like a house that has {a} {c} {r}.",
+    "Let's try {c} {rs} this time.", "Same structure, {c} {r}.", "Switch the {r} to {c}.",
+    "Do the house again, only the {r} is {c} now.", "What about making the {r} {c}?",
+    "Build it but give it {a} {c} {r}.", "Go with {a} {c} {r}.", "Turn the {r} {c}.",
+    "Now I need {a} {c} {r} on the house.", "A house whose {r} is {c}, please.",
+    "Could you make {a} {c} {r} version?", "Build another one with {c} {rs}.",
+]
+PREFIXES = ["", "", "", "", "okay ", "now ", "robot, ", "alright so ", "hey ", "next ", "so ", "ok robot "]
+SUFFIXES = ["", "", "", "", " please", " thanks", " for me", " now", " this time", " if you can"]
+MULTI_JOIN = [" and ", ", and ", " plus ", " with ", " and also "]
+REPLACE_REQUESTS = [
+    "Replace the {ref} with the {tgt}.", "Replace the {ref} with {tgts}.", "Swap the {ref} for {tgts}.",
+    "Use {tgts} instead of the {ref}.", "Instead of the {ref}, use {tgts}.", "put {tgts} where the {ref} were",
+    "change the {ref} into {tgts}", "Take out the {ref} and use {tgts}.", "I want {tgts} in place of the {ref}.",
+    "exchange the {ref} for {tgts}", "Build it again but with {tgts} instead of {ref}.",
+    "the {ref} should be {tgts}", "Same house, but replace the {ref} by {tgts}.",
+    "Get rid of the {ref} and put {tgts} there.", "Where the {ref} were, use {tgts}.",
+    "Substitute {tgts} for the {ref}.", "Trade the {ref} for {tgts}.", "Switch the {ref} to {tgts}.",
+    "Rather than the {ref}, I want {tgts}.", "Use the {tgt} in place of the {ref}.",
+]
+SHAPE_REQUESTS = [
+    "Use {tgts} for the {rs}.", "Make the {rs} out of {tgts}.", "I want {tgts} for the {r} instead.",
+    "build it with {tgts} as the {rs}", "The {rs} should be {tgts} this time.", "Change the {rs} to {tgts}.",
+]
+KEEP_CLAUSES = ["keep the {r} the same", "leave the {rs} as they are", "the {r} stays as it is",
+                "don't change the {r}", "the {r} can stay"]
+
+
+@dataclass(frozen=True)
+class NodeExample:
+    context: str
+    request: str
+    changed: bool
+    color: str | None
+    affordance: str | None
+    shape: str | None
+
+
+@dataclass
+class _Node:
+    leaf: str
+    role: str  # affordance
+    side: str | None
+    description: str
+
+
+def _plural(word: str) -> str:
+    if word in ROLE_PLURALS:
+        return ROLE_PLURALS[word]
+    if word in SHAPE_PLURAL:
+        return SHAPE_PLURAL[word]
+    if word.endswith(("s", "x", "ch", "sh")):
+        return word + "es"
+    return word + "s"
+
+
+def _article(word: str) -> str:
+    return "an" if word[:1] in "aeiou" else "a"
+
+
+class HouseGenerator:
+    """Samples demonstrated houses and requests over the house domain."""
+
+    def __init__(self, facts: DomainFacts, seed: int) -> None:
+        self.facts = facts
+        self.rng = random.Random(seed)
+        self.by_role: dict[str, list[str]] = {}
+        for leaf in facts.leaves:
+            self.by_role.setdefault(facts.leaf_affordance(leaf), []).append(leaf)
+        self.shapes_by_role: dict[str, list[str]] = {}
+        for shape, affordance in facts.shapes.items():
+            self.shapes_by_role.setdefault(affordance, []).append(shape)
+
+    # --- speech -----------------------------------------------------------------------------
+    def object_phrase(self, leaf: str, style: str | None = None) -> str:
+        color, shape = self.facts.leaf_color[leaf], self.facts.leaf_shape[leaf]
+        style = style or self.rng.choices(["full", "full", "full", "color", "shape"], k=1)[0]
+        c, s = self.rng.choice(COLOR_SAY[color]), self.rng.choice(SHAPE_SAY[shape])
+        if style == "full":
+            return f"{c} {s}"
+        if style == "color":
+            return f"{c} {self.rng.choice(GENERIC[:3])}"
+        return s
+
+    def describe(self, leaf: str, role: str, side: str | None, first: bool, role_again: bool) -> str:
+        rng = self.rng
+        r = rng.choice(ROLE_WORDS[role])
+        o = self.object_phrase(leaf)
+        c = rng.choice(COLOR_SAY[self.facts.leaf_color[leaf]])
+        a = _article(o)
+        purpose = rng.choice(PURPOSES[role])
+        s = f"{side} " if side else ""
+        if role_again and rng.random() < 0.35:
+            templates = ["Another {o}.", "And one more {o}.", "a second {o}", "Then another {o} next to it.",
+                         "Second {c} {r}.", "and the other {c} {r}", "One more {o} to finish the {r}.",
+                         "The same {o} again.", "and another one"]
+        else:
+            templates = [
+                "I start the {r} with {a} {o} {p}.", "{A} {o} for the {r}.", "This {o} is {ra} {s}{r}, {p}.",
+                "The {r} is made of {a} {o}.", "Then {a} {o} for the {r}.", "{A} {o} is the {s}{r}.",
+                "Here goes the {s}{r}, {a} {o} {p}.", "On the {side2} I put {a} {o} as {ra} {r} {p}.",
+                "This is the {r}, I build it with the {o} {p}.", "{o} for the {r}",
+                "I use {a} {o} as the {s}{r}.", "{A} {o} stands here as {ra} {r}.",
+                "For the {r} I use {a} {o}.", "{A} {o} as {ra} {r}.", "The {o} makes the {r}.",
+                "Next {a} {o}, that's the {s}{r}.", "I put {a} {o} down for the {r}.",
+                "{o} standing up as {ra} {r}", "The {s}{r} is {a} {o}, {p}.", "this {o} goes here {p}",
+            ]
+        if role == "sheltering":
+            templates = templates + ["{o} on top for the {r}", "and {a} {o} on top as the {r}"]
+        elif role == "flooring":
+            templates = templates + ["{o} at the bottom for the {r}", "{A} {o} on the table as the {r}"]
+        else:
+            templates = templates + ["{A} {o} standing on the floor as {ra} {r}", "{o} between the floor and the roof"]
+        template = rng.choice(templates)
+        text = template.format(o=o, r=r, c=c, a=a, A=a.capitalize(), p=purpose, ra=_article(r), s=s,
+                               side2=side or rng.choice(SIDES))
+        return self.informal(text)
+
+    def informal(self, text: str) -> str:
+        rng = self.rng
+        if rng.random() < 0.3:
+            text = text.lower().replace(".", "").replace(",", "").replace("?", "").replace("!", "")
+        if rng.random() < 0.2:
+            tokens = text.split()
+            tokens.insert(rng.randrange(len(tokens) + 1), rng.choice(FILLERS))
+            text = " ".join(tokens)
+        return text[:1].upper() + text[1:] if rng.random() < 0.5 else text
+
+    # --- houses ------------------------------------------------------------------------------
+    def house(self) -> list[_Node]:
+        rng = self.rng
+        counts = {"flooring": rng.choice([1, 2, 2, 2, 3]), "supporting": rng.choice([1, 2, 2, 2, 3]),
+                  "sheltering": rng.choice([1, 1, 2, 2])}
+        nodes: list[_Node] = []
+        for role in ("flooring", "supporting", "sheltering"):
+            leaf = rng.choice(self.by_role[role])
+            for k in range(counts[role]):
+                if k and rng.random() < 0.15:  # a role built from mixed pieces
+                    leaf = rng.choice(self.by_role[role])
+                side = None
+                if role == "supporting" and counts[role] == 2 and rng.random() < 0.5:
+                    side = SIDES[k]
+                nodes.append(_Node(leaf, role, side, self.describe(leaf, role, side, k == 0, k > 0)))
+        return nodes
+
+    def context(self, node: _Node) -> str:
+        name = words(node.leaf) if self.rng.random() > 0.05 else "an object"
+        return f"{name}. {node.description}".strip()
+
+    # --- requests -----------------------------------------------------------------------------
+    def sample(self) -> list[NodeExample]:
+        nodes = self.house()
+        kind = self.rng.choices(["none", "color", "replace", "shape", "mixed"], weights=[14, 40, 26, 8, 12])[0]
+        request, targets = getattr(self, f"request_{kind}")(nodes)
+        request = self.rng.choice(PREFIXES) + request.rstrip(".") + self.rng.choice(SUFFIXES) + "."
+        request = self.informal(request)
+        examples = []
+        for index, node in enumerate(nodes):
+            target = targets.get(index)
+            changed = target is not None and not self.satisfies(node.leaf, target)
+            color, shape = (target or {}).get("color"), (target or {}).get("shape")
+            examples.append(NodeExample(self.context(node), request, changed, color if changed else None,
+                                        node.role if changed else None, shape if changed else None))
+        return examples
+
+    def satisfies(self, leaf: str, target: dict) -> bool:
+        color, shape = target.get("color"), target.get("shape")
+        return ((color is None or self.facts.leaf_color[leaf] == color)
+                and (shape is None or self.facts.leaf_shape[leaf] == shape))
+
+    def role_nodes(self, nodes: list[_Node], role: str, side: str | None = None) -> list[int]:
+        return [i for i, n in enumerate(nodes) if n.role == role and (side is None or n.side == side)]
+
+    def request_none(self, nodes):
+        rng = self.rng
+        if rng.random() < 0.25:  # names a colour the role already has: still no change
+            node = rng.choice(nodes)
+            r = rng.choice(ROLE_WORDS[node.role])
+            c = rng.choice(COLOR_SAY[self.facts.leaf_color[node.leaf]])
+            roles = self.role_nodes(nodes, node.role)
+            if all(self.facts.leaf_color[nodes[i].leaf] == self.facts.leaf_color[node.leaf] for i in roles):
+                template = rng.choice(COLOR_REQUESTS)
+                return template.format(a=_article(c), c=c, r=r, rs=_plural(r)), {}
+        return rng.choice(NO_CHANGE_REQUESTS), {}
+
+    def color_clause(self, nodes, role, exclude_colors=()):
+        rng = self.rng
+        current = {self.facts.leaf_color[nodes[i].leaf] for i in self.role_nodes(nodes, role)}
+        options = [c for c in self.facts.colors if c not in exclude_colors]
+        if rng.random() < 0.85:
+            options = [c for c in options if c not in current] or options
+        color = rng.choice(options)
+        side = None
+        sided = [n.side for n in nodes if n.role == role and n.side]
+        if sided and rng.random() < 0.3:
+            side = rng.choice(sided)
+        r = rng.choice(ROLE_WORDS[role])
+        return color, side, r
+
+    def request_color(self, nodes, roles=None):
+        rng = self.rng
+        roles = roles or rng.sample(["flooring", "supporting", "sheltering"], k=rng.choice([1, 1, 1, 2, 2, 3]))
+        clauses, targets = [], {}
+        for n, role in enumerate(roles):
+            color, side, r = self.color_clause(nodes, role)
+            c = rng.choice(COLOR_SAY[color])
+            for i in self.role_nodes(nodes, role, side):
+                targets[i] = {"color": color}
+            rword = f"{side} {r}" if side else r
+            plural = rword if side else _plural(r)
+            if n == 0:
+                if side:
+                    template = rng.choice(["Make the {r} {c}.", "I want the {r} to be {c}.", "Change the {r} to {c}.",
+                                           "Build it with {a} {c} {r}.", "the {r} should be {c}"])
+                else:
+                    template = rng.choice(COLOR_REQUESTS)
+                clauses.append(template.format(a=_article(c), c=c, r=rword, rs=plural).rstrip(".?"))
+            else:
+                form = rng.choice(["{a} {c} {r}", "{c} {rs}", "make the {r} {c}", "the {r} {c}"])
+                clauses.append(form.format(a=_article(c), c=c, r=rword, rs=plural))
+        text = clauses[0]
+        for clause in clauses[1:]:
+            text += rng.choice(MULTI_JOIN) + clause
+        untouched = [r for r in ("flooring", "supporting", "sheltering") if r not in roles]
+        if untouched and rng.random() < 0.25:
+            r = rng.choice(ROLE_WORDS[rng.choice(untouched)])
+            keep = rng.choice(KEEP_CLAUSES).format(r=r, rs=_plural(r))
+            text = rng.choice([f"{text}, but {keep}", f"{keep.capitalize()} but {text[:1].lower() + text[1:]}"])
+        return text + ".", targets
+
+    def reference_phrase(self, nodes, role) -> tuple[str, list[int]]:
+        """A way to refer to the nodes of a role: by object name, colour, shape or role."""
+        rng = self.rng
+        indices = self.role_nodes(nodes, role)
+        leaf = nodes[indices[0]].leaf
+        style = rng.choice(["full", "full", "color", "shape", "role", "role_color"])
+        color, shape = self.facts.leaf_color[leaf], self.facts.leaf_shape[leaf]
+        c, s = rng.choice(COLOR_SAY[color]), rng.choice(SHAPE_SAY[shape])
+        r = rng.choice(ROLE_WORDS[role])
+        if style == "full":
+            phrase, match = f"{c} {_plural(s)}", [i for i in indices if nodes[i].leaf == leaf]
+        elif style == "color":
+            phrase = f"{c} {_plural(rng.choice(['block', 'piece', 'one']))}"
+            match = [i for i, n in enumerate(nodes) if self.facts.leaf_color[n.leaf] == color and n.role == role]
+            if any(self.facts.leaf_color[n.leaf] == color and n.role != role for n in nodes):
+                phrase, match = f"{c} {_plural(r)}", [i for i in indices if self.facts.leaf_color[nodes[i].leaf] == color]
+        elif style == "shape":
+            phrase, match = _plural(s), [i for i in indices if self.facts.leaf_shape[nodes[i].leaf] == shape]
+            if any(self.facts.leaf_shape[n.leaf] == shape and n.role != role for n in nodes):
+                phrase = f"{_plural(s)} of the {r}"
+        elif style == "role":
+            phrase, match = _plural(r), indices
+        else:
+            phrase, match = f"{c} {_plural(r)}", [i for i in indices if self.facts.leaf_color[nodes[i].leaf] == color]
+        return phrase, match
+
+    def target_phrase(self, role, exclude_leaf) -> tuple[str, dict]:
+        rng = self.rng
+        options = [l for l in self.by_role[role] if l != exclude_leaf]
+        leaf = rng.choice(options)
+        color, shape = self.facts.leaf_color[leaf], self.facts.leaf_shape[leaf]
+        c, s = rng.choice(COLOR_SAY[color]), rng.choice(SHAPE_SAY[shape])
+        if rng.random() < 0.7:
+            return (f"{c} {s}", f"{c} {_plural(s)}"), {"color": color, "shape": shape}
+        g = rng.choice(["ones", "pieces", "blocks"])
+        exclude_color = self.facts.leaf_color[exclude_leaf]
+        color = rng.choice([x for x in self.facts.colors if x != exclude_color])
+        c = rng.choice(COLOR_SAY[color])
+        return (f"{c} {g}", f"{c} {g}"), {"color": color}
+
+    def request_replace(self, nodes, roles=None):
+        rng = self.rng
+        roles = roles or [rng.choice(["flooring", "supporting", "sheltering"])]
+        clauses, targets = [], {}
+        for role in roles:
+            ref, match = self.reference_phrase(nodes, role)
+            (tgt, tgts), target = self.target_phrase(role, nodes[match[0]].leaf if match else nodes[0].leaf)
+            template = rng.choice(REPLACE_REQUESTS)
+            clauses.append(template.format(ref=ref, tgt=tgt, tgts=tgts).rstrip("."))
+            for i in match:
+                targets[i] = target
+        text = clauses[0]
+        for clause in clauses[1:]:
+            text += rng.choice([" and ", ", and ", ". Also "]) + clause[:1].lower() + clause[1:]
+        return text + ".", targets
+
+    def request_shape(self, nodes):
+        rng = self.rng
+        role = rng.choice(["flooring", "supporting"])
+        current = {self.facts.leaf_shape[nodes[i].leaf] for i in self.role_nodes(nodes, role)}
+        shapes = [s for s in self.shapes_by_role[role] if s not in current] or self.shapes_by_role[role]
+        shape = rng.choice(shapes)
+        r = rng.choice(ROLE_WORDS[role])
+        tgts = _plural(rng.choice(SHAPE_SAY[shape]))
+        template = rng.choice(SHAPE_REQUESTS)
+        return template.format(tgts=tgts, r=r, rs=_plural(r)), {i: {"shape": shape} for i in self.role_nodes(nodes, role)}
+
+    def request_mixed(self, nodes):
+        rng = self.rng
+        first, second = rng.sample(["flooring", "supporting", "sheltering"], k=2)
+        text1, targets1 = self.request_replace(nodes, [first])
+        text2, targets2 = self.request_color(nodes, [second])
+        text2 = text2[:1].lower() + text2[1:]
+        return f"{text1.rstrip('.')} and {text2}", {**targets1, **targets2}
+
+
+def generate(facts: DomainFacts, n_examples: int, seed: int) -> list[NodeExample]:
+    generator = HouseGenerator(facts, seed)
+    out: list[NodeExample] = []
+    while len(out) < n_examples:
+        out.extend(generator.sample())
+    return out[:n_examples]
+
+
+def to_rows(examples: list[NodeExample]) -> list[dict]:
+    return [asdict(e) for e in examples]

@@ -1,0 +1,47 @@
+"""`hiviscont goals`: the language side alone on study sessions, written to DIR/goals.json."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from pathlib import Path
+
+
+def _goals(args: argparse.Namespace) -> int:
+    import torch
+
+    from hiviscont.language.commands import default_classifier_dir
+    from hiviscont.language.node_classifier import NodeClassifier
+    from hiviscont.tasks.scene_graph import write_text_atomic
+    from hiviscont.tasks.session_goals import evaluate_sessions, load_session_dicts
+
+    torch.set_num_threads(args.threads)
+    classifier_dir = Path(args.classifier) if args.classifier else default_classifier_dir()
+    try:
+        classifier = NodeClassifier.load(classifier_dir, Path(args.encoder) if args.encoder else None)
+    except (FileNotFoundError, ValueError) as error:
+        print(f"goals: {error}")
+        return 2
+    sessions = load_session_dicts([Path(p) for p in args.sessions])
+    if not sessions:
+        print("goals: no sessions found in " + " ".join(args.sessions))
+        return 2
+    result = evaluate_sessions(sessions, classifier)
+    result["classifier"] = str(classifier_dir)
+    out = Path(args.out)
+    write_text_atomic(out / "goals.json", json.dumps(result, indent=2) + "\n")
+    for session in result["sessions"]:
+        wrong = [n["index"] for n in session["nodes"] if not n["correct"]]
+        print(f"{session['id']}: node accuracy {session['node_accuracy']:.2f}" + (f" (wrong nodes {wrong})" if wrong else ""))
+    print(f"node_accuracy {result['node_accuracy']:.4f} over {result['node_count']} nodes -> {out / 'goals.json'}")
+    return 0
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("goals", help="goal graphs of study sessions from language alone")
+    parser.add_argument("--sessions", nargs="+", required=True, help="session YAML files or directories")
+    parser.add_argument("--out", required=True, help="output directory for goals.json")
+    parser.add_argument("--classifier", default="", help="node classifier checkpoint directory")
+    parser.add_argument("--encoder", default="", help="override the encoder directory of the checkpoint")
+    parser.add_argument("--threads", type=int, default=1)
+    parser.set_defaults(handler=_goals)

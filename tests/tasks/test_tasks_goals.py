@@ -1,0 +1,82 @@
+"""Goal inference and object choice with a given node classifier (predictions fixed per node)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from hiviscont.language.vocabulary import DomainFacts
+from hiviscont.tasks.goals import NodePrediction, choose_object, infer_goal_graph, oracle_score
+from hiviscont.tasks.scene_graph import SceneGraph, SceneNode
+from hiviscont.tasks.session_goals import evaluate_session
+
+
+class FixedClassifier:
+    """Changes the nodes whose context mentions `role_word`, to `concepts`."""
+
+    def __init__(self, role_word: str, concepts: dict):
+        self.role_word, self.concepts = role_word, concepts
+
+    def predict(self, contexts, request):
+        return [NodePrediction(True, 0.9, self.concepts) if self.role_word in c else NodePrediction(False, 0.1, {})
+                for c in contexts]
+
+
+def house_graph() -> SceneGraph:
+    graph = SceneGraph.with_origin()
+    for i, (leaf, say) in enumerate([("blue_square_tile", "the floor"), ("red_short_rectangular_block", "a pillar"),
+                                     ("yellow_curve_block", "the roof")], start=1):
+        graph.nodes.append(SceneNode(index=i, description=say, object_type=leaf, reference=i - 1, relation="top"))
+    return graph
+
+
+def test_unchanged_nodes_keep_their_concept_and_changed_nodes_get_extracted_ones():
+    facts = DomainFacts.load("house")
+    goal = infer_goal_graph(house_graph(), "a green roof", FixedClassifier("roof", {"color": "green", "affordance": "sheltering", "shape": None}), facts)
+    assert goal.kind == "goal" and goal.request == "a green roof"
+    assert [n.changed for n in goal.objects] == [False, False, True]
+    assert [n.concepts for n in goal.objects] == [["blue_square_tile"], ["red_short_rectangular_block"],
+                                                  ["green", "sheltering"]]
+    # colour + shape name one leaf
+    goal = infer_goal_graph(house_graph(), "replace the floor", FixedClassifier("floor", {"color": "red", "affordance": "flooring", "shape": "square_block"}), facts)
+    assert goal.objects[0].concepts == ["red_square_block", "red", "flooring"]
+    # a shape alone keeps the demonstrated colour
+    goal = infer_goal_graph(house_graph(), "cubes for the floor", FixedClassifier("floor", {"color": None, "affordance": "flooring", "shape": "square_block"}), facts)
+    assert goal.objects[0].concepts == ["blue_square_block"]
+    # a "change" to exactly what was demonstrated is no change
+    goal = infer_goal_graph(house_graph(), "a yellow roof", FixedClassifier("roof", {"color": "yellow", "affordance": "sheltering", "shape": "curve_block"}), facts)
+    assert goal.objects[2].changed is False
+
+
+def test_choice_uses_joint_probability_each_object_once_and_refuses_when_nothing_fits():
+    facts = DomainFacts.load("house")
+    inventory = {"a": "green_curve_block", "b": "green_square_tile", "c": "yellow_curve_block", "d": "green_curve_block"}
+    score = oracle_score(inventory, facts)
+    first = choose_object(list(inventory), ["green", "sheltering"], score)
+    assert first.detection_id in ("a", "d")
+    second = choose_object(list(inventory), ["green", "sheltering"], score, used={first.detection_id})
+    assert second.detection_id in ("a", "d") and second.detection_id != first.detection_id
+    none = choose_object(list(inventory), ["green", "sheltering"], score, used={"a", "d"})
+    assert none.detection_id is None and "green and sheltering" in none.message
+
+    def soft(ids, concepts):  # a concept learner's probabilities: joint = product
+        table = {"x": [0.9, 0.5], "y": [0.6, 0.95]}
+        return np.array([table[i] for i in ids])
+
+    assert choose_object(["x", "y"], ["green", "sheltering"], soft).detection_id == "y"
+
+
+def test_session_scoring_with_a_given_classifier():
+    session = {
+        "id": "t", "domain": "house",
+        "demonstration": [
+            {"object": "blue_square_tile", "place": {"reference": 0, "relation": "top right"}, "say": "floor"},
+            {"object": "yellow_curve_block", "place": {"reference": 1, "relation": "top"}, "say": "the roof"},
+        ],
+        "request": {"say": "a green roof"},
+        "inventory": ["blue_square_tile", "green_square_tile", "green_curve_block", "yellow_curve_block"],
+        "expected": ["blue_square_tile", "green_curve_block"],
+    }
+    good = evaluate_session(session, FixedClassifier("roof", {"color": "green", "affordance": "sheltering", "shape": None}))
+    assert good["node_accuracy"] == 1.0
+    bad = evaluate_session(session, FixedClassifier("roof", {"color": "green", "affordance": None, "shape": None}))
+    assert bad["node_accuracy"] == 0.5  # "green" alone is ambiguous: the first green object is a tile
