@@ -18,8 +18,8 @@ DEFAULT_MODELS = "hiviscont,falcon"
 # Where the trainers of other areas are looked for (first one present wins). The concepts area
 # trains a model's study-split memory; the language area trains the scene-graph node classifier.
 STUDY_MEMORY_TRAINERS = (("hiviscont.concepts.memories", "train_study_memories"),)
-NODE_CLASSIFIER_TRAINERS = (("hiviscont.language.node_classifier", "ensure_node_classifier"),
-                            ("hiviscont.language.classifier", "ensure_node_classifier"))
+# The language area's own command trains the classifier where the task node loads it from.
+NODE_CLASSIFIER_COMMAND = "train-node-classifier"
 
 
 def _models(text: str) -> list[str]:
@@ -124,6 +124,28 @@ def install_memory(trained: Path, target: Path) -> None:
     shutil.rmtree(staging, ignore_errors=True)
 
 
+def _ensure_node_classifier(domain: str, force: bool) -> int | None:
+    """Train the node classifier with the language area's command unless it is cached.
+
+    Returns the command's exit code (0 when cached), or None when the command does not exist.
+    """
+    try:
+        from hiviscont.language.commands import default_classifier_dir
+    except ImportError:
+        return None
+    directory = default_classifier_dir()
+    if (directory / "config.json").exists() and (directory / "model.safetensors").exists() and not force:
+        print(f"train: node classifier {directory}: cached", flush=True)
+        return 0
+    from hiviscont.cli import main as cli_main
+
+    print(f"train: node classifier {directory}: training (`hiviscont {NODE_CLASSIFIER_COMMAND}`)", flush=True)
+    started = time.monotonic()
+    code = cli_main([NODE_CLASSIFIER_COMMAND, "--domain", domain, "--out", str(directory)])
+    print(f"train: node classifier done in {time.monotonic() - started:.0f} s", flush=True)
+    return code
+
+
 def _run_train(args: argparse.Namespace) -> int:
     if args.split != "study":
         print(f"train: only --split study is handled here (got {args.split!r}); the concepts area trains "
@@ -156,14 +178,12 @@ def _run_train(args: argparse.Namespace) -> int:
                 print(f"train: WARNING {model}'s memory was trained on synthetic stand-in images, not on "
                       f"renders of the simulator's blocks; the study needs rendered data "
                       f"(retrain with --force once hiviscont.domains.dataset provides it)", file=sys.stderr)
-    ensure_classifier = _resolve(NODE_CLASSIFIER_TRAINERS)
-    if ensure_classifier is None:
-        missing.append("the node-classifier trainer (" + " or ".join(f"{m}.{f}" for m, f in NODE_CLASSIFIER_TRAINERS)
-                       + ") from the language area")
-    else:
-        started = time.monotonic()
-        path = ensure_classifier(config=args.config, force=args.force)
-        print(f"train: node classifier {path} ({time.monotonic() - started:.0f} s)")
+    classifier_status = _ensure_node_classifier(args.domain, args.force)
+    if classifier_status is None:
+        missing.append(f"the node classifier's trainer (`hiviscont {NODE_CLASSIFIER_COMMAND}`, language area)")
+    elif classifier_status != 0:
+        print(f"train: `hiviscont {NODE_CLASSIFIER_COMMAND}` failed ({classifier_status})", file=sys.stderr)
+        status = classifier_status
     if missing:
         print("train: not available yet: " + "; ".join(missing), file=sys.stderr)
         status = 3
