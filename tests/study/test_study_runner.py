@@ -132,8 +132,12 @@ def test_failures_are_recorded_and_scored():
     hang = run_session(ScriptedGraph(plan, "hang"), plan, "falcon", FAST, log=lambda _: None)
     assert not hang.record.success and "build timed out after 1 s" in hang.record.error
     assert hang.record.built == [None] * 6 and hang.record.node_accuracy == 0.0
-    deaf = run_session(ScriptedGraph(plan, "deaf"), plan, "falcon", FAST, log=lambda _: None)
+    deaf_graph = ScriptedGraph(plan, "deaf")
+    deaf = run_session(deaf_graph, plan, "falcon", FAST, log=lambda _: None)
     assert "did not reach 1 nodes" in deaf.record.error and not deaf.record.success
+    assert sum(call.startswith("say I start") for call in deaf_graph.calls) == 2  # said once more
+    # The demonstration objects still on the table are not taken for a build.
+    assert deaf.record.built == [None] * 6 and deaf.record.node_accuracy == 0.0
     wrong = run_session(ScriptedGraph(plan, "wrong_roof"), plan, "falcon", FAST, log=lambda _: None)
     assert wrong.record.error == "" and wrong.record.node_accuracy == pytest.approx(4 / 6)
 

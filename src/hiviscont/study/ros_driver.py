@@ -96,6 +96,7 @@ class RosStudyGraph:
         self._scene_graph: dict | None = None
         self._goal_graph: dict | None = None
         self._statuses: list[dict] = []
+        self._said_at = 0  # index into _statuses when the last sentence was said
         self._node.create_subscription(SceneGraph, "/task/scene_graph", self._on_scene_graph, latched,
                                        callback_group=group)
         self._node.create_subscription(SceneGraph, "/task/goal_graph", self._on_goal_graph, latched,
@@ -213,6 +214,7 @@ class RosStudyGraph:
         self._call("/sim/reset", self._types["ResetSimulation"].Request(seed=int(seed)))
         with self._lock:
             self._statuses.clear()
+            self._said_at = 0
 
     def spawn(self, objects: Sequence[SpawnPose | InventoryItem]) -> None:
         from hiviscont_msgs.msg import ObjectState
@@ -246,6 +248,8 @@ class RosStudyGraph:
         self._call("/task/finish_demonstration", self._types["Trigger"].Request())
 
     def say(self, text: str) -> None:
+        with self._lock:
+            self._said_at = len(self._statuses)
         self._utterance.publish(self._string(data=text))
 
     def _demonstrated_nodes(self) -> int:
@@ -258,6 +262,12 @@ class RosStudyGraph:
         deadline = time.monotonic() + timeout_s
         with self._lock:
             while self._demonstrated_nodes() < count:
+                # The task node answers a sentence it could not pair with an object with a
+                # "demonstrating" status for no node (node_index 0): no need to wait it out.
+                refusals = [s for s in self._statuses[self._said_at:]
+                            if s["state"] == "demonstrating" and s["node_index"] == 0]
+                if refusals:
+                    raise GraphError(f"node {count} not recorded: {refusals[-1]['message']}")
                 left = deadline - time.monotonic()
                 if left <= 0:
                     statuses = [s["message"] for s in self._statuses[-2:] if s["message"]]

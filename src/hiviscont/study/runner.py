@@ -91,6 +91,8 @@ class RunnerTimeouts:
     scene_node_s: float = 30.0  # one demonstration node recorded after its sentence
     build_s: float = 150.0  # the whole build after the request
     settle_s: float = 0.3  # after spawning, so the cameras publish a frame with the new objects
+    # A participant whose sentence the robot did not pair with the new object says it again.
+    demonstration_repeats: int = 1
 
 
 @dataclass
@@ -104,6 +106,7 @@ class SessionRun:
     teach_message: str = ""
     build: BuildOutcome | None = None
     phases_s: dict[str, float] = field(default_factory=dict)
+    demonstration_repeats: int = 0
 
 
 def _phase(log: Callable[[str], None], session_id: str, text: str) -> None:
@@ -120,6 +123,8 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     scene_graph = goal = None
     teach_message = ""
     build = None
+    repeats = 0
+    reached_request = False
     mark = time.monotonic()
 
     def lap(name: str) -> None:
@@ -136,8 +141,17 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
             graph.spawn([pose])
             time.sleep(timeouts.settle_s)
-            graph.say(step.say)
-            scene_graph = graph.wait_scene_graph_nodes(index, timeouts.scene_node_s)
+            for attempt in range(timeouts.demonstration_repeats + 1):
+                graph.say(step.say)
+                try:
+                    scene_graph = graph.wait_scene_graph_nodes(index, timeouts.scene_node_s)
+                    break
+                except GraphError as failure:
+                    if attempt == timeouts.demonstration_repeats:
+                        raise
+                    repeats += 1
+                    _phase(log, session.id, f"  node {index}: {failure}; saying it again")
+                    time.sleep(timeouts.settle_s)
             node = _scene_node(scene_graph, index)
             _phase(log, session.id, f"  node {index}: placed {step.object_type}, said {step.say!r} -> "
                    f"recorded {node.get('object_type', '?')} {node.get('relation', '')} of "
@@ -160,6 +174,7 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         graph.remove_all()
         graph.spawn(plan.inventory)
         time.sleep(timeouts.settle_s)
+        reached_request = True
         _phase(log, session.id, f"request: {session.request_say!r} ({len(plan.inventory)} objects in the pick area)")
         build = graph.request_build(session.request_say, timeouts.build_s)
         goal = graph.goal_graph()
@@ -180,15 +195,18 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         _phase(log, session.id, f"error: {failure}")
 
     placed: list[PlacedObject] = []
-    try:
-        placed = graph.ground_truth()
-    except GraphError as failure:
-        error = _join(error, f"ground truth unavailable: {failure}")
-    score = score_build(session, placed, workcell)
+    if reached_request:  # before the request the task area holds the demonstration, not a build
+        try:
+            placed = graph.ground_truth()
+        except GraphError as failure:
+            error = _join(error, f"ground truth unavailable: {failure}")
+    # Only inventory objects can have been built with; anything else is not the robot's doing.
+    inventory_names = {item.name for item in plan.inventory}
+    score = score_build(session, [item for item in placed if item.name in inventory_names], workcell)
     record = record_from_score(score, error=error, wall_s=round(time.monotonic() - started, 2))
     _phase(log, session.id, f"{model}: {'SUCCESS' if record.success else 'failure'}, node accuracy "
            f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
-    return SessionRun(record, placed, scene_graph, goal, teach_message, build, phases)
+    return SessionRun(record, placed, scene_graph, goal, teach_message, build, phases, repeats)
 
 
 def describe_build(goal: dict | None, build: BuildOutcome) -> list[str]:
@@ -377,7 +395,8 @@ def _session_json(run: SessionRun) -> dict:
     record = run.record
     return {"id": record.session_id, "success": record.success, "node_accuracy": record.node_accuracy,
             "expected": record.expected, "built": record.built, "error": record.error,
-            "wall_s": record.wall_s, "phases_s": run.phases_s, "figure": record.figure,
+            "wall_s": record.wall_s, "phases_s": run.phases_s,
+            "demonstration_repeats": run.demonstration_repeats, "figure": record.figure,
             "teach_message": run.teach_message,
             "build_state": run.build.state if run.build else None,
             "build_message": run.build.message if run.build else None,
