@@ -28,13 +28,13 @@ def min_jerk(tau: float) -> float:
 @dataclass(frozen=True)
 class MotionConfig:
     control_hz: float = 100.0
-    linear_speed: float = 0.25  # mean Cartesian speed of a free move (m/s)
-    slow_linear_speed: float = 0.08  # descents, lifts and retreats near objects
-    angular_speed: float = 1.5  # mean rotation speed (rad/s)
+    linear_speed: float = 0.35  # mean Cartesian speed of a free move (m/s)
+    slow_linear_speed: float = 0.12  # descents, lifts and retreats near objects
+    angular_speed: float = 2.0  # mean rotation speed (rad/s)
     min_duration: float = 0.3
     settle_position_tolerance: float = 5e-4
     settle_timeout: float = 0.6
-    joint_speed_fraction: float = 0.4  # joint moves run at this fraction of the FR3 limits
+    joint_speed_fraction: float = 0.5  # joint moves run at this fraction of the FR3 limits
 
 
 @dataclass
@@ -116,8 +116,10 @@ class ArmController:
         return max(distance / linear_speed, angle / self.config.angular_speed, self.config.min_duration)
 
     def move_to(self, goal: np.ndarray, linear_speed: float | None = None,
-                gripper: float | None = None) -> float:
-        """Min-jerk Cartesian move of the TCP to goal (4x4); returns the final TCP position error."""
+                gripper: float | None = None, settle: bool = True) -> float:
+        """Min-jerk Cartesian move of the TCP to goal (4x4); returns the final TCP position error.
+
+        settle=False for via points: the next move starts while the servos still catch up."""
         start = self.ik.tcp_pose()
         duration = self.duration_for(start, goal, linear_speed or self.config.linear_speed)
         slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]])))
@@ -126,6 +128,8 @@ class ArmController:
             s = min_jerk(k / steps)
             target = pose_matrix(start[:3, 3] + s * (goal[:3, 3] - start[:3, 3]), slerp(s).as_matrix())
             self._control_step(self.ik.step_towards(target, self.dt), gripper)
+        if not settle:
+            return float(np.linalg.norm(self.sim.tcp_pose()[0] - goal[:3, 3]))
         return self.settle(goal, gripper)
 
     def settle(self, goal: np.ndarray, gripper: float | None = None) -> float:

@@ -238,17 +238,22 @@ class PickPlaceSkill:
         cfg = self.config
         ctrl = self.controller
         x, y, _ = estimate.position
-        hand_yaw = self._hand_yaw_for(estimate.yaw)
-        rotation = tcp_down_rotation(hand_yaw)
         grasp_z = self._grasp_tcp_z(estimate)
-        grasp = pose_matrix((x, y, grasp_z), rotation)
-        above = pose_matrix((x, y, grasp_z + cfg.approach_height), rotation)
-        reason = self._reachable([above, grasp])
+        preferred = self._hand_yaw_for(estimate.yaw)
+        # Either jaw orientation grips a block; try the other one if the first is out of reach.
+        reason = ""
+        for hand_yaw in (preferred, wrap_angle(preferred + math.pi)):
+            rotation = tcp_down_rotation(hand_yaw)
+            grasp = pose_matrix((x, y, grasp_z), rotation)
+            above = pose_matrix((x, y, grasp_z + cfg.approach_height), rotation)
+            reason = self._reachable([above, grasp])
+            if not reason:
+                break
         if reason:
             return "unreachable", reason, None
         if self.before_grasp is not None:
             self.before_grasp(attempt)
-        ctrl.move_to(above, gripper=GRIPPER_OPEN)
+        ctrl.move_to(above, gripper=GRIPPER_OPEN, settle=False)
         ctrl.move_to(grasp, linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN)
         ctrl.hold(cfg.close_time_s, gripper=0.0)
         opening = self.sim.gripper_opening()
@@ -259,7 +264,7 @@ class PickPlaceSkill:
         name = next(iter(touching))
         z_before = self.sim.object_pose(name).position[2]
         lift = pose_matrix((x, y, grasp_z + cfg.lift_check_height), rotation)
-        ctrl.move_to(lift, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
+        ctrl.move_to(lift, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0, settle=False)
         risen = self.sim.object_pose(name).position[2] - z_before
         if risen < 0.7 * cfg.lift_check_height or self.sim.gripper_opening() < MIN_GRASP_OPENING:
             self._release_and_rise(above)
@@ -271,7 +276,8 @@ class PickPlaceSkill:
 
     def _release_and_rise(self, above: np.ndarray) -> None:
         self.controller.hold(0.3, gripper=GRIPPER_OPEN)
-        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=GRIPPER_OPEN,
+                                settle=False)
 
     def _transport_and_place(self, request: PickPlaceRequest, name: str, grasp: dict) -> ObjectPose:
         cfg = self.config
@@ -288,12 +294,12 @@ class PickPlaceSkill:
         place = pose_matrix((px, py, tcp_z), rotation)
         carry_z = max(cfg.transport_height, tcp_z + cfg.approach_height)
         tcp_now = self.sim.tcp_pose()[0]
-        ctrl.move_to(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0)
-        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation), gripper=0.0)
+        ctrl.move_to(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, settle=False)
+        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation), gripper=0.0, settle=False)
         ctrl.move_to(place, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
         ctrl.hold(0.3, gripper=GRIPPER_OPEN)
         ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation),
-                     linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+                     linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN, settle=False)
         self._go_home()
         return self.sim.object_pose(name)
 
