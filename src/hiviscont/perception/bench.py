@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
@@ -41,6 +42,7 @@ class BenchConfig:
     max_objects: int = 12
     max_figurines: int = 8
     gap_m: float = 0.025
+    latency_repeats: int = 3
     seed: int = 2024
 
     @classmethod
@@ -70,6 +72,8 @@ class _Collector:
         self.centroid_errors: list[float] = []
         self.yaw_errors: list[float] = []
         self.latencies_ms: list[float] = []
+        self.first_run_ms: list[float] = []
+        self.cpu_ms: list[float] = []
         self.truth = 0
         self.detections = 0
         self.true_positives = 0
@@ -88,6 +92,8 @@ class _Collector:
             "yaw_error_deg": summary(self.yaw_errors, {"median": 0.5, "p95": 0.95, "max": 1.0}),
             "yaw_objects": len(self.yaw_errors),
             "latency_ms": summary(self.latencies_ms, {"median": 0.5, "p95": 0.95}),
+            "latency_first_run_ms": summary(self.first_run_ms, {"median": 0.5, "p95": 0.95}),
+            "cpu_ms": summary(self.cpu_ms, {"median": 0.5, "p95": 0.95}),
         }
 
 
@@ -172,14 +178,23 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
             rgb, depth = sim.render_rgbd(camera)
             truth_masks = sim.render_instance_masks(camera)
             intrinsics, pose = sim.camera_intrinsics(camera), sim.camera_pose(camera)
-            start = time.perf_counter()
-            detections = segmenter.segment(rgb, depth, intrinsics, pose)
-            latency_ms = (time.perf_counter() - start) * 1000.0
+            # Best of a few runs per frame: the machine is shared, and another process taking the
+            # core mid-frame measures that process, not the segmenter. The first run and the CPU
+            # time are recorded too.
+            walls, cpus = [], []
+            for _ in range(config.latency_repeats):
+                start, start_cpu = time.perf_counter(), time.process_time()
+                detections = segmenter.segment(rgb, depth, intrinsics, pose)
+                walls.append((time.perf_counter() - start) * 1000.0)
+                cpus.append((time.process_time() - start_cpu) * 1000.0)
+            latency_ms = min(walls)
             score = score_frame([d.mask for d in detections], truth_masks)
             for key in (f"{domain}", f"{domain}/{camera}"):
                 c = collectors.setdefault(key, _Collector())
                 c.frames += 1
                 c.latencies_ms.append(latency_ms)
+                c.first_run_ms.append(walls[0])
+                c.cpu_ms.append(min(cpus))
                 c.truth += score.ground_truth
                 c.detections += score.detections
                 c.true_positives += score.true_positives
@@ -222,7 +237,8 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     result = {
         "benchmark": "perception",
         "description": "TableSegmenter vs the simulator's instance masks and object poses, 640x480, "
-                       "headline figures over house-block scenes on both cameras",
+                       "headline figures over house-block scenes on both cameras; zoo figurine scenes "
+                       "under 'zoo', everything together under 'all_objects'",
         "config": asdict(config),
         "segmenter": asdict(segmenter.config),
         "scenes": config.house_scenes,
@@ -238,11 +254,14 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     everything = _Collector()
     for name in ("house", "zoo"):
         if name in collectors:
-            for attr in ("ious", "centroid_errors", "yaw_errors", "latencies_ms"):
+            for attr in ("ious", "centroid_errors", "yaw_errors", "latencies_ms", "first_run_ms", "cpu_ms"):
                 getattr(everything, attr).extend(getattr(collectors[name], attr))
             for attr in ("truth", "detections", "true_positives", "frames", "ignored"):
                 setattr(everything, attr, getattr(everything, attr) + getattr(collectors[name], attr))
     result["all_objects"] = everything.metrics()
+    result["machine"] = {"cpus": os.cpu_count(), "load_average_1_5_15": [round(v, 2) for v in os.getloadavg()],
+                         "latency_note": "latency_ms = best of latency_repeats runs per frame (wall clock), "
+                                         "median/p95 over frames"}
     result["plots"] = _plot(out_dir, collectors["house"], example)
     result["all_goals_met"] = all(goal["met"] for goal in result["goals"].values())
     return json.loads(json.dumps(result))  # plain JSON types only

@@ -100,13 +100,14 @@ class SegmenterConfig:
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
     plane_inlier_m: float = 0.002
     plane_iterations: int = 64
-    plane_sample_points: int = 4000
+    plane_sample_points: int = 2500
     plane_pixel_stride: int = 4
     min_table_points: int = 200
     # Region of interest on the table (base frame x, y); None = the work-cell table.
     roi_min_xy: tuple[float, float] | None = None
     roi_max_xy: tuple[float, float] | None = None
     height_quantile: float = 1.0          # 1.0 = max height; lower it for noisy sensors
+    rect_fill_min: float = 0.8            # below: irregular footprint, principal-axis rectangle
     crop_size: int = 64
     crop_padding: float = 0.15
     seed: int = 0
@@ -232,8 +233,7 @@ def _wrap_half_turn(angle: float) -> float:
     return float(np.pi / 2 if np.isclose(wrapped, -np.pi / 2) else wrapped)
 
 
-def footprint_of_points(plane_ab: np.ndarray) -> tuple[np.ndarray, float, float, float]:
-    """minAreaRect of in-plane points -> centre (2,), length >= width, yaw of the length axis."""
+def _min_area_rect(plane_ab: np.ndarray) -> tuple[np.ndarray, float, float, float]:
     rect = cv2.minAreaRect(plane_ab.astype(np.float32).reshape(-1, 1, 2))
     corners = cv2.boxPoints(rect).astype(np.float64)
     side_a = corners[1] - corners[0]
@@ -242,6 +242,42 @@ def footprint_of_points(plane_ab: np.ndarray) -> tuple[np.ndarray, float, float,
     long_side = side_a if len_a >= len_b else side_b
     yaw = _wrap_half_turn(float(np.arctan2(long_side[1], long_side[0])))
     return corners.mean(axis=0), max(len_a, len_b), min(len_a, len_b), yaw
+
+
+def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: float = 0.8,
+                        occupied_cells: int | None = None) -> tuple[np.ndarray, float, float, float]:
+    """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis.
+
+    Box-like footprints (the occupied area fills at least min_fill of the minimum-area rectangle)
+    use that rectangle, exact for blocks. Irregular ones (figurines: legs, necks, tails) use the
+    rectangle along the principal axis of the occupied area, which follows an animal's body axis
+    where the minimum-area rectangle would turn towards a neck or a tail.
+    """
+    centre, length, width, yaw = _min_area_rect(plane_ab)
+    if occupied_cells is not None and occupied_cells * cell_m * cell_m >= min_fill * length * width:
+        return centre, length, width, yaw  # box-like by the caller's cell count: skip the recount
+    cells = np.floor(plane_ab / cell_m).astype(np.int64)
+    first = cells.min(axis=0)
+    cells -= first
+    span = int(cells[:, 1].max()) + 1
+    occupied = np.unique(cells[:, 0] * span + cells[:, 1])
+    fill = occupied.size * cell_m * cell_m / max(length * width, 1e-12)
+    if fill >= min_fill or occupied.size < 10:
+        return centre, length, width, yaw
+    # Cell centres weigh the area evenly, however densely the camera sampled each part.
+    cell_centres = (np.stack([occupied // span, occupied % span], axis=1) + first + 0.5) * cell_m
+    mean = cell_centres.mean(axis=0)
+    _, vectors = np.linalg.eigh(np.cov((cell_centres - mean).T))
+    axis = vectors[:, 1]
+    principal = float(np.arctan2(axis[1], axis[0]))
+    rotation = np.array([[np.cos(principal), -np.sin(principal)], [np.sin(principal), np.cos(principal)]])
+    local = (plane_ab - mean) @ rotation
+    lo, hi = local.min(axis=0), local.max(axis=0)
+    centre = mean + rotation @ ((lo + hi) / 2)
+    extent = hi - lo
+    if extent[1] > extent[0]:
+        principal += np.pi / 2
+    return centre, float(extent.max()), float(extent.min()), _wrap_half_turn(principal)
 
 
 class DepthView:
@@ -322,10 +358,10 @@ class TableSegmenter:
         height = view.height_image(table)  # NaN where depth is invalid
 
         seeds, candidates = self._foreground(rgb, view, height, table)
-        labels, count = self._instances(view, table, seeds, candidates)
+        labels, count, seed_ab, cells = self._instances(view, table, seeds, candidates)
         if count == 0:
             return []
-        return self._describe(rgb, view, height, table, seeds, labels, count)
+        return self._describe(rgb, height, table, labels, count, np.flatnonzero(seeds), seed_ab, cells)
 
     def _rays(self, intrinsics: CameraIntrinsics) -> tuple[np.ndarray, np.ndarray]:
         if self._ray_cache is None or self._ray_cache[0] != intrinsics:
@@ -375,13 +411,15 @@ class TableSegmenter:
         return seeds, candidates
 
     def _instances(self, view: "DepthView", table: TablePlane, seeds: np.ndarray,
-                   candidates: np.ndarray) -> tuple[np.ndarray, int]:
-        """Label image (0 = background) from components of the seeds' top-down footprints."""
+                   candidates: np.ndarray) -> tuple[np.ndarray, int, np.ndarray, np.ndarray]:
+        """Label image (0 = background) from components of the seeds' top-down footprints, the
+        number of labels, the seeds' table-plane coordinates (in flatnonzero(seeds) order) and
+        the occupied grid cells of each label (1..count)."""
         config = self.config
         seed_index = np.flatnonzero(seeds)
         labels = np.zeros(seeds.size, dtype=np.int32)
         if seed_index.size < config.min_area_px:
-            return labels.reshape(seeds.shape), 0
+            return labels.reshape(seeds.shape), 0, np.zeros((0, 2), np.float32), np.zeros(0, np.int64)
         seed_ab = view.plane_coordinates(seed_index, table)
         cell = config.grid_cell_m
         pad = config.grid_dilation_cells + 2
@@ -427,10 +465,11 @@ class TableSegmenter:
                                     np.ones((2 * radius + 1,) * 2, np.uint8)).astype(np.int32).reshape(-1)
                 rim_labels[no_depth] = spread[rim_index[no_depth]]
             labels[rim_index] = rim_labels
-        return labels.reshape(seeds.shape), int(keep.sum())
+        return labels.reshape(seeds.shape), int(keep.sum()), seed_ab, area_cells[keep]
 
-    def _describe(self, rgb: np.ndarray, view: "DepthView", height: np.ndarray, table: TablePlane,
-                  seeds: np.ndarray, labels: np.ndarray, count: int) -> list[ObjectDetection]:
+    def _describe(self, rgb: np.ndarray, height: np.ndarray, table: TablePlane, labels: np.ndarray,
+                  count: int, seed_index: np.ndarray, seed_ab: np.ndarray, cells: np.ndarray
+                  ) -> list[ObjectDetection]:
         config = self.config
         flat_labels = labels.reshape(-1)
         index = np.flatnonzero(flat_labels)
@@ -438,17 +477,22 @@ class TableSegmenter:
         index = index[order]
         bounds = np.searchsorted(flat_labels[index], np.arange(1, count + 2))
         origin, e1, e2 = table.in_plane_axes()
-        flat_seeds = seeds.reshape(-1)
         flat_height = height.reshape(-1)
         width = labels.shape[1]
         min_height, _ = self._thresholds(table)
+
+        # Seed pixels (with their table-plane coordinates from _instances) grouped by label.
+        seed_labels = flat_labels[seed_index]
+        seed_order = np.argsort(seed_labels, kind="stable")
+        seed_index, seed_ab = seed_index[seed_order], seed_ab[seed_order]
+        seed_bounds = np.searchsorted(seed_labels[seed_order], np.arange(1, count + 2))
 
         found: list[tuple[tuple[float, float], dict]] = []
         for label in range(1, count + 1):
             pixels = index[bounds[label - 1]:bounds[label]]
             if pixels.size < config.min_area_px:
                 continue
-            seed_pixels = pixels[flat_seeds[pixels]]
+            seed_pixels = seed_index[seed_bounds[label - 1]:seed_bounds[label]]
             if seed_pixels.size < 3:
                 continue
             heights = flat_height[seed_pixels]
@@ -456,7 +500,9 @@ class TableSegmenter:
                 else float(heights.max())
             if top > config.max_object_height_m:
                 continue  # the arm or another tall fixture standing on the table
-            centre_ab, length, breadth, yaw = footprint_of_points(view.plane_coordinates(seed_pixels, table))
+            centre_ab, length, breadth, yaw = footprint_of_points(
+                seed_ab[seed_bounds[label - 1]:seed_bounds[label]], config.grid_cell_m, config.rect_fill_min,
+                occupied_cells=int(cells[label - 1]))
             centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
             rows, cols = pixels // width, pixels % width
             bbox = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
@@ -464,7 +510,7 @@ class TableSegmenter:
             confidence = float(np.clip((top - min_height) / (2.0 * min_height), 0.0, 1.0)
                                * np.clip(pixels.size / (4.0 * config.min_area_px), 0.0, 1.0))
             found.append(((float(centroid[0]), float(centroid[1])), dict(
-                pixels=(rows, cols), bbox=bbox, centroid=centroid,
+                pixels=(rows, cols), bbox=bbox, centroid=centroid, pixel_count=int(pixels.size),
                 footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
                 confidence=max(confidence, 0.05))))
 
@@ -490,7 +536,8 @@ class TableSegmenter:
                 id=number, bbox_xyxy=bbox, mask=mask,
                 crops=self._crops(rgb, mask, bbox),
                 centroid_base=np.asarray(item["centroid"], dtype=np.float64),
-                footprint=item["footprint"], confidence=item["confidence"], pixel_count=int(mask.sum())))
+                footprint=item["footprint"], confidence=item["confidence"],
+                pixel_count=item["pixel_count"] if self.refiner is None else int(mask.sum())))
         return detections
 
     def _crops(self, rgb: np.ndarray, mask: np.ndarray, bbox: tuple[int, int, int, int]) -> CropPair:
