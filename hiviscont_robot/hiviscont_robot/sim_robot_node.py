@@ -29,6 +29,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_srvs.srv import Trigger
 
+from hiviscont.domains.blocks import is_block
 from hiviscont.robot.controller import ArmController, RealTimePacer
 from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill,
                                         nearest_object_perceiver)
@@ -38,6 +39,7 @@ from hiviscont.robot.world import WorldConfig
 
 BASE_FRAME = "base"
 DEFAULT_ATTEMPTS = 3
+MAX_ATTEMPTS = 10
 WORKSPACE_Z = (-0.01, 0.5)
 
 
@@ -248,11 +250,13 @@ class SimRobotNode(Node):
         try:
             self._camera_for_perception = camera
             attempts = int(request.max_attempts) or int(self.get_parameter("default_max_attempts").value)
-            size = self._size_near((pick.x, pick.y, pick.z))
+            attempts = min(attempts, MAX_ATTEMPTS)
+            size, object_type = self._object_near((pick.x, pick.y, pick.z))
             estimate = ObjectEstimate((pick.x, pick.y, pick.z), float(request.pick_yaw), size)
             self.pacer.start(self.sim.time)
             result = self.skill.run(PickPlaceRequest(estimate, (place.x, place.y, place.z),
-                                                     float(request.place_yaw), attempts))
+                                                     float(request.place_yaw), attempts,
+                                                     yaw_symmetric=object_type is None or is_block(object_type)))
         except Exception as error:  # noqa: BLE001 - the node must keep serving
             self.get_logger().error(f"pick_place failed: {error!r}")
             response.success, response.failure_reason = False, "invalid"
@@ -269,9 +273,16 @@ class SimRobotNode(Node):
         self.get_logger().info(f"pick_place: {result.message} ({result.failure_reason or 'ok'})")
         return response
 
-    def _size_near(self, position) -> tuple[float, float, float] | None:
-        nearest = nearest_object_perceiver(self.sim, radius=0.03)(ObjectEstimate(position, 0.0))
-        return nearest.size if nearest is not None else None
+    def _object_near(self, position) -> tuple[tuple[float, float, float] | None, str | None]:
+        """Size and type of the object the simulated perception sees at the pick position."""
+        best, best_distance = None, 0.03
+        for pose in self.sim.ground_truth():
+            distance = math.dist(pose.position[:2], position[:2])
+            if distance < best_distance:
+                best, best_distance = pose, distance
+        if best is None:
+            return None, None
+        return self.sim.object_size(best.name), best.object_type
 
     def _on_home(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         if not self._motion.acquire(blocking=False):

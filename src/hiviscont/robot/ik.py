@@ -92,8 +92,11 @@ class ArmIK:
             self.configuration.update(self._full(arm_q))
         return self.configuration.get_transform_frame_to_world(TCP_SITE, "site").as_matrix()
 
-    def step_towards(self, target_pose: np.ndarray, dt: float, iterations: int = 2) -> np.ndarray:
-        """Move the IK configuration towards target_pose for dt seconds; returns the arm q."""
+    def step_towards(self, target_pose: np.ndarray, dt: float, iterations: int = 2,
+                     record: bool = True) -> np.ndarray:
+        """Move the IK configuration towards target_pose for dt seconds; returns the arm q.
+
+        record: keep the solve times in self.stats (the control loop's; static solves opt out)."""
         target = mink.SE3.from_matrix(target_pose)
         self.frame_task.set_target(target)
         sub_dt = dt / iterations
@@ -101,7 +104,8 @@ class ArmIK:
             start = time.perf_counter()
             velocity = mink.solve_ik(self.configuration, self.tasks, sub_dt, self.config.solver,
                                      damping=self.config.damping, limits=self.limits)
-            self.stats.solve_times_ms.append((time.perf_counter() - start) * 1e3)
+            if record:
+                self.stats.solve_times_ms.append((time.perf_counter() - start) * 1e3)
             self.configuration.integrate_inplace(velocity, sub_dt)
         return self.q
 
@@ -120,7 +124,7 @@ class ArmIK:
         self.configuration.update(self._full(start_q))
         ok = False
         for _ in range(max_iterations):
-            self.step_towards(target_pose, dt, iterations=1)
+            self.step_towards(target_pose, dt, iterations=1, record=False)
             pos_err, rot_err = self.pose_error(target_pose)
             if pos_err < tolerance[0] and rot_err < tolerance[1]:
                 ok = True

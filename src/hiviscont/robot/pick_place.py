@@ -42,6 +42,7 @@ class PickPlaceRequest:
     place_position: tuple[float, float, float]
     place_yaw: float
     max_attempts: int = 3
+    yaw_symmetric: bool = True  # the object looks the same turned by 180 degrees (house blocks)
 
 
 @dataclass
@@ -66,7 +67,6 @@ class SkillConfig:
     close_time_s: float = 0.5
     release_drop: float = 0.001  # place the object this far above its target before releasing
     reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
-    yaw_symmetric: bool = True  # blocks look the same turned by 180 degrees
 
 
 Perceive = Callable[[ObjectEstimate], ObjectEstimate | None]
@@ -286,7 +286,7 @@ class PickPlaceSkill:
         # twin closest to the grasp yaw so the wrist turns as little as possible.
         delta = wrap_angle(grasp["hand_yaw"] - grasp["object_yaw"])
         place_hand_yaw = wrap_angle(request.place_yaw + delta)
-        if cfg.yaw_symmetric:
+        if request.yaw_symmetric:
             place_hand_yaw = self._hand_yaw_for(place_hand_yaw, reference=grasp["hand_yaw"])
         rotation = tcp_down_rotation(place_hand_yaw)
         px, py, pz = (float(v) for v in request.place_position)
