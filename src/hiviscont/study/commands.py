@@ -40,6 +40,17 @@ def _memory_overrides(items: list[str]) -> dict[str, Path]:
     return overrides
 
 
+def _node_parameters(items: list[str] | None) -> dict[str, dict[str, str]]:
+    parameters: dict[str, dict[str, str]] = {}
+    for item in items or []:
+        executable, _, assignment = item.partition(":")
+        name, _, value = assignment.partition("=")
+        if not executable or not name or not value:
+            raise SystemExit(f"--param expects EXECUTABLE:NAME=VALUE, got {item!r}")
+        parameters.setdefault(executable, {})[name] = value
+    return parameters
+
+
 def _run_study(args: argparse.Namespace) -> int:
     from hiviscont.study.runner import (RunnerTimeouts, StudyConfig, check_entries, run_study_live,
                                         study_memory_path)
@@ -70,7 +81,8 @@ def _run_study(args: argparse.Namespace) -> int:
             return 2
     config = StudyConfig(models=args.models, out_dir=out_dir,
                          timeouts=RunnerTimeouts(build_s=args.timeout, ready_s=args.ready_timeout),
-                         real_time_factor=args.real_time_factor, memory_paths=memories)
+                         real_time_factor=args.real_time_factor, memory_paths=memories,
+                         node_parameters=_node_parameters(args.param))
     started = time.monotonic()
     payload = run_study_live(entries, config)
     print()
@@ -204,6 +216,8 @@ def register(subparsers: argparse._SubParsersAction) -> None:
                        help="simulator speed: 0 as fast as possible (default), 1 wall clock")
     study.add_argument("--memory", action="append", metavar="MODEL=PATH",
                        help="use this trained memory for a model instead of the study-split default")
+    study.add_argument("--param", action="append", metavar="EXECUTABLE:NAME=VALUE",
+                       help="an extra ROS parameter for one node, e.g. perception:max_stamp_skew_s=2.0")
     study.add_argument("--check-only", action="store_true", help="validate the sessions and stop")
     study.set_defaults(handler=_run_study)
     if "train" in subparsers.choices:  # another area owns a `train` command; do not shadow it

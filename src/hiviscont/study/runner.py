@@ -351,6 +351,8 @@ class StudyConfig:
     timeouts: RunnerTimeouts = field(default_factory=RunnerTimeouts)
     real_time_factor: float = 0.0
     memory_paths: dict[str, Path] = field(default_factory=dict)
+    # Extra ROS parameters per executable, e.g. {"perception": {"max_stamp_skew_s": "2.0"}}.
+    node_parameters: dict[str, dict[str, str]] = field(default_factory=dict)
 
 
 def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL):
@@ -479,18 +481,23 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
         raise FileNotFoundError("no trained study memory for " + ", ".join(missing)
                                 + " (run `hiviscont train --domain house --split study`)")
     processes = GraphProcesses(config.out_dir / "logs")
-    processes.start(NodeSpec("hiviscont_robot", "sim_robot",
-                             {"real_time_factor": repr(float(config.real_time_factor))}))
+
+    def with_parameters(spec: NodeSpec) -> NodeSpec:
+        return NodeSpec(spec.package, spec.executable,
+                        {**spec.parameters, **config.node_parameters.get(spec.executable, {})})
+
+    processes.start(with_parameters(NodeSpec("hiviscont_robot", "sim_robot",
+                                             {"real_time_factor": repr(float(config.real_time_factor))})))
     for spec in LIVE_NODES:
-        processes.start(spec)
+        processes.start(with_parameters(spec))
     from hiviscont.study.ros_driver import RosStudyGraph  # the one ROS-facing module of the study
 
     driver = RosStudyGraph()
 
     def graph_for(model: str, plan: SessionPlan) -> StudyGraph:
         copy = fresh_memory_copy(memories[model], config.out_dir / "memories" / model / plan.session.id)
-        processes.start(NodeSpec("hiviscont_concepts", "concept_server",
-                                 {"model": model, "memory_path": str(copy)}))
+        processes.start(with_parameters(NodeSpec("hiviscont_concepts", "concept_server",
+                                                 {"model": model, "memory_path": str(copy)})))
         started = time.monotonic()
         try:
             ready = driver.wait_until_ready(config.timeouts.ready_s, model=model)
