@@ -11,6 +11,7 @@ import threading
 import time
 from dataclasses import dataclass, fields
 
+import cv2
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, PoseStamped
@@ -22,7 +23,8 @@ from rclpy.node import Node
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 from sensor_msgs.msg import CameraInfo, Image, RegionOfInterest
 
-from hiviscont.perception.segmenter import ObjectDetection, SegmentationError, SegmenterConfig, TableSegmenter
+from hiviscont.perception.segmenter import (ObjectDetection, SegmentationError, SegmenterConfig, TableSegmenter,
+                                            make_segmenter)
 from hiviscont_perception.image_conversion import (ImageFormatError, colour_from_msg, depth_from_msg,
                                                    image_msg, intrinsics_from_msg, pose_from_msg)
 
@@ -53,9 +55,11 @@ class PerceptionNode(Node):
         self.declare_parameter("best_effort_images", False)
         for name in TUNABLE:
             self.declare_parameter(name, getattr(defaults, name))
+        self.declare_parameter("segmenter", "table")
+        self.declare_parameter("sam_model_dir", "")
         self._lock = threading.Lock()
         self._views: dict[str, CameraView] = {}
-        self._segmenter = TableSegmenter(defaults)
+        self._segmenter = self._make_segmenter(defaults)
 
         reliability = ReliabilityPolicy.BEST_EFFORT if self.get_parameter("best_effort_images").value \
             else ReliabilityPolicy.RELIABLE
@@ -76,6 +80,17 @@ class PerceptionNode(Node):
         self.create_service(SegmentView, "/perception/segment", self._on_segment,
                             callback_group=ReentrantCallbackGroup())
         self.get_logger().info(f"perception ready for cameras: {', '.join(self._views)}")
+
+    def _make_segmenter(self, config: SegmenterConfig) -> TableSegmenter:
+        kind = str(self.get_parameter("segmenter").value)
+        if kind == "sam":
+            try:
+                return make_segmenter("sam", config, model_dir=str(self.get_parameter("sam_model_dir").value))
+            except (OSError, ValueError, ImportError) as error:
+                self.get_logger().error(f"SAM segmenter unavailable ({error}); using the table segmenter")
+        elif kind != "table":
+            self.get_logger().error(f"unknown segmenter {kind!r} (table or sam); using the table segmenter")
+        return TableSegmenter(config)
 
     # -- topics -----------------------------------------------------------------------------
 
@@ -144,9 +159,10 @@ class PerceptionNode(Node):
         intrinsics = intrinsics_from_msg(view.info)
         pose = pose_from_msg(view.pose.pose)
         config = self._segmenter_config()
-        if config != self._segmenter.config:
-            self._segmenter = TableSegmenter(config)
-        return self._segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
+        segmenter = self._segmenter
+        if config != segmenter.config:
+            segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner)
+        return segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
 
     @staticmethod
     def _detection_msg(camera: str, detection: ObjectDetection, header) -> Detection:
@@ -172,6 +188,8 @@ def _seconds(stamp) -> float:
 
 
 def main(args=None) -> None:
+    # Frames are small and the machine's cores are shared: OpenCV's thread pool costs more than it gains.
+    cv2.setNumThreads(1)
     rclpy.init(args=args)
     node = None
     try:

@@ -556,12 +556,18 @@ class TableSegmenter:
                         box_xyxy=(bx0 + wx0, by0 + wy0, bx1 + wx0, by1 + wy0))
 
 
-SEGMENTERS = ("table",)
+SEGMENTERS = ("table", "sam")
 
 
 def make_segmenter(name: str = "table", config: SegmenterConfig | None = None,
-                   refiner: MaskRefiner | None = None) -> Segmenter:
-    """The segmenter called name; new kinds (a SAM-backed one) register here."""
+                   refiner: MaskRefiner | None = None, model_dir=None) -> Segmenter:
+    """The segmenter called name: "table" (depth + colour), or "sam": the same with masks refined
+    by a local SAM checkpoint in model_dir (hiviscont.perception.sam; never downloads)."""
     if name == "table":
         return TableSegmenter(config, refiner)
+    if name == "sam":
+        if model_dir is None:
+            raise ValueError("the sam segmenter needs model_dir, a local SAM checkpoint directory")
+        from hiviscont.perception.sam import SamBoxRefiner
+        return TableSegmenter(config, SamBoxRefiner(model_dir))
     raise ValueError(f"unknown segmenter {name!r}; known: {', '.join(SEGMENTERS)}")
