@@ -136,6 +136,13 @@ class TaskNode(Node):
         return response
 
     def on_utterance(self, msg: String) -> None:
+        try:
+            self.handle_utterance(msg)
+        except Exception as error:  # never let one bad utterance take the node down
+            self.get_logger().error(f"utterance handling crashed: {error!r}")
+            self.status("failed", f"I could not handle {msg.data!r}: {error}")
+
+    def handle_utterance(self, msg: String) -> None:
         text = (msg.data or "").strip()
         with self.lock:
             mode = self.mode
@@ -157,9 +164,22 @@ class TaskNode(Node):
             return
         self.start_build(text)
 
+    def segment_with_retries(self, camera: str, tries: int = 3):
+        """Segmentation, retried: a view can be momentarily unusable (frames out of step)."""
+        for attempt in range(tries):
+            try:
+                return self.segment(camera)
+            except CallFailed as error:
+                if attempt == tries - 1:
+                    raise
+                self.get_logger().info(f"segmenting {camera} again after: {error}")
+                time.sleep(0.5)
+        return []
+
     def record_demonstration_step(self, sentence: str) -> None:
+        self.get_logger().info(f"demonstration sentence: {sentence!r}")
         try:
-            detections_msg = self.segment("task_camera")
+            detections_msg = self.segment_with_retries("task_camera")
         except CallFailed as error:
             self.status("demonstrating", f"could not see the task area, node not recorded: {error}")
             return
@@ -278,6 +298,22 @@ class TaskNode(Node):
             with self.lock:
                 self.mode = "idle"
 
+    def perceive_placed(self, target_task: tuple[float, float], result) -> tuple[float, float]:
+        """Where the placed object really is (task frame): the task camera's detection nearest the
+        target, else the robot's report, else the target. Later nodes are placed relative to it."""
+        try:
+            seen = [self.task_detection(d).position_task(self.workcell) for d in self.segment("task_camera")]
+        except CallFailed as error:
+            self.get_logger().info(f"could not re-perceive the task area: {error}")
+            seen = []
+        near = [p for p in seen if math.dist(p, target_task) < 0.03]
+        if near:
+            return min(near, key=lambda p: math.dist(p, target_task))
+        placed = result.placed_pose.position
+        if placed.x or placed.y:
+            return self.workcell.base_to_task(placed.x, placed.y)
+        return target_task
+
     def check_cancel(self) -> None:
         if self.cancel_event.is_set():
             raise BuildCancelled()
@@ -297,7 +333,7 @@ class TaskNode(Node):
                 self.status("building", f"node {node.index}: looking for {' and '.join(node.concepts)}",
                             node.index, count, node.concepts, attempts=attempts)
                 try:
-                    detections = [d for d in self.segment("pick_camera")
+                    detections = [d for d in self.segment_with_retries("pick_camera")
                                   if self.workcell.pick_area.contains(d.centroid.x, d.centroid.y, margin=-0.03)]
                 except CallFailed as error:
                     last_error = str(error)
@@ -350,15 +386,19 @@ class TaskNode(Node):
                     last_error = str(error)
                     continue
                 if not result.success:
-                    last_error = f"pick and place failed ({result.failure_reason or 'unknown'}): {result.message}"
+                    if result.failure_reason == "no_object":
+                        last_error = (f"the object I chose ({choice.detection_id}) is no longer where I saw it; "
+                                      "looking again")
+                    else:
+                        last_error = f"pick and place failed ({result.failure_reason or 'unknown'}): {result.message}"
+                    self.status("building", f"node {node.index}: {last_error}", node.index, count, node.concepts,
+                                choice.detection_id, attempts)
                     if result.failure_reason in ("unreachable", "invalid", "placement_blocked"):
                         break
                     continue
-                placed = result.placed_pose.position
-                placed_task[node.index] = self.workcell.base_to_task(placed.x, placed.y) if (placed.x or placed.y) else target_task
+                placed_task[node.index] = self.perceive_placed(target_task, result)
                 placed_footprints[node.index] = place_fp
                 used.add(choice.detection_id)
-                node.object_type = choice.detection_id
                 self.status("building", f"node {node.index} placed", node.index, count, node.concepts,
                             choice.detection_id, attempts)
                 break

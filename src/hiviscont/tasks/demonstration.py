@@ -69,7 +69,27 @@ def record_step(graph: SceneGraph, sentence: str, detections: list[TaskDetection
     if found.detection is None:
         return None, found.message
     detection = found.detection
-    kind = object_type or parse_concept_name(sentence, facts) or ""
+    kind = object_type or parse_concept_name(sentence, facts) or _like_earlier(graph, sentence, detection, facts)
     node = graph.add_object(sentence, detection.position_task(workcell), detection.footprint, object_type=kind,
                             height_base=detection.position_base[2], detection_id=detection.id, workcell=workcell)
     return node, f"node {node.index}: {found.message}, {node.relation} of node {node.reference}"
+
+
+def _like_earlier(graph: SceneGraph, sentence: str, detection: TaskDetection, facts: DomainFacts) -> str:
+    """"And the same red block": an earlier node of the same size whose colour the sentence does
+    not contradict (the latest such node)."""
+    from hiviscont.language.mentions import lexicon
+
+    _, mentions = lexicon(facts).find(sentence)
+    colors = {m.concept for m in mentions if m.kind == "color"}
+    size = sorted((detection.footprint.length, detection.footprint.width))
+    for node in reversed(graph.objects):
+        if not node.object_type:
+            continue
+        other = sorted((node.footprint.length, node.footprint.width))
+        same_size = all(abs(a - b) < 0.008 for a, b in zip(size, other)) and \
+            abs(node.footprint.height - detection.footprint.height) < 0.006
+        color = facts.leaf_color.get(node.object_type)
+        if same_size and (not colors or color in colors):
+            return node.object_type
+    return ""
