@@ -42,7 +42,7 @@ from hiviscont.domains.render import (FOVY_DEG, CameraView, Lighting, PlacedObje
 from hiviscont.paths import data_dir
 from hiviscont.perception.crops import CropPair, bbox_of_mask, crop_pair
 
-RENDER_VERSION = 2  # bump when sampling or the render scene changes
+RENDER_VERSION = 3  # bump when sampling or the render scene changes
 OBJECT_KIND, SCENE_KIND = "object", "scene"
 TRAIN, TEST = "train", "test"
 SCENE_SEED_OFFSET = 1_000_003
@@ -237,13 +237,15 @@ def _render_object_image(config: DatasetConfig, leaf: str, index: int, renderer:
     renderer.move_object(0, placed)
     renderer.set_lighting(lighting)
     for attempt in range(12):
-        fill = rng.uniform(0.4, 0.6) * (0.85 ** attempt)  # object extent / view height
+        # object extent / view height: from about the robot pick camera's scale (a 3 cm cube is
+        # ~30 px of its 480) up to close-ups, so crops are sometimes upsampled, sometimes not
+        fill = rng.uniform(0.25, 0.6) * (0.85 ** attempt)
         distance = max(0.1, extent / (2 * np.tan(np.radians(FOVY_DEG) / 2)) / fill)
         view = CameraView(
             lookat=(placed.position[0] + float(rng.normal(0, 0.004)),
                     placed.position[1] + float(rng.normal(0, 0.004)), placed.position[2]),
             distance=float(distance), azimuth_deg=float(rng.uniform(0, 360)),
-            elevation_deg=float(rng.uniform(-65, -30)))
+            elevation_deg=float(rng.uniform(-75, -30)))
         rgb, masks = renderer.render(view)
         if _inside(masks[0], margin=3):
             return rgb, masks, [placed], view, lighting
@@ -284,7 +286,7 @@ def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ..
         view = CameraView(lookat=(float(rng.normal(0, 0.01)), float(rng.normal(0, 0.01)), 0.02),
                           distance=float(rng.uniform(0.40, 0.48)),
                           azimuth_deg=float(rng.uniform(0, 360)),
-                          elevation_deg=float(rng.uniform(-75, -50)))
+                          elevation_deg=float(rng.uniform(-80, -45)))
         with SceneRenderer(config.domain, placed, config.scene_width, config.scene_height) as renderer:
             renderer.set_lighting(lighting)
             rgb, masks = renderer.render(view)
