@@ -138,8 +138,10 @@ class PickPlaceSkill:
         height = estimate.size[2] if estimate.size else 2 * z
         top = z + height / 2
         bottom = z - height / 2
-        # Pads high on the object (grips the arch's solid top, the tiles' full edge), tips off the table.
-        return max(top - PAD_HALF_HEIGHT - 0.001, bottom + PAD_HALF_HEIGHT + FINGERTIP_CLEARANCE)
+        # Pads high on the object (grips the arch's solid top, the tiles' full edge), but not above
+        # its upper quarter (tall figurines: grip the body, not the head); tips off the table.
+        high = min(top - PAD_HALF_HEIGHT - 0.001, z + 0.25 * height)
+        return max(high, bottom + PAD_HALF_HEIGHT + FINGERTIP_CLEARANCE)
 
     def _hand_yaw_for(self, object_yaw: float, reference: float = 0.0) -> float:
         """Hand yaw aligned with the object, the 180-degree twin closest to reference."""
