@@ -445,13 +445,19 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
     for model in config.models:
         for plan in plans:
             log(f"=== {model} / {plan.session.id} ===")
+            preparing = time.monotonic()
             try:
                 graph = graph_for_model(model, plan)
+                ready_s = time.monotonic() - preparing
                 run = run_session(graph, plan, model, config.timeouts, log, workcell)
             except (GraphError, OSError) as failure:
                 log(f"[{plan.session.id}] could not prepare the graph: {failure}")
                 score = score_build(plan.session, [], workcell)
+                ready_s = time.monotonic() - preparing
                 run = SessionRun(record_from_score(score, error=f"graph not ready: {failure}"))
+            # The session's wall time includes bringing its concept server up.
+            run.phases_s = {"graph_ready": round(ready_s, 3), **run.phases_s}
+            run.record.wall_s = round(run.record.wall_s + ready_s, 2)
             picture(run, plan, model, config.out_dir, workcell)
             runs[model].append(run)
             write_study_results(config.out_dir, runs, invalid,
