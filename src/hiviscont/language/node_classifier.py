@@ -55,6 +55,8 @@ class ClassifierConfig:
     max_length: int = 96
     candidates: dict[str, list[str]] = field(default_factory=dict)  # type -> identifiers (no NONE)
     metrics: dict = field(default_factory=dict)
+    domain: str = "house"
+    ground: bool = True  # check extracted concepts against the request's words (language/grounding.py)
 
 
 def candidate_text(identifier: str) -> str:
@@ -278,11 +280,17 @@ def _is_trainable_encoder_key(model: NodeClassifierModel, name: str) -> bool:
 class NodeClassifier:
     """Inference wrapper: contexts of a graph's nodes + one request -> NodePrediction per node."""
 
-    def __init__(self, model: NodeClassifierModel) -> None:
+    def __init__(self, model: NodeClassifierModel, ground: bool | None = None) -> None:
         self.model = model.eval()
+        self.ground = model.config.ground if ground is None else ground
+        self.facts = None
+        if self.ground:
+            from hiviscont.language.vocabulary import DomainFacts
+
+            self.facts = DomainFacts.load(model.config.domain)
 
     @staticmethod
-    def load(directory: Path, encoder_path: Path | None = None) -> NodeClassifier:
+    def load(directory: Path, encoder_path: Path | None = None, ground: bool | None = None) -> NodeClassifier:
         directory = Path(directory)
         config_path = directory / "config.json"
         if not config_path.exists():
@@ -297,7 +305,7 @@ class NodeClassifier:
         bad = [k for k in missing if not k.startswith("encoder.") or _is_trainable_encoder_key(model, k)]
         if bad or unexpected:
             raise ValueError(f"checkpoint {directory} does not fit the model: missing {bad[:3]}, unexpected {unexpected[:3]}")
-        return NodeClassifier(model)
+        return NodeClassifier(model, ground)
 
     @torch.no_grad()
     def predict(self, contexts: Sequence[str], request: str) -> list[NodePrediction]:
@@ -314,6 +322,10 @@ class NodeClassifier:
                 index = picks[concept_type][i]
                 concepts[concept_type] = names[index] if index < len(names) else None
             out.append(NodePrediction(changed=p >= 0.5, p_changed=float(p), concepts=concepts))
+        if self.ground and self.facts is not None:
+            from hiviscont.language.grounding import ground_predictions
+
+            out = ground_predictions(out, request, self.facts)
         return out
 
 

@@ -18,7 +18,8 @@ def _goals(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)
     classifier_dir = Path(args.classifier) if args.classifier else default_classifier_dir()
     try:
-        classifier = NodeClassifier.load(classifier_dir, Path(args.encoder) if args.encoder else None)
+        classifier = NodeClassifier.load(classifier_dir, Path(args.encoder) if args.encoder else None,
+                                         ground=not args.no_grounding)
     except (FileNotFoundError, ValueError) as error:
         print(f"goals: {error}")
         return 2
@@ -28,6 +29,7 @@ def _goals(args: argparse.Namespace) -> int:
         return 2
     result = evaluate_sessions(sessions, classifier)
     result["classifier"] = str(classifier_dir)
+    result["grounding"] = not args.no_grounding
     out = Path(args.out)
     write_text_atomic(out / "goals.json", json.dumps(result, indent=2) + "\n")
     for session in result["sessions"]:
@@ -44,4 +46,6 @@ def register(subparsers) -> None:
     parser.add_argument("--classifier", default="", help="node classifier checkpoint directory")
     parser.add_argument("--encoder", default="", help="override the encoder directory of the checkpoint")
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--no-grounding", action="store_true",
+                        help="the classifier's raw output, without checking concepts against the request's words")
     parser.set_defaults(handler=_goals)
