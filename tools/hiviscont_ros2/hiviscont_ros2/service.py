@@ -7,7 +7,10 @@ import time
 
 from hiviscont_ros2.convert import message_from_yaml
 from hiviscont_ros2.interfaces import parse_interface_name
-from hiviscont_ros2.node import NODE_NAME_PREFIX, cli_node, service_names_and_types, settle_graph
+from hiviscont_ros2.node import NODE_NAME_PREFIX, cli_node, service_names_and_types, settle, settle_graph
+
+
+SERVICE_MATCH_SETTLE_S = 0.5
 
 
 class ServiceCallError(RuntimeError):
@@ -30,6 +33,9 @@ def call(service_name: str, service_type: str, values: str, rate: float | None,
             if not client.wait_for_service(timeout_sec=timeout):
                 raise ServiceCallError(f"service '{service_name}' did not become available "
                                        f"within {timeout:g} s")
+            # The server was only just discovered: give its side of the match (its reply writer to
+            # our reply reader) a moment, or the first response can be lost on a loaded machine.
+            settle(node, SERVICE_MATCH_SETTLE_S)
         while True:
             print(f"requester: making request: {request!r}\n", flush=True)
             started = time.monotonic()
