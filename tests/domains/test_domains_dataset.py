@@ -102,6 +102,7 @@ def test_dataset_command_writes_dataset_json(tmp_path: Path) -> None:
     report = json.loads((out / "dataset.json").read_text())
     assert report["summary"]["concepts"] == 40 and report["summary"]["leaves"] == 31
     assert report["images"]["object_images"] == 31
+    assert report["counts"] == {"concepts": 40, "leaves": 31, "images": 31, "scene_images": 1}
     assert [s["name"] for s in report["splits"]] == [f"fold{i}" for i in range(5)] + ["study"]
     assert all(s["n_test_concepts"] == 6 for s in report["splits"])
     assert Path(report["sample_grid"]).exists()

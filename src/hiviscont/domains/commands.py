@@ -40,6 +40,8 @@ def describe_dataset(dataset: RenderedDataset, grid_copy: Path | None, seed: int
     return {
         "domain": domain.name,
         "summary": domain.summary(),
+        "counts": {"concepts": len(domain.concepts), "leaves": len(domain.leaves),
+                   "images": len(objects), "scene_images": len(scenes)},
         "concepts": domain.to_json()["concepts"],
         "leaves": list(domain.leaves),
         "relations": [r.to_json() for r in domain.relations],

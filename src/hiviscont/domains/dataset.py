@@ -369,9 +369,13 @@ def build_dataset(config: DatasetConfig, cache_root: Path | None = None, progres
     (staging / "index.json").write_text(json.dumps(index, indent=1))
     write_sample_grid(RenderedDataset(config, staging, tuple(
         ImageRecord.from_json(r.to_json(target), staging) for r in records)), staging / "grid.png")
-    if target.exists():  # a concurrent or forced build: replace it
-        shutil.rmtree(target)
-    os.replace(staging, target)
+    if target.exists():  # a forced build, or another process finished first: replace it
+        shutil.rmtree(target, ignore_errors=True)
+    try:
+        os.replace(staging, target)
+    except OSError:  # another process put its (identical, same seed) render there meanwhile
+        shutil.rmtree(staging, ignore_errors=True)
+        return load_dataset(target)
     return dataset
 
 
