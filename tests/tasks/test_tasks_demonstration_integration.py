@@ -80,14 +80,21 @@ def test_pub01_demonstration_through_running_nodes(ros_context, ros_executor, st
         state.pose.orientation.w, state.pose.orientation.z = math.cos(pose.yaw / 2), math.sin(pose.yaw / 2)
         call("spawn", SpawnObjects.Request(objects=[state]))
         time.sleep(1.0)  # a camera frame after the spawn reaches perception (10 Hz cameras)
-        print("DEBUG subs", utterance.get_subscription_count(), flush=True)
-        utterance.publish(String(data=step.say))
 
         def recorded(count=count):
             with lock:
                 return bool(graphs) and len(graphs[-1].nodes) == count + 1
 
-        wait_until(recorded, 90.0, what=f"node {count} recorded\n{logs()}")
+        # Said again when nothing happened: a repeated sentence with no new object records nothing,
+        # so repeating is safe (utterances were seen lost under heavy load).
+        for attempt in range(4):
+            utterance.publish(String(data=step.say))
+            try:
+                wait_until(recorded, 25.0, what=f"node {count} recorded")
+                break
+            except AssertionError:
+                if attempt == 3:
+                    raise AssertionError(f"node {count} not recorded after 4 utterances\n{logs()}") from None
     call("finish", Trigger.Request())
     with lock:
         graph = graphs[-1]
