@@ -16,12 +16,13 @@ pytestmark = pytest.mark.ros
 NODE = ("hiviscont_tasks", "task_node")
 
 
-def wait_for_node(process, name: str = "/task_node", timeout: float = 60.0) -> None:
+def wait_for_node(process, probe, name: str = "task_node", timeout: float = 60.0) -> None:
+    """Wait (in-process, cheaper than `ros2 node list` in a loop) until the node is in the graph."""
     def listed() -> bool:
         assert process.alive(), f"{name} exited:\n{process.output()}"
-        return name in run_ros2("node", "list", timeout=30).stdout.splitlines()
+        return name in probe.get_node_names()
 
-    wait_until(listed, timeout=timeout, period=0.2, what=f"{name} in `ros2 node list`")
+    wait_until(listed, timeout=timeout, period=0.1, what=f"{name} in the ROS graph")
 
 
 def echo_documents(text: str) -> list[dict]:
@@ -32,14 +33,14 @@ def test_task_node_through_the_ros2_command(start_node, ros_context):
     from rclpy.node import Node
 
     process = start_node(*NODE)
-    wait_for_node(process)
+    probe = Node("foundation_graph_probe", context=ros_context)
+    wait_for_node(process, probe)
 
     # topic echo in the background first, so it hears the status the request causes
     echo = subprocess.Popen([*ros2_command(), "topic", "echo", "/task/build_status",
                              "hiviscont_msgs/msg/BuildStatus", "--once", "--timeout", "60"],
                             stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             env={**os.environ, "PYTHONUNBUFFERED": "1"})
-    probe = Node("foundation_graph_probe", context=ros_context)
     try:
         wait_until(lambda: probe.count_subscribers("/task/build_status") >= 1, timeout=30,
                    what="`ros2 topic echo` to subscribe to /task/build_status")
@@ -92,9 +93,13 @@ def run_ros2_parallel(*commands: tuple[str, ...], timeout: float = 30.0) -> list
     return [(p.wait(timeout=timeout), p.communicate()[0]) for p in processes]
 
 
-def test_graph_lists_see_the_running_node(start_node):
+def test_graph_lists_see_the_running_node(start_node, ros_context):
+    from rclpy.node import Node
+
     process = start_node(*NODE)
-    wait_for_node(process)
+    probe = Node("foundation_list_probe", context=ros_context)
+    wait_for_node(process, probe)
+    probe.destroy_node()
     expected_services = {"/task/start_demonstration [std_srvs/srv/Trigger]",
                          "/task/finish_demonstration [std_srvs/srv/Trigger]",
                          "/task/cancel_build [std_srvs/srv/Trigger]"}
@@ -106,16 +111,17 @@ def test_graph_lists_see_the_running_node(start_node):
 
     def all_listed() -> bool:
         outputs[:] = run_ros2_parallel(("service", "list", "-t"), ("topic", "list", "-t"),
-                                       ("service", "list"), ("node", "list", "--count-nodes"))
-        (rc1, services), (rc2, topics), (rc3, plain), (rc4, count) = outputs
-        return (rc1 == rc2 == rc3 == rc4 == 0 and expected_services <= set(services.splitlines())
+                                       ("service", "list"), ("node", "list"), ("node", "list", "--count-nodes"))
+        (rc1, services), (rc2, topics), (rc3, plain), (rc4, nodes), (rc5, count) = outputs
+        return (rc1 == rc2 == rc3 == rc4 == rc5 == 0 and expected_services <= set(services.splitlines())
                 and expected_topics <= set(topics.splitlines()) and "/task/start_demonstration" in plain.split()
-                and int(count.strip() or 0) >= 1)
+                and "/task_node" in nodes.splitlines() and int(count.strip() or 0) >= 1)
 
     wait_until(all_listed, timeout=60, period=0.1, what="the task node's services and topics in the lists")
     plain = outputs[2][1].splitlines()
     assert not any("[" in line for line in plain)  # types only with -t
     assert "/rosout [rcl_interfaces/msg/Log]" in outputs[1][1].splitlines()
     # the command-line tools' own nodes are hidden, as in ros2cli; -a shows them
-    nodes = run_ros2("node", "list", "-a").stdout.splitlines()
-    assert any(n.startswith("/_ros2cli_") for n in nodes)
+    assert not any(n.startswith("/_ros2cli") for n in outputs[3][1].splitlines())
+    hidden = run_ros2("node", "list", "-a").stdout.splitlines()
+    assert "/task_node" in hidden and any(n.startswith("/_ros2cli_") for n in hidden)
