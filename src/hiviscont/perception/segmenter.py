@@ -23,6 +23,7 @@ still computed from the depth seeds, so a refiner changes masks and crops, not l
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from typing import Protocol, runtime_checkable
 
@@ -229,8 +230,8 @@ def colour_differs(rgb_pixels: np.ndarray, table_colour: np.ndarray, config: Seg
 
 def _wrap_half_turn(angle: float) -> float:
     """Wrap to (-pi/2, pi/2]."""
-    wrapped = (angle + np.pi / 2) % np.pi - np.pi / 2
-    return float(np.pi / 2 if np.isclose(wrapped, -np.pi / 2) else wrapped)
+    wrapped = (float(angle) + math.pi / 2) % math.pi - math.pi / 2
+    return math.pi / 2 if abs(wrapped + math.pi / 2) < 1e-9 else wrapped
 
 
 def _min_area_rect(points: np.ndarray) -> tuple[np.ndarray, float, float, float]:
@@ -502,13 +503,14 @@ class TableSegmenter:
             centre_ab, length, breadth, yaw = footprint_of_points(
                 seed_ab[seed_bounds[label - 1]:seed_bounds[label]], config.grid_cell_m, config.rect_fill_min)
             centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
-            rows, cols = pixels // width, pixels % width
-            bbox = (int(cols.min()), int(rows.min()), int(cols.max()) + 1, int(rows.max()) + 1)
+            cols = pixels % width
+            # pixels are sorted (flat order), so the first and last give the row range.
+            bbox = (int(cols.min()), int(pixels[0] // width), int(cols.max()) + 1, int(pixels[-1] // width) + 1)
             # Confidence: clear of the height threshold and more than a handful of pixels.
             confidence = float(np.clip((top - min_height) / (2.0 * min_height), 0.0, 1.0)
                                * np.clip(pixels.size / (4.0 * config.min_area_px), 0.0, 1.0))
             found.append(((float(centroid[0]), float(centroid[1])), dict(
-                pixels=(rows, cols), bbox=bbox, centroid=centroid, pixel_count=int(pixels.size),
+                pixels=pixels, bbox=bbox, centroid=centroid, pixel_count=int(pixels.size),
                 footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
                 confidence=max(confidence, 0.05))))
 
@@ -517,7 +519,7 @@ class TableSegmenter:
         masks = []
         for _, item in found:
             mask = np.zeros(labels.shape, dtype=bool)
-            mask[item["pixels"]] = True
+            mask.reshape(-1)[item["pixels"]] = True
             masks.append(mask)
         if self.refiner is not None and found:
             refined = self.refiner.refine(rgb, [item["bbox"] for _, item in found], masks)
