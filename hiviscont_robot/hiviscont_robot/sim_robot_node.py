@@ -13,13 +13,14 @@ from __future__ import annotations
 
 import math
 import threading
+import time
 
 import numpy as np
 import rclpy
 from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from hiviscont_msgs.msg import ObjectState
 from hiviscont_msgs.srv import (GetCameraPose, GetGroundTruth, PickPlace, RemoveObjects, ResetSimulation,
-                                SpawnObjects)
+                                SegmentView, SpawnObjects)
 from rcl_interfaces.msg import SetParametersResult
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
@@ -31,7 +32,7 @@ from std_srvs.srv import Trigger
 
 from hiviscont.domains.blocks import is_block
 from hiviscont.robot.controller import ArmController, RealTimePacer
-from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill,
+from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill, SkillConfig,
                                         nearest_object_perceiver)
 from hiviscont.robot.simulation import (GRIPPER_OPEN, CameraIntrinsics, ObjectPose, SimConfig, Simulation,
                                         SimulationError, SpawnRequest, quat_to_yaw)
@@ -91,17 +92,36 @@ class SimRobotNode(Node):
         self.declare_parameter("real_time_factor", 1.0)
         self.declare_parameter("image_width", 640)
         self.declare_parameter("image_height", 480)
-        self.declare_parameter("camera_rate_hz", 10.0)
+        self.declare_parameter("camera_rate_hz", 5.0)
+        # Rendering costs far more than physics on a CPU: by default cameras are not rendered while
+        # the arm moves (views are taken at rest), unless re-perception asks for a view.
+        self.declare_parameter("render_during_motion", False)
         self.declare_parameter("joint_state_rate_hz", 50.0)
         self.declare_parameter("default_max_attempts", DEFAULT_ATTEMPTS)
+        # Where a failed grasp looks for the object again: "simulation" (the simulator's own
+        # perception: ground truth seen by the camera) or "perception" (/perception/segment).
+        self.declare_parameter("reperceive_source", "simulation")
+        self.declare_parameter("perception_timeout_s", 10.0)
         width = int(self.get_parameter("image_width").value)
         height = int(self.get_parameter("image_height").value)
         self.sim = Simulation(SimConfig(world=WorldConfig(image_width=width, image_height=height)))
         self.pacer = RealTimePacer(float(self.get_parameter("real_time_factor").value))
         self.controller = ArmController(self.sim, pacer=self.pacer)
-        self.skill = PickPlaceSkill(self.sim, self.controller, perceive=self._perceive_in_view())
+        source = str(self.get_parameter("reperceive_source").value)
+        if source not in ("simulation", "perception"):
+            self.get_logger().warn(f"reperceive_source {source!r} unknown: using 'simulation'")
+            source = "simulation"
+        self._segment_client = self.create_client(SegmentView, "/perception/segment",
+                                                  callback_group=ReentrantCallbackGroup())
+        perceive = self._perceive_in_view() if source == "simulation" else self._perceive_with_service
+        self.skill = PickPlaceSkill(self.sim, self.controller, perceive=perceive,
+                                    config=SkillConfig(clear_view_before_perceive=source == "perception"))
         self._motion = threading.Lock()  # held while the arm moves (pick-place, home)
         self._camera_for_perception = "pick_camera"
+        self._view_requested = threading.Event()
+        self._frames_rendered = 0
+        self._rendered_state: np.ndarray | None = None
+        self._cached_frames: dict[str, tuple[np.ndarray, np.ndarray]] = {}
         self.add_on_set_parameters_callback(self._on_parameters)
 
         latched = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
@@ -170,18 +190,39 @@ class SimRobotNode(Node):
 
     def _on_camera_timer(self) -> None:
         stamp = self.get_clock().now().to_msg()
+        wanted = {}
         for camera, publishers in self.cameras.items():
             frame = f"{camera}_optical_frame"
             publishers["info"].publish(camera_info_msg(self.sim.camera_intrinsics(camera), frame, stamp))
             wants_image = publishers["image"].get_subscription_count() > 0
             wants_depth = publishers["depth"].get_subscription_count() > 0
-            if not (wants_image or wants_depth):
-                continue
-            rgb, depth = self.sim.render_rgbd(camera)
+            if wants_image or wants_depth:
+                wanted[camera] = (wants_image, wants_depth)
+        if not wanted:
+            return
+        moving = self._motion.locked()
+        if moving and not self._view_requested.is_set() and not self.get_parameter("render_during_motion").value:
+            return
+        with self.sim.lock:
+            state = np.concatenate([self.sim.data.qpos, [len(self.sim.object_names())]])
+            unchanged = (self._rendered_state is not None and state.shape == self._rendered_state.shape
+                         and float(np.abs(state - self._rendered_state).max()) < 1e-5)
+            if not unchanged:
+                self._cached_frames = {}
+            for camera in wanted:
+                if camera not in self._cached_frames:
+                    self._cached_frames[camera] = self.sim.render_rgbd(camera)
+            self._rendered_state = state
+        for camera, (wants_image, wants_depth) in wanted.items():
+            rgb, depth = self._cached_frames[camera]
+            frame = f"{camera}_optical_frame"
+            publishers = self.cameras[camera]
             if wants_image:
                 publishers["image"].publish(self._image_msg(rgb, "rgb8", 3, frame, stamp))
             if wants_depth:
                 publishers["depth"].publish(self._image_msg(depth.astype(np.float32), "32FC1", 4, frame, stamp))
+        self._frames_rendered += 1
+        self._view_requested.clear()
 
     @staticmethod
     def _image_msg(array: np.ndarray, encoding: str, bytes_per_pixel: int, frame: str, stamp) -> Image:
@@ -218,6 +259,37 @@ class SimRobotNode(Node):
             return found
 
         return perceive
+
+    def _perceive_with_service(self, estimate: ObjectEstimate) -> ObjectEstimate | None:
+        """Re-perceive through /perception/segment: the detection nearest the old estimate."""
+        if not self._segment_client.wait_for_service(timeout_sec=2.0):
+            self.get_logger().warn("/perception/segment unavailable: falling back to the simulator's perception")
+            return self._perceive_in_view()(estimate)
+        # Ask the camera timer for a view taken now, after the arm moved out of the way.
+        frames_before = self._frames_rendered
+        self._view_requested.set()
+        deadline = time.monotonic() + 5.0
+        while self._frames_rendered == frames_before and time.monotonic() < deadline:
+            time.sleep(0.02)
+        time.sleep(0.2)  # the perception node receives the new frames
+        future = self._segment_client.call_async(SegmentView.Request(camera=self._camera_for_perception))
+        deadline = time.monotonic() + float(self.get_parameter("perception_timeout_s").value)
+        while not future.done() and time.monotonic() < deadline:
+            time.sleep(0.02)
+        if not future.done() or future.result() is None or not future.result().success:
+            self.get_logger().warn("perception did not answer: falling back to the simulator's perception")
+            return self._perceive_in_view()(estimate)
+        best, best_distance = None, 0.08
+        for detection in future.result().detections:
+            c = detection.centroid
+            distance = math.dist((c.x, c.y), estimate.position[:2])
+            if distance < best_distance:
+                best, best_distance = detection, distance
+        if best is None:
+            return None
+        f = best.footprint
+        return ObjectEstimate((best.centroid.x, best.centroid.y, best.centroid.z), float(f.yaw),
+                              (float(f.length), float(f.width), float(f.height)))
 
     # ---------------------------------------------------------------- services
     def _within_table(self, x: float, y: float) -> bool:

@@ -67,6 +67,7 @@ class SkillConfig:
     close_time_s: float = 0.5
     release_drop: float = 0.001  # place the object this far above its target before releasing
     reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
+    clear_view_before_perceive: bool = False  # go home first, so the arm does not hide the object
 
 
 Perceive = Callable[[ObjectEstimate], ObjectEstimate | None]
@@ -201,6 +202,8 @@ class PickPlaceSkill:
                 return PickPlaceResult(True, f"placed {name} after {attempts} attempt(s)", "", attempts,
                                        placed, name, attempt_log=attempt_log)
             # Failed grasp: look again where the object was believed to be.
+            if cfg.clear_view_before_perceive:
+                self._go_home()
             new_estimate = self.perceive(estimate)
             if new_estimate is None:
                 self._go_home()
