@@ -28,9 +28,9 @@ def _train(args: argparse.Namespace) -> int:
     val_set = generate(facts, args.val, seed=args.seed + 1000)
     model, result = train(train_set, val_set, house_candidates(facts),
                           encoder_path=Path(args.encoder) if args.encoder else None, epochs=args.epochs,
-                          batch_size=args.batch_size, trainable_layers=args.trainable_layers,
+                          batch_size=args.batch_size, lr=args.lr, head_lr=10 * args.lr, trainable_layers=args.trainable_layers,
                           use_layers=args.use_layers, seed=args.seed,
-                          max_steps=args.max_steps)
+                          max_steps=args.max_steps, init_dir=Path(args.init) if args.init else None)
     model.config.metrics["wall_seconds_with_data"] = time.monotonic() - started
     out = Path(args.out)
     save(model, out)
@@ -73,4 +73,6 @@ def register(subparsers) -> None:
     parser.add_argument("--max-steps", type=int, default=None)
     parser.add_argument("--threads", type=int, default=2)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--init", default="", help="continue training from this checkpoint directory")
+    parser.add_argument("--lr", type=float, default=1e-4, help="encoder learning rate (heads: 10x)")
     parser.set_defaults(handler=_train)

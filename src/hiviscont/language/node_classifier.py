@@ -57,6 +57,7 @@ class ClassifierConfig:
     metrics: dict = field(default_factory=dict)
     domain: str = "house"
     ground: bool = True  # check extracted concepts against the request's words (language/grounding.py)
+    annotate: bool = True  # append canonical concept tags to both inputs (language/annotate.py)
 
 
 def candidate_text(identifier: str) -> str:
@@ -94,6 +95,13 @@ class NodeClassifierModel(nn.Module):
 
     # --- encoding ---------------------------------------------------------------------------
     def tokenize(self, contexts: Sequence[str], requests: Sequence[str]) -> dict[str, torch.Tensor]:
+        if self.config.annotate:
+            from hiviscont.language.annotate import annotate
+            from hiviscont.language.vocabulary import DomainFacts
+
+            facts = DomainFacts.load(self.config.domain)
+            contexts = [annotate(c, facts) for c in contexts]
+            requests = [annotate(r, facts) for r in requests]
         return self.tokenizer(list(contexts), list(requests), padding=True, truncation=True,
                               max_length=self.config.max_length, return_tensors="pt")
 
@@ -203,7 +211,7 @@ def evaluate(model: NodeClassifierModel, examples: list[NodeExample], batch_size
 def train(train_examples: list[NodeExample], val_examples: list[NodeExample], candidates: dict[str, list[str]],
           encoder_path: Path | None = None, epochs: int = 2, batch_size: int = 32, lr: float = 1e-4,
           head_lr: float = 1e-3, trainable_layers: int = 1, use_layers: int = 4, seed: int = 0, max_steps: int | None = None,
-          progress: bool = True) -> tuple[NodeClassifierModel, TrainResult]:
+          progress: bool = True, init_dir: Path | None = None) -> tuple[NodeClassifierModel, TrainResult]:
     from tqdm import tqdm
 
     torch.manual_seed(seed)
@@ -211,6 +219,8 @@ def train(train_examples: list[NodeExample], val_examples: list[NodeExample], ca
                               use_layers=use_layers, trainable_layers=trainable_layers, candidates=candidates)
     model = NodeClassifierModel(config)
     model.encode_candidates()
+    if init_dir is not None:  # continue from a checkpoint (same architecture)
+        model.load_state_dict(load_file(Path(init_dir) / "model.safetensors"), strict=False)
     encoder_params = [p for p in model.encoder.parameters() if p.requires_grad]
     head_params = [p for n, p in model.named_parameters() if not n.startswith("encoder.")]
     optimizer = torch.optim.AdamW([{"params": encoder_params, "lr": lr}, {"params": head_params, "lr": head_lr}],

@@ -37,7 +37,7 @@ COLOR_HOMOPHONES: dict[str, tuple[str, ...]] = {"wood": ("would",), "red": ("rea
 AFFORDANCE_WORDS: dict[str, tuple[str, ...]] = {
     "sheltering": (
         "roof", "rooftop", "roofing", "cover", "covering", "shelter", "sheltering", "shelters",
-        "canopy", "top of the house", "top part", "top piece", "the top", "protect from rain",
+        "canopy", "top", "top of the house", "top part", "top piece", "the top", "protect from rain",
         "keeps the rain out", "keep the rain out", "shield",
     ),
     "supporting": (
@@ -48,11 +48,12 @@ AFFORDANCE_WORDS: dict[str, tuple[str, ...]] = {
         "hold up the roof", "holds up the roof", "holding up the roof", "support the roof",
         "supports the roof", "supporting the roof", "hold the roof", "holds the roof",
         "under the roof", "below the roof", "holds up the top", "hold up the top",
-        "carry the roof", "carries the roof",
+        "carry the roof", "carries the roof", "support the top", "supports the top", "supporting the top",
+        "holding up the top", "hold the top", "holds the top",
     ),
     "flooring": (
         "floor", "flooring", "base", "foundation", "ground floor", "bottom row", "bottom layer",
-        "platform", "floor tile", "the bottom", "footing",
+        "platform", "floor tile", "the bottom", "bottom", "footing",
     ),
 }
 
