@@ -72,7 +72,9 @@ class CameraPublisher:
 @pytest.fixture
 def perception(ros_context, ros_executor, start_node):
     from hiviscont_msgs.srv import SegmentView
+    from rcl_interfaces.srv import SetParameters
     from rclpy.node import Node
+    from rclpy.parameter import Parameter
 
     process = start_node("hiviscont_perception", "perception")
     node = Node("perception_probe", context=ros_context)
@@ -101,6 +103,16 @@ def perception(ros_context, ros_executor, start_node):
                                  f"{getattr(last, 'message', None)!r}") from None
         return answers[-1]
 
+    parameters = node.create_client(SetParameters, "/perception/set_parameters")
+
+    def set_parameter(name: str, value: float) -> None:
+        assert parameters.wait_for_service(timeout_sec=30.0)
+        request = SetParameters.Request(parameters=[Parameter(name, value=value).to_parameter_msg()])
+        future = parameters.call_async(request)
+        wait_until(future.done, 30.0, what=f"set {name}")
+        assert all(r.successful for r in future.result().results), future.result()
+
+    call.set_parameter = set_parameter
     yield process, publishers, call, call_until
     assert process.alive(), process.output()
 
@@ -185,6 +197,14 @@ def test_bad_inputs_are_answered_not_crashed_on(perception):
                 rgb_encoding="bgr8", depth_encoding="16UC1")
     good = call_until("pick_camera", lambda a: a.success and len(a.detections) == 1, "one detection")
     assert good.detections[0].footprint.length == pytest.approx(0.06, abs=0.003)
+
+    # Thresholds are parameters, read at every request.
+    call.set_parameter("max_object_height_m", 0.02)
+    short = call("pick_camera")
+    assert short.success and not short.detections, short.message
+    call.set_parameter("min_object_height_m", -1.0)
+    refused = call("pick_camera")
+    assert not refused.success and "out of range" in refused.message
 
 
 def test_segment_simulated_scenes_against_ground_truth(perception):

@@ -4,18 +4,21 @@ The paper separates objects from a mono-coloured table with SAM. Our default, Ta
 does it with geometry first and colour second, which is exact for a simulated depth camera and
 cheap on a CPU:
 
-1. Back-project the depth image into the robot base frame and fit the table plane with RANSAC
-   around the work cell's prior (table top z = 0), refined by least squares. The plane's residual
-   spread is the depth noise the thresholds adapt to.
+1. Back-project a regular sample of the depth image into the robot base frame and fit the table
+   plane with RANSAC around the work cell's prior (table top z = 0), refined by least squares.
+   The plane's residual spread is the depth noise the thresholds adapt to. Height above the plane
+   is then one fused pass over the image; full 3-D points are computed only where needed.
 2. Height above the plane picks object seeds; next to the seeds, pixels a little above the plane
    or clearly off the table's colour (estimated from the table inliers in this very image) join
    them, which recovers the bottom rim of the objects' sides.
 3. Instances are separated on a top-down occupancy grid of the table, not in the image: seen
    from an oblique camera, a tall object in front overlaps one behind it in the image, but on the
    table their footprints stay apart (study objects are at least one inch apart).
-4. Per object: mask, box, crops (the shared crop_pair), footprint by minAreaRect of the object's
-   points projected onto the table plane, height above the plane, and the centroid as the
-   footprint centre at half height, in the base frame.
+4. Per object: mask, box, crops (the shared crop_pair), footprint from the object's points
+   projected onto the table plane (minAreaRect when box-like, else the rectangle along the
+   principal axis: figurines), height above the plane (max), and the centroid as the footprint
+   centre at half height, in the base frame. Objects taller than max_object_height_m (the arm)
+   are dropped.
 
 A SAM-style model plugs in as a MaskRefiner (prompted with each object's box); the geometry is
 still computed from the depth seeds, so a refiner changes masks and crops, not localisation.
@@ -24,7 +27,7 @@ still computed from the depth seeds, so a refiner changes masks and crops, not l
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 from typing import Protocol, runtime_checkable
 
 import cv2
