@@ -179,6 +179,8 @@ def echo(topic: str, type_name: str | None, *, once: bool, timeout: float | None
                     text = message_to_yaml(value, truncate, no_arr, no_str, flow_style)
                 else:
                     text = dump_yaml(value_to_plain(value, truncate), flow_style)
+                    if text.endswith("\n...\n"):  # PyYAML's end marker after a lone scalar
+                        text = text[:-4]
             else:
                 text = message_to_yaml(msg, truncate, no_arr, no_str, flow_style)
             sys.stdout.write(text + "---\n")
