@@ -42,7 +42,7 @@ from hiviscont.domains.render import (FOVY_DEG, CameraView, Lighting, PlacedObje
 from hiviscont.paths import data_dir
 from hiviscont.perception.crops import CropPair, bbox_of_mask, crop_pair
 
-RENDER_VERSION = 3  # bump when sampling or the render scene changes
+RENDER_VERSION = 4  # bump when sampling or the render scene changes
 OBJECT_KIND, SCENE_KIND = "object", "scene"
 TRAIN, TEST = "train", "test"
 SCENE_SEED_OFFSET = 1_000_003
@@ -208,8 +208,9 @@ def _lighting(rng: np.random.Generator) -> Lighting:
     elevation = np.radians(rng.uniform(55, 85))  # grazing light gives shadow acne
     direction = (-np.cos(elevation) * np.cos(azimuth), -np.cos(elevation) * np.sin(azimuth), -np.sin(elevation))
     warm = rng.uniform(-0.06, 0.06)
-    return Lighting(tuple(float(v) for v in direction), float(rng.uniform(0.5, 0.9)),
-                    float(rng.uniform(0.15, 0.35)), float(rng.uniform(0.15, 0.35)),
+    # total light stays below ~1.2 so light colours (wood) do not clip to white-yellow
+    return Lighting(tuple(float(v) for v in direction), float(rng.uniform(0.45, 0.75)),
+                    float(rng.uniform(0.1, 0.25)), float(rng.uniform(0.12, 0.28)),
                     (1.0 + warm, 1.0, 1.0 - warm))
 
 

@@ -70,7 +70,7 @@ def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_D
     <map znear="0.01" zfar="10" shadowclip="0.3"/>
     <global fovy="{fovy_deg:g}" offwidth="1280" offheight="960"/>
     <quality shadowsize="0" offsamples="4"/>
-    <headlight active="1" ambient="0.25 0.25 0.25" diffuse="0.2 0.2 0.2" specular="0 0 0"/>
+    <headlight active="1" ambient="0.2 0.2 0.2" diffuse="0.12 0.12 0.12" specular="0 0 0"/>
   </visual>
   <worldbody>
     <geom name="table" type="box" pos="0 0 -0.02" size="1 1 0.02" rgba="{r} {g} {b} {a}"/>
