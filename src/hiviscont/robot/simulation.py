@@ -193,8 +193,9 @@ class Simulation:
         for j in range(m.njnt):
             name = m.joint(j).name
             qadr, dadr = m.jnt_qposadr[j], m.jnt_dofadr[j]
-            nq = {mujoco.mjtJoint.mjJNT_FREE: 7, mujoco.mjtJoint.mjJNT_BALL: 4}.get(m.jnt_type[j], 1)
-            nv = {mujoco.mjtJoint.mjJNT_FREE: 6, mujoco.mjtJoint.mjJNT_BALL: 3}.get(m.jnt_type[j], 1)
+            kind = int(m.jnt_type[j])
+            nq = {int(mujoco.mjtJoint.mjJNT_FREE): 7, int(mujoco.mjtJoint.mjJNT_BALL): 4}.get(kind, 1)
+            nv = {int(mujoco.mjtJoint.mjJNT_FREE): 6, int(mujoco.mjtJoint.mjJNT_BALL): 3}.get(kind, 1)
             joints[name] = (d.qpos[qadr:qadr + nq].copy(), d.qvel[dadr:dadr + nv].copy())
         ctrl = {m.actuator(a).name: float(d.ctrl[a]) for a in range(m.nu)}
         return {"joints": joints, "ctrl": ctrl, "time": float(d.time)}
