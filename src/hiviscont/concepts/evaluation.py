@@ -67,7 +67,7 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
         started = time.perf_counter()
         learner, _ = train_learner(model, train_pool, fold, config, progress)
         table = build_concept_table(learner, support_pool, data.graph, fold.train_concepts,
-                                    fold.test_concepts, config.seed + fold_index)
+                                    fold.test_concepts, config.seed + fold_index, config.rounds.hard_inference)
         names = [c for c in data.graph.concepts if c in table]
         with torch.no_grad():
             boxes = torch.stack([table[c] for c in names])

@@ -38,6 +38,8 @@ class PretrainConfig:
     iterations: int = 600
     batch_size: int = 10
     lr: float = 1e-3
+    augment: bool = False  # flips, shifts, brightness; off: in 2000 iterations it underfit (leaf F1 30 vs 63)
+    weight_decay: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,8 @@ class RoundsConfig:
     decay_every: int = 8
     decay: float = 0.1
     questions: int = 15  # positives and negatives per validated concept
+    hard_negatives: bool = False  # half the negatives share a related concept with the positive
+    hard_inference: bool = True  # the best particle (FALCON) rather than the weighted mixture
 
 
 @dataclass(frozen=True)
@@ -85,6 +89,18 @@ def seed_everything(seed: int) -> np.random.Generator:
     return np.random.default_rng(seed)
 
 
+def augment_batch(images: torch.Tensor, rng: np.random.Generator, max_shift: int = 4) -> torch.Tensor:
+    """Label-preserving jitter of six-channel crops: mirror, shift by a few pixels, brightness."""
+    out = images.clone()
+    for k in range(out.shape[0]):
+        if rng.random() < 0.5:
+            out[k] = torch.flip(out[k], dims=[2])
+        dx, dy = (int(v) for v in rng.integers(-max_shift, max_shift + 1, size=2))
+        out[k] = torch.roll(out[k], shifts=(dy, dx), dims=(1, 2))
+        out[k] = (out[k] * float(rng.uniform(0.85, 1.15))).clamp(0, 1)
+    return out
+
+
 def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress: bool = True
                      ) -> tuple[VisualEncoder, dict]:
     """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded)."""
@@ -99,7 +115,8 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     dim = config.encoder.dim
     centres = torch.nn.Parameter(torch.randn(len(concepts), dim) * 0.5)
     log_offsets = torch.nn.Parameter(torch.full((len(concepts), dim), -0.5))
-    optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets], lr=config.pretrain.lr)
+    optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets], lr=config.pretrain.lr,
+                                 weight_decay=config.pretrain.weight_decay)
     # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
     pos_weight = ((labels.numel() - labels.sum()) / labels.sum().clamp_min(1)).clamp(max=10.0)
     encoder.train()
@@ -108,7 +125,8 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     started = time.perf_counter()
     for _ in bar:
         batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
-        objects = object_box(encoder(images[batch]))
+        inputs = augment_batch(images[batch], rng) if config.pretrain.augment else images[batch]
+        objects = object_box(encoder(inputs))
         boxes = stack_box(centres, torch.exp(log_offsets))
         logits = membership_logits(objects, boxes)
         loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
@@ -142,24 +160,29 @@ class EpisodePool:
     def members(self, concept: str) -> np.ndarray:
         return np.array([i for i, leaf in enumerate(self.leaves) if concept in self.graph.positives(leaf)], int)
 
-    def questions(self, concept: str, count: int, exclude: int, rng: np.random.Generator
-                  ) -> tuple[torch.Tensor, torch.Tensor]:
+    def questions(self, concept: str, count: int, exclude: int, rng: np.random.Generator,
+                  hard_negatives: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
         """Balanced yes/no questions about `concept`: count positives and count negatives."""
-        pos = [i for i in self.members(concept) if i != exclude]
-        neg = sorted(set(range(len(self.leaves))) - set(self.members(concept)))
+        members = set(self.members(concept).tolist())
+        pos = [i for i in sorted(members) if i != exclude]
+        neg = sorted(set(range(len(self.leaves))) - members)
+        # half of the negatives are near misses: objects sharing a related concept (same colour,
+        # same use, same parent), so a box cannot pass by covering a whole parent
+        related = self.graph.ancestors(concept)
+        hard = [i for i in neg if related & self.graph.positives(self.leaves[i])] if hard_negatives else []
         chosen, labels = [], []
-        for pool, label in ((pos, 1.0), (neg, 0.0)):
-            if pool:
-                picks = rng.choice(pool, size=count, replace=len(pool) < count)
+        for pool, label, size in ((pos, 1.0, count), (hard, 0.0, count // 2), (neg, 0.0, count - (count // 2 if hard else 0))):
+            if pool and size > 0:
+                picks = rng.choice(pool, size=size, replace=len(pool) < size)
                 chosen.extend(int(p) for p in picks)
-                labels.extend([label] * count)
+                labels.extend([label] * size)
         return torch.tensor(chosen, dtype=torch.long), torch.tensor(labels)
 
 
 def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], concept: str,
                    graph: ConceptGraph, pool: EpisodePool, rng: np.random.Generator,
-                   questions: int = 0, hard: bool = False, support: int | None = None
-                   ) -> tuple[torch.Tensor | None, float]:
+                   questions: int = 0, hard: bool = False, support: int | None = None,
+                   hard_negatives: bool = False) -> tuple[torch.Tensor | None, float]:
     """One episode: learn `concept` from one support example, update ancestors (Hi-Viscont).
 
     Writes the new (and updated) boxes into `table` detached. With questions > 0 it returns the
@@ -182,7 +205,7 @@ def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], conc
         return None, float("nan")
     losses, correct, total = [], 0, 0
     for name, candidate in validated:
-        index, labels = pool.questions(name, questions, support, rng)
+        index, labels = pool.questions(name, questions, support, rng, hard_negatives)
         if len(index) == 0:
             continue
         logits = membership_logits(object_box(pool.embeddings[index]), candidate[None])[:, 0]
@@ -212,7 +235,8 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
         losses, accuracies = [], []
         for concept in order:
             loss, accuracy = insert_concept(learner, table, concept, train_pool.graph, train_pool, rng,
-                                            questions=config.rounds.questions)
+                                            questions=config.rounds.questions,
+                                            hard_negatives=config.rounds.hard_negatives)
             if loss is None:
                 continue
             optimizer.zero_grad()
@@ -230,15 +254,15 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
 
 @torch.no_grad()
 def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: ConceptGraph,
-                        train_concepts: list[str], test_concepts: list[str], seed: int
-                        ) -> dict[str, torch.Tensor]:
+                        train_concepts: list[str], test_concepts: list[str], seed: int,
+                        hard: bool = True) -> dict[str, torch.Tensor]:
     """A fresh memory: training concepts (ancestors first), then the test concepts."""
     rng = np.random.default_rng(seed + 2)
     table: dict[str, torch.Tensor] = {}
     learner.eval()
     for concept in graph.insertion_order(train_concepts) + graph.insertion_order(test_concepts):
         if len(pool.members(concept)):
-            insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=True)
+            insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=hard)
     return table
 
 
