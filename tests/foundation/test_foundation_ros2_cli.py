@@ -185,3 +185,19 @@ def test_topic_echo_times_out_without_publisher():
     assert result.returncode == 1 and "no message received on '/nobody_publishes_xyz'" in result.stderr
     untyped = run_ros2("topic", "echo", "/nobody_publishes_xyz", "--timeout", "1")
     assert untyped.returncode == 1 and "Could not determine the type" in untyped.stderr
+
+
+# --- ros2 pkg -------------------------------------------------------------------------------------------
+
+def test_pkg_prefix_and_executables(tmp_path):
+    prefix = make_prefix(tmp_path, "demo_pkg", {"tool_b": "#!/bin/sh\n", "sub/tool_a": "#!/bin/sh\n"})
+    env = env_with_prefix(prefix)
+    assert ros2("pkg", "prefix", "demo_pkg", env=env).stdout.strip() == str(prefix)
+    listed = ros2("pkg", "executables", "demo_pkg", env=env)
+    assert listed.returncode == 0 and listed.stdout.splitlines() == ["demo_pkg sub/tool_a", "demo_pkg tool_b"]
+    full = ros2("pkg", "executables", "demo_pkg", "--full-path", env=env).stdout.splitlines()
+    assert full == [f"{prefix}/lib/demo_pkg/sub/tool_a", f"{prefix}/lib/demo_pkg/tool_b"]
+    everything = ros2("pkg", "executables", env=env).stdout.splitlines()
+    assert "demo_pkg tool_b" in everything and "hiviscont_tasks task_node" in everything
+    missing = ros2("pkg", "prefix", "no_such_package_xyz", env=env)
+    assert missing.returncode == 1 and missing.stderr.strip() == "Package not found"

@@ -66,6 +66,11 @@ def test_task_node_through_the_ros2_command(start_node, ros_context):
             echo.wait()
         probe.destroy_node()
 
+    info = run_ros2("topic", "info", "/utterance")
+    assert info.returncode == 0, info.stderr
+    assert info.stdout.splitlines()[0] == "Type: std_msgs/msg/String"
+    assert "Subscription count: 1" in info.stdout.splitlines()
+
     # a service call: the demonstration starts
     call = run_ros2("service", "call", "/task/start_demonstration", "std_srvs/srv/Trigger", "--timeout", "30",
                     "--response-timeout", "30")

@@ -76,6 +76,11 @@ def build_parser() -> argparse.ArgumentParser:
     service_list.add_argument("--include-hidden-services", action="store_true")
     _add_graph_options(service_list)
     service_list.set_defaults(handler=_service_list)
+    service_type = service_verbs.add_parser("type", help="Output a service's type")
+    service_type.add_argument("service_name")
+    _add_graph_options(service_type)
+    service_type.set_defaults(handler=lambda a: __import__("hiviscont_ros2.service", fromlist=["x"]).service_type(
+        a.service_name, a.spin_time))
     service.set_defaults(handler=_missing_subcommand(service))
 
     topic = verbs.add_parser("topic", help="Various topic related sub-commands")
@@ -125,6 +130,17 @@ def build_parser() -> argparse.ArgumentParser:
     topic_list.add_argument("--include-hidden-topics", action="store_true")
     _add_graph_options(topic_list)
     topic_list.set_defaults(handler=_topic_list)
+    info = topic_verbs.add_parser("info", help="Print information about a topic")
+    info.add_argument("topic_name")
+    info.add_argument("-v", "--verbose", action="store_true", help="Print the endpoints and their QoS")
+    _add_graph_options(info)
+    info.set_defaults(handler=lambda a: __import__("hiviscont_ros2.topic", fromlist=["x"]).topic_info(
+        a.topic_name, a.verbose, a.spin_time))
+    topic_type = topic_verbs.add_parser("type", help="Print a topic's type")
+    topic_type.add_argument("topic_name")
+    _add_graph_options(topic_type)
+    topic_type.set_defaults(handler=lambda a: __import__("hiviscont_ros2.topic", fromlist=["x"]).topic_type(
+        a.topic_name, a.spin_time))
     topic.set_defaults(handler=_missing_subcommand(topic))
 
     node = verbs.add_parser("node", help="Various node related sub-commands")
@@ -135,6 +151,17 @@ def build_parser() -> argparse.ArgumentParser:
     _add_graph_options(node_list)
     node_list.set_defaults(handler=_node_list)
     node.set_defaults(handler=_missing_subcommand(node))
+
+    pkg = verbs.add_parser("pkg", help="Various package related sub-commands")
+    pkg_verbs = pkg.add_subparsers(dest="pkg_verb", metavar="<subcommand>")
+    prefix = pkg_verbs.add_parser("prefix", help="Output the prefix path of a package")
+    prefix.add_argument("package_name")
+    prefix.set_defaults(handler=_pkg_prefix)
+    executables = pkg_verbs.add_parser("executables", help="Output a list of package specific executables")
+    executables.add_argument("package_name", nargs="?", default=None)
+    executables.add_argument("--full-path", action="store_true", help="Output the full path of executables")
+    executables.set_defaults(handler=_pkg_executables)
+    pkg.set_defaults(handler=_missing_subcommand(pkg))
 
     interface = verbs.add_parser("interface", help="Show information about ROS interfaces")
     interface_verbs = interface.add_subparsers(dest="interface_verb", metavar="<subcommand>")
@@ -163,6 +190,24 @@ def _run(args) -> int:
     path = find_executable(args.package_name, args.executable_name)
     exec_executable(path, list(args.argv), args.prefix)
     return 0  # not reached
+
+
+def _pkg_prefix(args) -> int:
+    from hiviscont_ros2.run import package_prefix
+
+    print(package_prefix(args.package_name))
+    return 0
+
+
+def _pkg_executables(args) -> int:
+    from hiviscont_ros2.run import package_executables, package_prefix
+
+    for package, executable in package_executables(args.package_name):
+        if args.full_path:
+            print(package_prefix(package) / "lib" / package / executable)
+        else:
+            print(package, executable)
+    return 0
 
 
 def _service_call(args) -> int:
@@ -239,6 +284,12 @@ def main(argv: list[str] | None = None) -> int:
         print(str(exc), file=sys.stderr)
     except KeyboardInterrupt:
         return int(signal.SIGINT)
+    except BrokenPipeError:
+        # output piped into e.g. `head`, which stopped reading: not an error of ours
+        import os
+
+        os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 0
     except RuntimeError as exc:  # RunError, ServiceCallError, TopicError: ros2cli prints the text
         print(str(exc), file=sys.stderr)
     except Exception as exc:

@@ -50,3 +50,27 @@ def exec_executable(path: Path, argv: list[str], prefix: str | None = None) -> N
     if prefix:
         os.execvp(command[0], command)
     os.execv(str(path), command)
+
+
+def package_prefix(package: str) -> Path:
+    from ament_index_python.packages import PackageNotFoundError, get_package_prefix
+
+    try:
+        return Path(get_package_prefix(package))
+    except (PackageNotFoundError, ValueError):
+        raise RunError("Package not found") from None
+
+
+def package_executables(package: str | None) -> list[tuple[str, str]]:
+    """(package, executable name) pairs, as `ros2 pkg executables` prints them."""
+    from ament_index_python.packages import get_packages_with_prefixes
+
+    packages = get_packages_with_prefixes()
+    if package is not None and package not in packages:
+        raise RunError("Package not found")
+    names = [package] if package is not None else sorted(packages)
+    pairs = []
+    for name in names:
+        for path in executable_paths(Path(packages[name]), name):
+            pairs.append((name, str(path.relative_to(Path(packages[name]) / "lib" / name))))
+    return sorted(pairs)

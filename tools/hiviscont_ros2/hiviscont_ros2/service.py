@@ -63,3 +63,13 @@ def list_services(show_types: bool, count: bool, include_hidden: bool, spin_time
         print(f"{name} [{', '.join(types)}]" if show_types else name)
     sys.stdout.flush()
     return 0
+
+
+def service_type(service_name: str, spin_time: float) -> int:
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        types = dict(node.get_service_names_and_types()).get(service_name)
+    if not types:
+        raise ServiceCallError(f"Unknown service '{service_name}'")
+    print(*types, sep="\n")
+    return 0

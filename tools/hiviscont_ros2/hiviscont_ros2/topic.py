@@ -216,3 +216,37 @@ def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: 
 
 
 DEFAULT_TRUNCATE = DEFAULT_TRUNCATE_LENGTH
+
+
+def topic_info(topic: str, verbose: bool, spin_time: float) -> int:
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        types = dict(node.get_topic_names_and_types()).get(topic)
+        if not types:
+            raise TopicError(f"Unknown topic '{topic}'")
+        publishers = node.get_publishers_info_by_topic(topic)
+        subscriptions = node.get_subscriptions_info_by_topic(topic)
+    print(f"Type: {'; '.join(types)}")
+    if verbose:
+        print()
+    print(f"Publisher count: {len(publishers)}")
+    if verbose:
+        print()
+        for info in publishers:
+            print(info, end="\n\n")
+    print(f"Subscription count: {len(subscriptions)}")
+    if verbose:
+        print()
+        for info in subscriptions:
+            print(info, end="\n\n")
+    return 0
+
+
+def topic_type(topic: str, spin_time: float) -> int:
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        types = dict(node.get_topic_names_and_types()).get(topic)
+    if not types:
+        raise TopicError(f"Unknown topic '{topic}'")
+    print(*types, sep="\n")
+    return 0
