@@ -60,7 +60,9 @@ class Lighting:
                 "fill_diffuse": self.fill_diffuse, "ambient": self.ambient, "tint": list(self.tint)}
 
 
-def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_DEG) -> str:
+def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_DEG,
+              offscreen_wh: tuple[int, int] = (640, 480)) -> str:
+    """The render scene; offscreen_wh sizes the offscreen buffer (smaller is faster to create)."""
     r, g, b, a = DEFAULT_WORKCELL.table_rgba
     bodies = "\n".join(object_body_xml(domain, o.leaf, f"obj{i}", o.position, o.quat)
                        for i, o in enumerate(objects))
@@ -68,7 +70,7 @@ def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_D
   <statistic extent="1.2" center="0 0 0.03"/>
   <visual>
     <map znear="0.01" zfar="10" shadowclip="0.3"/>
-    <global fovy="{fovy_deg:g}" offwidth="1280" offheight="960"/>
+    <global fovy="{fovy_deg:g}" offwidth="{offscreen_wh[0]}" offheight="{offscreen_wh[1]}"/>
     <quality shadowsize="0" offsamples="4"/>
     <headlight active="1" ambient="0.2 0.2 0.2" diffuse="0.12 0.12 0.12" specular="0 0 0"/>
   </visual>
@@ -89,7 +91,8 @@ class SceneRenderer:
     def __init__(self, domain: str, objects: list[PlacedObject], width: int, height: int) -> None:
         self.domain = domain
         self.objects = list(objects)
-        self.model = mujoco.MjModel.from_xml_string(scene_xml(domain, self.objects))
+        self.model = mujoco.MjModel.from_xml_string(
+            scene_xml(domain, self.objects, offscreen_wh=(width, height)))
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.width, self.height = width, height
