@@ -50,6 +50,8 @@ class TaskNode(Node):
         super().__init__("task_node")
         self.declare_parameter("domain", "house")
         self.declare_parameter("classifier_path", str(data_dir() / "node_classifier"))
+        # learned: the trained node classifier (lexical rules when no checkpoint exists); lexical: rules only
+        self.declare_parameter("node_classifier", "learned")
         self.declare_parameter("service_timeout_s", 30.0)
         self.declare_parameter("pick_place_timeout_s", 180.0)
         self.declare_parameter("max_attempts", 3)
@@ -254,10 +256,20 @@ class TaskNode(Node):
     # --- building ---------------------------------------------------------------------------
     def load_classifier(self):
         if self.classifier is None:
+            from hiviscont.language.lexical_classifier import LexicalNodeClassifier
+
+            if self.get_parameter("node_classifier").value == "lexical":
+                self.classifier = LexicalNodeClassifier(self.facts)
+                return self.classifier
             from hiviscont.language.node_classifier import NodeClassifier
 
             path = Path(self.get_parameter("classifier_path").value)
-            self.classifier = NodeClassifier.load(path)
+            try:
+                self.classifier = NodeClassifier.load(path)
+                self.get_logger().info(f"node classifier loaded from {path}")
+            except (OSError, ValueError) as error:
+                self.get_logger().warning(f"no trained node classifier ({error}); using the lexical rules")
+                self.classifier = LexicalNodeClassifier(self.facts)
         return self.classifier
 
     def start_build(self, request: str) -> None:

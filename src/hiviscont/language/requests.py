@@ -5,12 +5,10 @@ from __future__ import annotations
 from hiviscont.language.mentions import lexicon
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 
-# Words that make an utterance a building request even without a concept in it ("build it again").
-REQUEST_WORDS = frozenset({
-    "build", "make", "construct", "create", "assemble", "put", "place", "replace", "swap", "change",
-    "use", "again", "same", "house", "structure", "copy", "repeat", "redo", "instead", "want",
-    "like", "with", "exactly", "rebuild", "recreate", "remake", "stack", "it",
-})
+# Verbs that make an utterance a building request even without a concept in it ("do it again").
+BUILD_VERBS = frozenset({"build", "make", "construct", "create", "assemble", "rebuild", "recreate", "remake",
+                         "again", "replace", "copy", "repeat", "redo", "swap", "change", "do", "turn",
+                         "same", "stack", "put", "place", "use"})
 START_PHRASES = ("start demonstration", "start the demonstration", "let me show you", "watch me",
                  "i will show you", "i'll show you", "begin demonstration")
 FINISH_PHRASES = ("finish demonstration", "end demonstration", "that's it", "thats it", "i am done",
@@ -25,9 +23,7 @@ def is_intelligible_request(text: str, facts: DomainFacts) -> bool:
     _, mentions = lexicon(facts).find(tokens)
     if any(m.kind != "position" for m in mentions):
         return True
-    return sum(t in REQUEST_WORDS for t in tokens) >= 1 and any(
-        t in {"build", "make", "construct", "create", "assemble", "rebuild", "recreate", "remake",
-              "again", "replace", "copy", "repeat", "redo", "swap", "change"} for t in tokens)
+    return any(t in BUILD_VERBS for t in tokens)
 
 
 def demonstration_command(text: str) -> str | None:

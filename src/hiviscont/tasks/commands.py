@@ -17,9 +17,20 @@ def _goals(args: argparse.Namespace) -> int:
 
     torch.set_num_threads(args.threads)
     classifier_dir = Path(args.classifier) if args.classifier else default_classifier_dir()
+    if args.lexical:
+        from hiviscont.language.lexical_classifier import LexicalNodeClassifier
+        from hiviscont.language.vocabulary import DomainFacts
+
+        classifier, classifier_dir = LexicalNodeClassifier(DomainFacts.load("house")), Path("lexical")
+    else:
+        classifier = None
     try:
+        if classifier is not None:
+            raise LookupError
         classifier = NodeClassifier.load(classifier_dir, Path(args.encoder) if args.encoder else None,
                                          ground=not args.no_grounding)
+    except LookupError:
+        pass
     except (FileNotFoundError, ValueError) as error:
         print(f"goals: {error}")
         return 2
@@ -46,6 +57,7 @@ def register(subparsers) -> None:
     parser.add_argument("--classifier", default="", help="node classifier checkpoint directory")
     parser.add_argument("--encoder", default="", help="override the encoder directory of the checkpoint")
     parser.add_argument("--threads", type=int, default=1)
+    parser.add_argument("--lexical", action="store_true", help="the rule-based lexical baseline instead of the classifier")
     parser.add_argument("--no-grounding", action="store_true",
                         help="the classifier's raw output, without checking concepts against the request's words")
     parser.set_defaults(handler=_goals)
