@@ -99,3 +99,24 @@ def test_cub_errors_name_the_problem(tmp_path: Path) -> None:
     (tmp_path / "bad.tsv").write_text("species\tgenus\n001.X\tY\n")
     with pytest.raises(ValueError, match="header"):
         load_taxonomy(tmp_path / "bad.tsv")
+
+
+def test_dataset_command_for_cub(tmp_path: Path) -> None:
+    import json
+
+    from hiviscont.cli import build_parser
+
+    cub = make_fixture(tmp_path)
+    out = tmp_path / "out"
+    parser = build_parser()
+    args = parser.parse_args(["dataset", "--domain", "cub", "--out", str(out), "--cub-root", str(cub),
+                              "--taxonomy", str(tmp_path / "taxonomy.tsv")])
+    assert args.handler(args) == 0
+    report = json.loads((out / "dataset.json").read_text())
+    assert report["summary"]["concepts"] == 12 and len(report["leaves"]) == 4
+    assert report["images"]["total"] == 20
+    assert report["images"]["train"] + report["images"]["test"] == 20
+    assert len(report["splits"]) == 5
+    # a missing taxonomy is an error message, not a crash
+    args = parser.parse_args(["dataset", "--domain", "cub", "--out", str(out), "--cub-root", str(cub)])
+    assert args.handler(args) == 2
