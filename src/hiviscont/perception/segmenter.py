@@ -248,6 +248,24 @@ def _min_area_rect(points: np.ndarray) -> tuple[np.ndarray, float, float, float]
     return corners.mean(axis=0), max(len_a, len_b), min(len_a, len_b), yaw
 
 
+def _row_extremes(plane_ab: np.ndarray, row_m: float = 0.00025) -> np.ndarray:
+    """The leftmost and rightmost point of each thin row (row_m) of in-plane points: the convex
+    hull of these is the hull of all points to within row_m, at a fraction of the cost."""
+    points = np.asarray(plane_ab, dtype=np.float32)
+    if len(points) < 200:
+        return np.ascontiguousarray(points)
+    rows = ((points[:, 1] - points[:, 1].min()) / row_m).astype(np.intp)
+    count = int(rows.max()) + 1
+    low = np.full(count, np.inf, dtype=np.float32)
+    high = np.full(count, -np.inf, dtype=np.float32)
+    np.minimum.at(low, rows, points[:, 0])
+    np.maximum.at(high, rows, points[:, 0])
+    occupied = np.isfinite(low)
+    y = (np.flatnonzero(occupied) + 0.5) * row_m + points[:, 1].min()
+    return np.ascontiguousarray(np.concatenate([np.stack([low[occupied], y], axis=1),
+                                                np.stack([high[occupied], y], axis=1)]), dtype=np.float32)
+
+
 def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: float = 0.9
                         ) -> tuple[np.ndarray, float, float, float]:
     """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis.
@@ -259,8 +277,7 @@ def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     a neck or a tail. Measured on simulated scenes: blocks fill >= 0.98 (5th percentile), zoo
     figurines <= 0.83 (95th percentile).
     """
-    points = np.ascontiguousarray(plane_ab, dtype=np.float32).reshape(-1, 1, 2)
-    hull = cv2.convexHull(points)
+    hull = cv2.convexHull(_row_extremes(plane_ab).reshape(-1, 1, 2))
     centre, length, width, yaw = _min_area_rect(hull)
     if cv2.contourArea(hull) >= min_fill * length * width or len(plane_ab) < 10:
         return centre, length, width, yaw
