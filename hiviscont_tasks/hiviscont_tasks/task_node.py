@@ -73,6 +73,7 @@ class TaskNode(Node):
         self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
         self.pick_place_client = self.create_client(PickPlace, "/robot/pick_place", callback_group=self.group)
         self.lock = threading.Lock()
+        self.demonstration_lock = threading.Lock()  # one demonstration step at a time, in order
         self.mode = "idle"  # idle, demonstrating, building
         self.graph = SceneGraph.with_origin()
         self.demonstrated = False
@@ -179,6 +180,10 @@ class TaskNode(Node):
         return []
 
     def record_demonstration_step(self, sentence: str) -> None:
+        with self.demonstration_lock:
+            self._record_demonstration_step(sentence)
+
+    def _record_demonstration_step(self, sentence: str) -> None:
         self.get_logger().info(f"demonstration sentence: {sentence!r}")
         try:
             detections_msg = self.segment_with_retries("task_camera")
