@@ -79,8 +79,7 @@ def build_parser() -> argparse.ArgumentParser:
     service_type = service_verbs.add_parser("type", help="Output a service's type")
     service_type.add_argument("service_name")
     _add_graph_options(service_type)
-    service_type.set_defaults(handler=lambda a: __import__("hiviscont_ros2.service", fromlist=["x"]).service_type(
-        a.service_name, a.spin_time))
+    service_type.set_defaults(handler=_service_type)
     service.set_defaults(handler=_missing_subcommand(service))
 
     topic = verbs.add_parser("topic", help="Various topic related sub-commands")
@@ -134,13 +133,11 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("topic_name")
     info.add_argument("-v", "--verbose", action="store_true", help="Print the endpoints and their QoS")
     _add_graph_options(info)
-    info.set_defaults(handler=lambda a: __import__("hiviscont_ros2.topic", fromlist=["x"]).topic_info(
-        a.topic_name, a.verbose, a.spin_time))
+    info.set_defaults(handler=_topic_info)
     topic_type = topic_verbs.add_parser("type", help="Print a topic's type")
     topic_type.add_argument("topic_name")
     _add_graph_options(topic_type)
-    topic_type.set_defaults(handler=lambda a: __import__("hiviscont_ros2.topic", fromlist=["x"]).topic_type(
-        a.topic_name, a.spin_time))
+    topic_type.set_defaults(handler=_topic_type)
     topic.set_defaults(handler=_missing_subcommand(topic))
 
     node = verbs.add_parser("node", help="Various node related sub-commands")
@@ -251,6 +248,24 @@ def _topic_list(args) -> int:
     from hiviscont_ros2.topic import list_topics
 
     return list_topics(args.show_types, args.count_topics, args.include_hidden_topics, args.spin_time)
+
+
+def _topic_info(args) -> int:
+    from hiviscont_ros2.topic import topic_info
+
+    return topic_info(args.topic_name, args.verbose, args.spin_time)
+
+
+def _topic_type(args) -> int:
+    from hiviscont_ros2.topic import topic_type
+
+    return topic_type(args.topic_name, args.spin_time)
+
+
+def _service_type(args) -> int:
+    from hiviscont_ros2.service import service_type
+
+    return service_type(args.service_name, args.spin_time)
 
 
 def _node_list(args) -> int:

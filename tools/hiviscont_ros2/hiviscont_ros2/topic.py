@@ -71,11 +71,15 @@ def publish(topic: str, type_name: str, values: str, *, rate: float, once: bool,
             ticks += 1
             time.sleep(0.1)
         msg = fill_message(msg_class(), values_dict, stamp=node.get_clock().now().to_msg())
+        restamp = _mentions_stamps(values_dict)
         print("publisher: beginning loop", flush=True)
         period = 1.0 / rate if rate > 0 else 0.0
         count = 0
         next_time = time.monotonic()
         while rclpy.ok():
+            if restamp and count:
+                # `header: auto` / `stamp: now` mean the time of each publication, as in ros2cli
+                msg = fill_message(msg_class(), values_dict, stamp=node.get_clock().now().to_msg())
             publisher.publish(msg)
             count += 1
             if print_nth and count % print_nth == 0:
@@ -93,6 +97,14 @@ def publish(topic: str, type_name: str, values: str, *, rate: float, once: bool,
             time.sleep(min(keep_alive, 0.1))
         node.destroy_publisher(publisher)
     return 0
+
+
+def _mentions_stamps(values) -> bool:
+    if isinstance(values, dict):
+        return any(_mentions_stamps(v) for v in values.values())
+    if isinstance(values, list):
+        return any(_mentions_stamps(v) for v in values)
+    return values in ("auto", "now")
 
 
 def _zero_time():
