@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import textwrap
 from pathlib import Path
 
 import matplotlib
@@ -62,7 +63,7 @@ def draw_session(session: Session, nodes: list[NominalNode], placed: list[TaskOb
     On the right, dashed outlines mark where each node belongs relative to its reference as built;
     objects of a wrong type or position have a red edge.
     """
-    figure, (left, right) = plt.subplots(1, 2, figsize=(10, 5), sharex=True, sharey=True)
+    figure, (left, right) = plt.subplots(1, 2, figsize=(10, 5.6), sharex=True, sharey=True)
     for node in nodes[1:]:
         _draw_footprint(left, node.footprint, node.object_type, f"{node.index}\n{_label(node.object_type)}")
     _frame(left, f"{session.id}: demonstration")
@@ -82,16 +83,21 @@ def draw_session(session: Session, nodes: list[NominalNode], placed: list[TaskOb
         text = (f"{node.index}\n" if node else "?\n") + _label(item.object_type)
         _draw_footprint(right, item.footprint, item.object_type, text, edge="black" if good else "red")
     if score is None:
-        verdict = f"not scored: {error}" if error else "not scored"
+        verdict = "not scored"
     else:
-        verdict = (f"{'SUCCESS' if score.success else 'failure'}, node accuracy "
-                   f"{score.node_accuracy * 100:.0f}%" + (f"; error: {error}" if error else ""))
-    _frame(right, f"built by {model}: {verdict}"[:110])
+        verdict = f"{'SUCCESS' if score.success else 'failure'}, node accuracy {score.node_accuracy * 100:.0f}%"
+    _frame(right, f"built by {model}: {verdict}")
+    notes = [] if score is None else score.failure_reasons()
+    if error:
+        notes.insert(0, f"error: {error}")
+    if notes:
+        text = "\n".join(textwrap.fill(note, 150) for note in notes[:6])
+        figure.text(0.01, 0.01, text, fontsize=6.5, va="bottom", ha="left", color="darkred")
     xs = [c[0] for n in nodes[1:] for c in n.footprint.corners()] + [i.footprint.x for i in placed] + [0]
     ys = [c[1] for n in nodes[1:] for c in n.footprint.corners()] + [i.footprint.y for i in placed] + [0]
     left.set_xlim(min(xs) - 0.04, max(xs) + 0.04)
     left.set_ylim(min(ys) - 0.04, max(ys) + 0.04)
-    figure.tight_layout()
+    figure.tight_layout(rect=(0, 0.04 + 0.025 * min(len(notes), 6), 1, 1))
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     temporary = path.with_name(path.stem + ".tmp.png")

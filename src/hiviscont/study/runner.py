@@ -404,7 +404,10 @@ def _session_json(run: SessionRun) -> dict:
             "build_message": run.build.message if run.build else None,
             "scene_graph": run.scene_graph, "goal_graph": run.goal_graph,
             "build_statuses": run.build.statuses if run.build else [],
-            "score": record.score}
+            "score": record.score,
+            "ground_truth": [{"name": p.name, "object_type": p.object_type, "x": round(p.x, 4),
+                              "y": round(p.y, 4), "z": round(p.z, 4), "yaw": round(p.yaw, 4)}
+                             for p in run.placed]}
 
 
 def _write_atomic(path: Path, text: str) -> None:
