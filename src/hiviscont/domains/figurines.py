@@ -361,7 +361,9 @@ def _cat(f: Figure, coat: RGBA, body_r: Vec, tail_pts, head_r: float) -> Vec:
 def _lion(f: Figure) -> None:
     coat, mane = rgb(0.86, 0.64, 0.32), rgb(0.52, 0.26, 0.07)
     _cat(f, coat, (2.4, 0.95, 1.0), [(-2.3, 0, 3.6), (-3.2, 0, 2.8), (-3.6, 0, 2.2)], 0.85)
-    f.sphere((2.35, 0, 3.95), 1.4, mane)
+    # the mane: a thick ruff around the face (wider than deep), so the face shows from the side
+    f.ellipsoid((2.2, 0, 4.0), (0.85, 1.35, 1.4), mane)
+    f.ellipsoid((1.7, 0, 3.9), (0.6, 1.0, 1.1), mane, collides=False)  # down onto the chest
     f.sphere((-3.65, 0, 2.05), 0.3, mane, collides=False)
 
 
