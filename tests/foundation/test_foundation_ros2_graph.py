@@ -130,3 +130,13 @@ def test_graph_lists_see_the_running_node(start_node, ros_context):
     assert not any(n.startswith("/_ros2cli") for n in outputs[3][1].splitlines())
     hidden = run_ros2("node", "list", "-a").stdout.splitlines()
     assert "/task_node" in hidden and any(n.startswith("/_ros2cli_") for n in hidden)
+
+    # parameters through the node's parameter services
+    params = run_ros2("param", "list", "/task_node")
+    assert params.returncode == 0 and "  domain" in params.stdout.splitlines()
+    assert run_ros2("param", "get", "/task_node", "domain").stdout.strip() == "String value is: house"
+    assert run_ros2("param", "set", "/task_node", "choice_threshold", "0.5").stdout.strip() == \
+        "Set parameter successful"
+    assert run_ros2("param", "get", "/task_node", "choice_threshold").stdout.strip() == "Double value is: 0.5"
+    wrong = run_ros2("param", "set", "/task_node", "choice_threshold", "high")
+    assert wrong.returncode == 1 and "Setting parameter failed" in wrong.stderr

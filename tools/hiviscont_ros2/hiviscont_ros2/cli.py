@@ -149,6 +149,25 @@ def build_parser() -> argparse.ArgumentParser:
     node_list.set_defaults(handler=_node_list)
     node.set_defaults(handler=_missing_subcommand(node))
 
+    param = verbs.add_parser("param", help="Various param related sub-commands")
+    param_verbs = param.add_subparsers(dest="param_verb", metavar="<subcommand>")
+    param_list = param_verbs.add_parser("list", help="Output a list of available parameters")
+    param_list.add_argument("node_name")
+    param_get = param_verbs.add_parser("get", help="Get parameter")
+    param_get.add_argument("node_name")
+    param_get.add_argument("parameter_name")
+    param_get.add_argument("--hide-type", action="store_true", help="Hide the type information")
+    param_set = param_verbs.add_parser("set", help="Set parameter")
+    param_set.add_argument("node_name")
+    param_set.add_argument("parameter_name")
+    param_set.add_argument("value", help="Value of the parameter (YAML)")
+    for sub, handler in ((param_list, _param_list), (param_get, _param_get), (param_set, _param_set)):
+        sub.add_argument("--timeout", type=_positive_float, default=10.0,
+                         help="Seconds to wait for the node's parameter services (default %(default)s)")
+        sub.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
+        sub.set_defaults(handler=handler)
+    param.set_defaults(handler=_missing_subcommand(param))
+
     pkg = verbs.add_parser("pkg", help="Various package related sub-commands")
     pkg_verbs = pkg.add_subparsers(dest="pkg_verb", metavar="<subcommand>")
     prefix = pkg_verbs.add_parser("prefix", help="Output the prefix path of a package")
@@ -187,6 +206,24 @@ def _run(args) -> int:
     path = find_executable(args.package_name, args.executable_name)
     exec_executable(path, list(args.argv), args.prefix)
     return 0  # not reached
+
+
+def _param_list(args) -> int:
+    from hiviscont_ros2.param import list_parameters
+
+    return list_parameters(args.node_name, args.timeout)
+
+
+def _param_get(args) -> int:
+    from hiviscont_ros2.param import get_parameter
+
+    return get_parameter(args.node_name, args.parameter_name, args.timeout, args.hide_type)
+
+
+def _param_set(args) -> int:
+    from hiviscont_ros2.param import set_parameter
+
+    return set_parameter(args.node_name, args.parameter_name, args.value, args.timeout)
 
 
 def _pkg_prefix(args) -> int:
