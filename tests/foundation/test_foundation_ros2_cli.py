@@ -201,3 +201,18 @@ def test_pkg_prefix_and_executables(tmp_path):
     assert "demo_pkg tool_b" in everything and "hiviscont_tasks task_node" in everything
     missing = ros2("pkg", "prefix", "no_such_package_xyz", env=env)
     assert missing.returncode == 1 and missing.stderr.strip() == "Package not found"
+
+
+def test_parameter_values_are_typed_as_yaml_reads_them():
+    from rcl_interfaces.msg import ParameterType
+
+    from hiviscont_ros2.param import parameter_value_from_text as value
+
+    assert value("true").type == ParameterType.PARAMETER_BOOL and value("true").bool_value is True
+    assert value("3").type == ParameterType.PARAMETER_INTEGER and value("3").integer_value == 3
+    assert value("0.5").type == ParameterType.PARAMETER_DOUBLE and value("0.5").double_value == 0.5
+    assert value("house").string_value == "house" and value("'3'").string_value == "3"
+    assert list(value("[1, 2]").integer_array_value) == [1, 2]
+    assert list(value("[1, 2.5]").double_array_value) == [1.0, 2.5]
+    assert list(value("[a, b]").string_array_value) == ["a", "b"]
+    assert value("{a: 1}").type == ParameterType.PARAMETER_STRING  # no mapping parameters
