@@ -332,23 +332,40 @@ class DepthView:
         optical = np.stack([self.x_over_z[index] * z, self.y_over_z[index] * z, z], axis=1)
         return optical @ self.rotation.T + self.translation
 
+    def _linear_coefficients(self, weights: np.ndarray, constant: float) -> tuple[np.float32, ...]:
+        """w . p_base + c = (a x/z + b y/z + c') z + e for p_base = R (x/z, y/z, 1) z + t."""
+        w = np.asarray(weights, dtype=np.float64)
+        a, b, c = w @ self.rotation.astype(np.float64)
+        e = w @ self.translation.astype(np.float64) + constant
+        return np.float32(a), np.float32(b), np.float32(c), np.float32(e)
+
+    def linear(self, weights: np.ndarray, constant: float, index: np.ndarray | None = None) -> np.ndarray:
+        """w . p_base + c of the pixels (all of them when index is None) without building points."""
+        a, b, c, e = self._linear_coefficients(weights, constant)
+        if index is None:
+            x_over_z, y_over_z, z = self.x_over_z, self.y_over_z, self.z
+        else:
+            x_over_z, y_over_z, z = self.x_over_z[index], self.y_over_z[index], self.z[index]
+        values = x_over_z * a
+        values += y_over_z * b
+        values += c
+        values *= z
+        values += e
+        return values
+
     def height_image(self, table: TablePlane) -> np.ndarray:
-        """Height above the table plane of every pixel, (H, W) float32, in one fused pass:
-        n . (R (x/z, y/z, 1) z + t) + d = (a x/z + b y/z + c) z + e."""
-        a, b, c = (table.normal @ self.rotation.astype(np.float64)).astype(np.float32)
-        e = np.float32(table.normal @ self.translation.astype(np.float64) + table.offset)
-        height = self.x_over_z * a
-        height += self.y_over_z * b
-        height += c
-        height *= self.z
-        height += e
-        return height.reshape(self.shape)
+        """Height above the table plane of every pixel, (H, W) float32, in one fused pass."""
+        return self.linear(table.normal, table.offset).reshape(self.shape)
+
+    def base_xy(self, index: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        return (self.linear(np.array([1.0, 0.0, 0.0]), 0.0, index),
+                self.linear(np.array([0.0, 1.0, 0.0]), 0.0, index))
 
     def plane_coordinates(self, index: np.ndarray, table: TablePlane) -> np.ndarray:
         """(N, 2) float32 coordinates of the pixels' points projected onto the table plane."""
         origin, e1, e2 = table.in_plane_axes()
-        axes = np.stack([e1, e2], axis=1).astype(np.float32)
-        return (self.points(index) - origin.astype(np.float32)) @ axes
+        return np.stack([self.linear(e1, -float(e1 @ origin), index),
+                         self.linear(e2, -float(e2 @ origin), index)], axis=1)
 
 
 class TableSegmenter:
@@ -408,9 +425,9 @@ class TableSegmenter:
         # Region of interest, tested only where something stands above the table.
         raised_index = np.flatnonzero(raised)
         if raised_index.size:
-            xyz = view.points(raised_index)
+            x, y = view.base_xy(raised_index)
             (x0, y0), (x1, y1) = config.roi()
-            outside = (xyz[:, 0] < x0) | (xyz[:, 0] > x1) | (xyz[:, 1] < y0) | (xyz[:, 1] > y1)
+            outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
             raised.reshape(-1)[raised_index[outside]] = False
         # Drop isolated noisy pixels (fewer than 3 seed neighbours in the 3x3 around them); an
         # opening would also shave the thin side faces an oblique camera sees.
