@@ -71,3 +71,26 @@ def test_scene_graph_nodes_and_long_arrays():
     full_data = yaml.safe_load(finish(full).split("---\n")[0])["data"]
     assert len(cut_data) == 129 and cut_data[-1] == "..." and cut_data[:128] == list(range(128))
     assert full_data == [i % 256 for i in range(300)]
+
+
+def test_topic_hz_measures_a_publisher_rate_and_pub_stops_on_sigint():
+    import re
+    import signal
+
+    topic = f"/foundation_hz_{os.getpid()}"
+    pub = subprocess.Popen([*ros2_command(), "topic", "pub", "-r", "10", "-p", "0", topic, "std_msgs/msg/String",
+                            "{data: tick}"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    try:
+        hz = run_ros2("topic", "hz", topic, "--timeout", "6")
+        assert hz.returncode == 0, hz.stderr
+        rates = [float(r) for r in re.findall(r"^average rate: ([0-9.]+)$", hz.stdout, flags=re.M)]
+        assert rates and 5.0 < rates[-1] < 15.0, hz.stdout
+        assert re.search(r"\tmin: [0-9.]+s max: [0-9.]+s std dev: [0-9.]+s window: \d+", hz.stdout)
+        pub.send_signal(signal.SIGINT)
+        out, err = pub.communicate(timeout=20)
+        assert pub.returncode == signal.SIGINT and "Traceback" not in err  # ros2cli exits 2 on Ctrl-C
+        assert out.startswith("publisher: beginning loop\n")
+    finally:
+        if pub.poll() is None:
+            pub.kill()
+            pub.wait()

@@ -134,6 +134,16 @@ def build_parser() -> argparse.ArgumentParser:
     info.add_argument("-v", "--verbose", action="store_true", help="Print the endpoints and their QoS")
     _add_graph_options(info)
     info.set_defaults(handler=_topic_info)
+    hz = topic_verbs.add_parser("hz", help="Print the average receiving rate of a topic")
+    hz.add_argument("topic_name")
+    hz.add_argument("message_type", nargs="?", default=None)
+    hz.add_argument("-w", "--window", type=_non_negative_int, default=10000,
+                    help="Window size, in # of messages, for calculating the rate")
+    hz.add_argument("--timeout", type=_positive_float, default=None,
+                    help="Stop after this many seconds; exit 1 when fewer than two messages came")
+    hz.add_argument("--discovery-wait", type=_positive_float, default=5.0)
+    _add_qos_options(hz)
+    hz.set_defaults(handler=_topic_hz)
     topic_type = topic_verbs.add_parser("type", help="Print a topic's type")
     topic_type.add_argument("topic_name")
     _add_graph_options(topic_type)
@@ -291,6 +301,13 @@ def _topic_info(args) -> int:
     from hiviscont_ros2.topic import topic_info
 
     return topic_info(args.topic_name, args.verbose, args.spin_time)
+
+
+def _topic_hz(args) -> int:
+    from hiviscont_ros2.topic import topic_hz
+
+    return topic_hz(args.topic_name, args.message_type, window=args.window, timeout=args.timeout,
+                    discovery_wait=args.discovery_wait, qos=_qos(args))
 
 
 def _topic_type(args) -> int:

@@ -262,3 +262,46 @@ def topic_type(topic: str, spin_time: float) -> int:
         raise TopicError(f"Unknown topic '{topic}'")
     print(*types, sep="\n")
     return 0
+
+
+def topic_hz(topic: str, type_name: str | None, *, window: int, timeout: float | None,
+             discovery_wait: float, qos: QosChoice) -> int:
+    """Print the receive rate once a second, in ros2cli's format. Messages are taken serialized
+    (raw), so the rate of camera images is measured without converting them."""
+    import statistics
+
+    import rclpy
+
+    with cli_node() as node:
+        started = time.monotonic()
+        wait = discovery_wait if timeout is None else min(discovery_wait, timeout)
+        if type_name is None:
+            type_name = _wait_for_type(node, topic, wait)
+        msg_class = get_message_class(type_name)
+        profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
+        stamps: list[float] = []
+        received = 0
+
+        def on_message(_raw) -> None:
+            nonlocal received
+            received += 1
+            stamps.append(time.monotonic())
+            del stamps[:-(window + 1)]
+
+        node.create_subscription(msg_class, topic, on_message, profile, raw=True)
+        next_print = time.monotonic() + 1.0
+        while rclpy.ok():
+            if timeout is not None and time.monotonic() - started >= timeout:
+                break
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if time.monotonic() >= next_print:
+                next_print += 1.0
+                if len(stamps) >= 2:
+                    gaps = [b - a for a, b in zip(stamps, stamps[1:])]
+                    mean = sum(gaps) / len(gaps)
+                    deviation = statistics.pstdev(gaps) if len(gaps) > 1 else 0.0
+                    print(f"average rate: {1.0 / mean:.3f}\n\tmin: {min(gaps):.3f}s max: {max(gaps):.3f}s "
+                          f"std dev: {deviation:.5f}s window: {len(gaps) + 1}", flush=True)
+    if timeout is not None and received < 2:
+        raise TopicError(f"fewer than two messages received on '{topic}' within {timeout:g} s")
+    return 0
