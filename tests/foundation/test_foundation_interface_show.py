@@ -61,3 +61,17 @@ def test_unknown_interfaces():
         show("hiviscont_msgs/NoSuchThing")
     with pytest.raises(InterfaceError, match="not a valid interface type name"):
         show("hiviscont_msgs/foo/Bar")
+
+
+def test_interface_package_and_list():
+    from hiviscont_ros2.interfaces import InterfaceError, all_interfaces, package_interfaces
+
+    ours = package_interfaces("hiviscont_msgs")
+    assert [n for n in ours if "/srv/" in n] == [f"hiviscont_msgs/srv/{s}" for s in (
+        "ClassifyDetections", "GetCameraPose", "GetGroundTruth", "ListConcepts", "PickPlace", "QueryConcepts",
+        "RemoveObjects", "ResetSimulation", "SegmentView", "SpawnObjects", "TeachConcept")]
+    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 20
+    everything = all_interfaces()
+    assert "sensor_msgs/msg/Image" in everything["msg"] and "std_srvs/srv/Trigger" in everything["srv"]
+    with pytest.raises(InterfaceError, match="Unknown package"):
+        package_interfaces("no_such_msgs")

@@ -197,6 +197,15 @@ def build_parser() -> argparse.ArgumentParser:
     comments.add_argument("--all-comments", action="store_true", help="Show comments of nested types too")
     comments.add_argument("--no-comments", action="store_true", help="Show no comments or blank lines")
     show.set_defaults(handler=_interface_show)
+    interface_package = interface_verbs.add_parser("package", help="Output a list of available interface types "
+                                                   "within one package")
+    interface_package.add_argument("package_name")
+    interface_package.set_defaults(handler=_interface_package)
+    interface_list = interface_verbs.add_parser("list", help="List all interface types available")
+    interface_list.add_argument("-m", "--only-msgs", action="store_true")
+    interface_list.add_argument("-s", "--only-srvs", action="store_true")
+    interface_list.add_argument("-a", "--only-actions", action="store_true")
+    interface_list.set_defaults(handler=_interface_list)
     interface.set_defaults(handler=_missing_subcommand(interface))
 
     parser.set_defaults(handler=_missing_subcommand(parser))
@@ -339,6 +348,29 @@ def _interface_show(args) -> int:
     from hiviscont_ros2.interfaces import show_interface
 
     print(show_interface(args.type, all_comments=args.all_comments, no_comments=args.no_comments))
+    return 0
+
+
+def _interface_package(args) -> int:
+    from hiviscont_ros2.interfaces import package_interfaces
+
+    names = package_interfaces(args.package_name)
+    if names:
+        print(*names, sep="\n")
+    return 0
+
+
+def _interface_list(args) -> int:
+    from hiviscont_ros2.interfaces import all_interfaces
+
+    found = all_interfaces()
+    wanted = [kind for kind, flag in (("msg", args.only_msgs), ("srv", args.only_srvs), ("action", args.only_actions))
+              if flag] or ["msg", "srv", "action"]
+    titles = {"msg": "Messages:", "srv": "Services:", "action": "Actions:"}
+    for kind in wanted:
+        print(titles[kind])
+        for name in found[kind]:
+            print(f"    {name}")
     return 0
 
 

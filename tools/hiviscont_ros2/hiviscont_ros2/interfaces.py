@@ -188,3 +188,34 @@ def show_interface(type_name: str, all_comments: bool = False, no_comments: bool
     while out and not out[-1].strip():
         out.pop()
     return "\n".join(out)
+
+
+def package_interfaces(package: str) -> list[str]:
+    """`pkg/kind/Name` of every interface a package registers in the ament index
+    (resource type rosidl_interfaces, as `ros2 interface package` reads it)."""
+    from ament_index_python.resources import get_resource
+    from ament_index_python.packages import PackageNotFoundError
+
+    try:
+        content, _ = get_resource("rosidl_interfaces", package)
+    except (LookupError, PackageNotFoundError):
+        raise InterfaceError(f"Unknown package '{package}'") from None
+    names = set()
+    for entry in content.splitlines():
+        path = entry.split(";")[0].strip()
+        kind, _, filename = path.partition("/")
+        stem, dot, extension = filename.rpartition(".")
+        if kind in INTERFACE_KINDS and dot and extension in ("idl", kind):
+            names.add(f"{package}/{kind}/{stem}")
+    return sorted(names)
+
+
+def all_interfaces() -> dict[str, list[str]]:
+    """kind -> sorted `pkg/kind/Name` over every package in the ament index."""
+    from ament_index_python.resources import get_resources
+
+    found: dict[str, list[str]] = {kind: [] for kind in INTERFACE_KINDS}
+    for package in sorted(get_resources("rosidl_interfaces")):
+        for name in package_interfaces(package):
+            found[name.split("/")[1]].append(name)
+    return found
