@@ -51,3 +51,12 @@ def test_grounding_drops_concepts_nobody_said(facts):
     nothing = ground_predictions([NodePrediction(True, 0.9, {"color": "blue", "affordance": "flooring", "shape": None})],
                                  "build it one more time", facts)
     assert nothing[0].changed is False
+
+
+def test_canonical_tags(facts):
+    from hiviscont.language.annotate import annotate
+
+    assert annotate("Please build a house with blue walls and a yellow roof.", facts).endswith("| blue pillar yellow roof")
+    assert annotate("can you build it with a green top", facts).endswith("| green roof")
+    assert annotate("wooden columns this time", facts).endswith("| wood pillar")
+    assert annotate("nothing here", facts).endswith("|")
