@@ -106,3 +106,12 @@ def test_dataset_command_writes_dataset_json(tmp_path: Path) -> None:
     assert [s["name"] for s in report["splits"]] == [f"fold{i}" for i in range(5)] + ["study"]
     assert all(s["n_test_concepts"] == 6 for s in report["splits"])
     assert Path(report["sample_grid"]).exists()
+
+
+def test_cache_key_ignores_physics_only_attributes() -> None:
+    from hiviscont.domains.dataset import _visual_xml
+
+    a = '<geom name="x/body" type="box" size="0.1 0.1 0.1" rgba="1 0 0 1" friction="1 0.02 0.0001" condim="4"/>'
+    b = '<geom name="x/body" type="box" size="0.1 0.1 0.1" rgba="1 0 0 1" friction="0.5 0.01 0.0001" condim="6"/>'
+    c = '<geom name="x/body" type="box" size="0.1 0.1 0.2" rgba="1 0 0 1" friction="1 0.02 0.0001" condim="4"/>'
+    assert _visual_xml(a) == _visual_xml(b) != _visual_xml(c)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import re
 import shutil
 import time
 import zlib
@@ -90,8 +91,17 @@ class DatasetConfig:
         digest.update(json.dumps(self.to_json(), sort_keys=True).encode())
         digest.update(f"render-v{RENDER_VERSION}".encode())
         for leaf in load_domain(self.domain).leaves:
-            digest.update(object_body_xml(self.domain, leaf, "x", (0, 0, 0)).encode())
+            digest.update(_visual_xml(object_body_xml(self.domain, leaf, "x", (0, 0, 0))).encode())
         return digest.hexdigest()[:12]
+
+
+# Contact and inertia attributes do not change a render: a physics tweak keeps the cache.
+_PHYSICS_ATTRIBUTES = re.compile(
+    r'\s(?:friction|condim|solref|solimp|density|mass|contype|conaffinity|margin|gap|priority)="[^"]*"')
+
+
+def _visual_xml(xml: str) -> str:
+    return _PHYSICS_ATTRIBUTES.sub("", xml)
 
 
 @dataclass(frozen=True)
