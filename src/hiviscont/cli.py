@@ -16,6 +16,8 @@ import sys
 from pathlib import Path
 
 COMMAND_MODULES = (
+    "hiviscont.robot.commands",
+    "hiviscont.perception.commands",
     "hiviscont.domains.commands",
     "hiviscont.concepts.commands",
     "hiviscont.language.commands",
