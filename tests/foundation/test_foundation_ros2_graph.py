@@ -131,12 +131,13 @@ def test_graph_lists_see_the_running_node(start_node, ros_context):
     hidden = run_ros2("node", "list", "-a").stdout.splitlines()
     assert "/task_node" in hidden and any(n.startswith("/_ros2cli_") for n in hidden)
 
-    # parameters through the node's parameter services
-    params = run_ros2("param", "list", "/task_node")
-    assert params.returncode == 0 and "  domain" in params.stdout.splitlines()
-    assert run_ros2("param", "get", "/task_node", "domain").stdout.strip() == "String value is: house"
-    assert run_ros2("param", "set", "/task_node", "choice_threshold", "0.5").stdout.strip() == \
-        "Set parameter successful"
+    # parameters through the node's parameter services (independent calls run at once)
+    (rc_list, params), (rc_get, domain), (rc_set, set_out), (rc_wrong, wrong) = run_ros2_parallel(
+        ("param", "list", "/task_node"), ("param", "get", "/task_node", "domain"),
+        ("param", "set", "/task_node", "choice_threshold", "0.5"),
+        ("param", "set", "/task_node", "max_attempts", "many"))
+    assert rc_list == 0 and "  domain" in params.splitlines()
+    assert rc_get == 0 and domain.strip() == "String value is: house"
+    assert rc_set == 0 and set_out.strip() == "Set parameter successful"
+    assert rc_wrong == 1 and "Setting parameter failed" in wrong
     assert run_ros2("param", "get", "/task_node", "choice_threshold").stdout.strip() == "Double value is: 0.5"
-    wrong = run_ros2("param", "set", "/task_node", "choice_threshold", "high")
-    assert wrong.returncode == 1 and "Setting parameter failed" in wrong.stderr
