@@ -244,7 +244,6 @@ def _to_scalar(value: Any, rosidl_type, path: str, stamp: Any):
     raise MessageValueError(path, f"unsupported field type {type_label(rosidl_type)}")
 
 
-
 def _bytes_from(value: Any, path: str) -> bytes | None:
     """uint8/byte sequences also take raw bytes (YAML !!binary) or base64 text."""
     if isinstance(value, (bytes, bytearray, memoryview)):

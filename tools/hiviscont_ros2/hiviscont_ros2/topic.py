@@ -6,8 +6,7 @@ import sys
 import time
 from dataclasses import dataclass
 
-from hiviscont_ros2.convert import DEFAULT_TRUNCATE_LENGTH, dump_yaml, fill_message, message_to_yaml, \
-    parse_values, value_to_plain
+from hiviscont_ros2.convert import dump_yaml, fill_message, message_to_yaml, parse_values, value_to_plain
 from hiviscont_ros2.interfaces import get_message_class
 from hiviscont_ros2.node import cli_node, default_node_name, settle, settle_graph, topic_names_and_types
 
@@ -227,7 +226,6 @@ def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: 
     return 0
 
 
-DEFAULT_TRUNCATE = DEFAULT_TRUNCATE_LENGTH
 
 
 def topic_info(topic: str, verbose: bool, spin_time: float) -> int:
