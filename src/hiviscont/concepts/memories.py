@@ -9,6 +9,7 @@ Results are cached by configuration hash under hiviscont.paths.data_dir().
 from __future__ import annotations
 
 import json
+from dataclasses import replace
 from pathlib import Path
 
 import yaml
@@ -18,6 +19,14 @@ from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
                                          pretrain_encoder, save_model, train_learner)
 from hiviscont.paths import data_dir, sim_assets_dir
+
+
+def rendered_importable() -> bool:
+    try:
+        import hiviscont.domains.dataset  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def study_novel(domain: str = "house") -> list[str]:
@@ -58,6 +67,8 @@ def train_study_memories(domain: str = "house", models: tuple[str, ...] = ("hivi
                          config: str = "fast", progress: bool = True) -> dict[str, Path]:
     """Memories of the study split, one per model: {model: memory directory}. Cached."""
     train_config = load_config(config)
+    if train_config.data_source == "auto":  # the study runs on the renders: render them if needed
+        train_config = replace(train_config, data_source="rendered" if rendered_importable() else "synthetic")
     root = data_dir() / "concepts" / "study" / f"{domain}-{train_config.name}-{train_config.digest()}"
     missing = [m for m in models if not (root / m / "memory.json").exists()]
     if missing:
