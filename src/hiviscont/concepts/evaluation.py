@@ -112,6 +112,14 @@ def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> d
             else:
                 result["t_tests"][group] = {"models": [a, b], "t": None, "p": None, "pairs": int(len(x)),
                                             "mean_difference_f1": float(np.mean(x - y)) if len(x) else None}
+        # the paper's unit: one F1 per fold and group (needs at least two folds)
+        result["t_tests_folds"] = {}
+        for group in groups:
+            x = result["models"][a]["f1"].get(group, {}).get("folds", [])
+            y = result["models"][b]["f1"].get(group, {}).get("folds", [])
+            if len(x) >= 2 and len(x) == len(y) and np.any(np.array(x) != np.array(y)):
+                t, p = stats.ttest_rel(x, y)
+                result["t_tests_folds"][group] = {"models": [a, b], "t": float(t), "p": float(p), "pairs": len(x)}
     result["groups"] = groups
     return result
 
@@ -139,6 +147,11 @@ def markdown_tables(summary: dict, domain: str) -> str:
             p = "-" if test["p"] is None else f"{test['p']:.4g}"
             d = "-" if test["mean_difference_f1"] is None else f"{test['mean_difference_f1']:.2f}"
             lines.append(f"| {g} | {d} | {t} | {p} | {test['pairs']} |")
+    if summary.get("t_tests_folds"):
+        lines += ["", "## Paired t-tests on per-fold group F1 (pairs: folds)", "", "| group | t | p | folds |",
+                  "|---|---|---|---|"]
+        for g, test in summary["t_tests_folds"].items():
+            lines.append(f"| {g} | {test['t']:.3f} | {test['p']:.4g} | {test['pairs']} |")
     return "\n".join(lines) + "\n"
 
 
