@@ -9,8 +9,9 @@ cheap on a CPU:
    The plane's residual spread is the depth noise the thresholds adapt to. Height above the plane
    is then one fused pass over the image; full 3-D points are computed only where needed.
 2. Height above the plane picks object seeds; next to the seeds, pixels a little above the plane
-   or clearly off the table's colour (estimated from the table inliers in this very image) join
-   them, which recovers the bottom rim of the objects' sides.
+   join them (the bottom rim of the objects' sides), and so do pixels off the table's colour
+   (estimated from the table inliers in this very image) where depth cannot decide: no depth, or
+   a height inside the noise band of a noisy sensor.
 3. Instances are separated on a top-down occupancy grid of the table, not in the image: seen
    from an oblique camera, a tall object in front overlaps one behind it in the image, but on the
    table their footprints stay apart (study objects are at least one inch apart).
@@ -86,7 +87,7 @@ class TablePlane:
 class SegmenterConfig:
     # Heights above the table plane (metres). Tiles are 10 mm tall, so seeds at 4 mm are safe.
     min_object_height_m: float = 0.004
-    rim_height_m: float = 0.0012          # next to a seed, this much above the plane is object
+    rim_height_m: float = 0.0002          # next to a seed, this much above the plane is object
     max_object_height_m: float = 0.15     # taller connected things (the arm) are not objects
     height_cap_m: float = 0.25            # points above this never join an object
     noise_factor: float = 4.0             # thresholds never below noise_factor * plane noise
@@ -94,6 +95,7 @@ class SegmenterConfig:
     colour_chroma_distance: float = 0.05
     colour_brightness_ratio: float = 1.5
     rim_radius_px: int = 3                # how far from a seed the rim may reach
+    colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Instances on a top-down grid of the table plane.
     grid_cell_m: float = 0.002
     grid_dilation_cells: int = 2          # 4 mm: bridges sparse sampling, keeps 25 mm gaps open
@@ -443,9 +445,16 @@ class TableSegmenter:
             rim_height_values = height.reshape(-1)[rim_index]
             with np.errstate(invalid="ignore"):
                 above = (rim_height_values > rim_height) & (rim_height_values < config.height_cap_m)
-                not_below = ~(rim_height_values < -rim_height)  # NaN depth counts as not below
-            off_colour = colour_differs(rgb.reshape(-1, 3)[rim_index], table.colour_rgb, config)
-            keep = above | (off_colour & not_below)
+                # Colour decides only where depth cannot: no depth at all, or (noisy sensor) a
+                # height inside the noise band. With exact depth, colour at the table's edge of
+                # an object is only antialiasing blend, and the pixel is table.
+                undecided = np.isnan(rim_height_values)
+                if table.noise_m > config.colour_noise_floor_m:
+                    undecided |= ~(rim_height_values < -rim_height)
+            keep = above
+            if undecided.any():
+                off_colour = colour_differs(rgb.reshape(-1, 3)[rim_index[undecided]], table.colour_rgb, config)
+                keep[np.flatnonzero(undecided)[off_colour]] = True
             candidates.reshape(-1)[rim_index[keep]] = True
         return seeds, candidates
 
