@@ -191,11 +191,15 @@ class RenderedDataset:
             out[record.objects[0].leaf].append(record)
         return out
 
+    @cached_property
+    def _by_id(self) -> dict[str, ImageRecord]:
+        return {r.id: r for r in self.records}
+
     def record(self, record_id: str) -> ImageRecord:
-        for r in self.records:
-            if r.id == record_id:
-                return r
-        raise KeyError(record_id)
+        try:
+            return self._by_id[record_id]
+        except KeyError:
+            raise KeyError(f"no image {record_id!r} in the {self.config.domain} dataset") from None
 
 
 def object_input(record: ImageRecord, object_index: int = 0, size: int = 64,

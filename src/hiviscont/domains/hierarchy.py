@@ -44,7 +44,7 @@ class Relation:
         return {"subject": self.subject, "relation": self.relation, "target": self.target}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, eq=False)  # identity equality and hash: usable as a cache key
 class Domain:
     """A concept hierarchy. Build with `load_domain` or `Domain.build`; treat as immutable."""
 
