@@ -38,8 +38,8 @@ from tqdm import tqdm
 
 from hiviscont.domains.hierarchy import Domain, load_domain
 from hiviscont.domains.objects import object_body_xml, object_footprint
-from hiviscont.domains.render import (FOVY_DEG, CameraView, Lighting, PlacedObject, SceneRenderer,
-                                      resting_position)
+from hiviscont.domains.render import (FOVY_DEG, CameraView, Lighting, PlacedObject, RenderContext,
+                                      SceneRenderer, resting_position)
 from hiviscont.paths import data_dir
 from hiviscont.perception.crops import CropPair, bbox_of_mask, crop_pair
 
@@ -274,7 +274,8 @@ def _scene_leaves(rng: np.random.Generator, leaves: tuple[str, ...], count: int)
     return [str(leaf) for leaf in chosen]
 
 
-def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ...]):
+def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ...],
+                        context: RenderContext):
     rng = np.random.default_rng([config.seed, SCENE_SEED_OFFSET, index])
     lo, hi = config.scene_objects
     # every object keeps a usable crop: 60 visible pixels at 480 x 360, in proportion otherwise
@@ -302,7 +303,8 @@ def _render_scene_image(config: DatasetConfig, index: int, leaves: tuple[str, ..
                           distance=float(rng.uniform(0.40, 0.48)),
                           azimuth_deg=float(rng.uniform(0, 360)),
                           elevation_deg=float(rng.uniform(-80, -45)))
-        with SceneRenderer(config.domain, placed, config.scene_width, config.scene_height) as renderer:
+        with SceneRenderer(config.domain, placed, config.scene_width, config.scene_height,
+                           context=context) as renderer:
             renderer.set_lighting(lighting)
             rgb, masks = renderer.render(view)
         if all(_inside(m, margin=2) and m.sum() >= min_area for m in masks):
@@ -350,13 +352,14 @@ def build_dataset(config: DatasetConfig, cache_root: Path | None = None, progres
     scene_train = _train_indices(np.random.default_rng([config.seed, SCENE_SEED_OFFSET, 7]),
                                  config.scenes, config.train_fraction)
     renderer: SceneRenderer | None = None
+    context = RenderContext(max(config.width, config.scene_width), max(config.height, config.scene_height))
     for leaf, k in tqdm(jobs, desc=f"render {config.domain}", unit="img", disable=not progress):
         if leaf is not None:
             if renderer is None or renderer.objects[0].leaf != leaf:
                 if renderer is not None:
                     renderer.close()
                 renderer = SceneRenderer(config.domain, [PlacedObject(leaf, resting_position(
-                    config.domain, leaf, 0.0, 0.0), 0.0)], config.width, config.height)
+                    config.domain, leaf, 0.0, 0.0), 0.0)], config.width, config.height, context=context)
             rgb, masks, placed, view, lighting = _render_object_image(config, leaf, k, renderer)
             record_id, kind = f"{leaf}_{k:03d}", OBJECT_KIND
             split = TRAIN if k in train_sets[leaf] else TEST
@@ -364,7 +367,7 @@ def build_dataset(config: DatasetConfig, cache_root: Path | None = None, progres
             if renderer is not None:
                 renderer.close()
                 renderer = None
-            rgb, masks, placed, view, lighting = _render_scene_image(config, k, leaves)
+            rgb, masks, placed, view, lighting = _render_scene_image(config, k, leaves, context)
             record_id, kind = f"scene_{k:04d}", SCENE_KIND
             split = TRAIN if k in scene_train else TEST
         image_path = staging / "images" / f"{record_id}.png"
@@ -376,6 +379,7 @@ def build_dataset(config: DatasetConfig, cache_root: Path | None = None, progres
                                    split, view.to_json(), lighting.to_json()))
     if renderer is not None:
         renderer.close()
+    context.close()
     seconds = time.perf_counter() - started
     dataset = RenderedDataset(config, target, tuple(records), seconds)
     index = {"format": "hiviscont-rendered-dataset/1", "config": config.to_json(),

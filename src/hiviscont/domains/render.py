@@ -85,10 +85,35 @@ def scene_xml(domain: str, objects: list[PlacedObject], fovy_deg: float = FOVY_D
 </mujoco>"""
 
 
+class RenderContext:
+    """One offscreen OpenGL context for many SceneRenderers: creating a context costs ~0.2 s,
+    a renderer on an existing one ~0.03 s. Pass it explicitly; close it when done."""
+
+    def __init__(self, max_width: int = 640, max_height: int = 480) -> None:
+        self.max_width, self.max_height = max_width, max_height
+        self._gl = mujoco.GLContext(max_width, max_height)
+        self._gl.make_current()
+
+    def make_current(self) -> None:
+        self._gl.make_current()
+
+    def close(self) -> None:
+        if self._gl is not None:
+            self._gl.free()
+            self._gl = None
+
+    def __enter__(self) -> "RenderContext":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
 class SceneRenderer:
     """Renders RGB and per-object masks of a set of objects resting on the table."""
 
-    def __init__(self, domain: str, objects: list[PlacedObject], width: int, height: int) -> None:
+    def __init__(self, domain: str, objects: list[PlacedObject], width: int, height: int,
+                 context: RenderContext | None = None) -> None:
         self.domain = domain
         self.objects = list(objects)
         self.model = mujoco.MjModel.from_xml_string(
@@ -96,7 +121,16 @@ class SceneRenderer:
         self.data = mujoco.MjData(self.model)
         mujoco.mj_forward(self.model, self.data)
         self.width, self.height = width, height
-        self._renderer = mujoco.Renderer(self.model, height, width)
+        self._owns_context = context is None
+        self._context = context if context is not None else RenderContext(width, height)
+        if width > self._context.max_width or height > self._context.max_height:
+            raise ValueError(f"{width}x{height} exceeds the render context "
+                             f"{self._context.max_width}x{self._context.max_height}")
+        self._context.make_current()
+        self._mjr = mujoco.MjrContext(self.model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        self._scene = mujoco.MjvScene(self.model, maxgeom=10000)
+        self._option = mujoco.MjvOption()
+        self._rect = mujoco.MjrRect(0, 0, width, height)
         # geom -> object index (-1 for the table): object bodies are the world's children in order.
         roots = [b for b in range(1, self.model.nbody) if self.model.body_parentid[b] == 0]
         self._roots = roots
@@ -106,7 +140,12 @@ class SceneRenderer:
              for g in range(self.model.ngeom)], dtype=np.int64)
 
     def close(self) -> None:
-        self._renderer.close()
+        if self._mjr is not None:
+            self._context.make_current()
+            self._mjr.free()
+            self._mjr = None
+        if self._owns_context:
+            self._context.close()
 
     def __enter__(self) -> "SceneRenderer":
         return self
@@ -146,22 +185,35 @@ class SceneRenderer:
         camera.elevation = view.elevation_deg
         return camera
 
+    def _draw(self, segmentation: bool) -> np.ndarray:
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_SEGMENT] = segmentation
+        self._scene.flags[mujoco.mjtRndFlag.mjRND_IDCOLOR] = segmentation
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._mjr)
+        mujoco.mjr_render(self._rect, self._scene, self._mjr)
+        pixels = np.empty((self.height, self.width, 3), dtype=np.uint8)
+        mujoco.mjr_readPixels(pixels, None, self._rect, self._mjr)
+        return np.flipud(pixels)
+
     def render(self, view: CameraView) -> tuple[np.ndarray, np.ndarray]:
         """(rgb uint8 HxWx3, masks bool NxHxW in object order; a hidden object has an empty mask)."""
-        camera = self._camera(view)
-        self._renderer.disable_segmentation_rendering()
-        self._renderer.update_scene(self.data, camera=camera)
-        rgb = self._renderer.render().copy()
-        self._renderer.enable_segmentation_rendering()
-        self._renderer.update_scene(self.data, camera=camera)
-        seg = self._renderer.render()
-        self._renderer.disable_segmentation_rendering()
-        ids, types = seg[..., 0], seg[..., 1]
-        is_geom = (types == int(mujoco.mjtObj.mjOBJ_GEOM)) & (ids >= 0)
-        owner = np.full(ids.shape, -1, dtype=np.int64)
-        owner[is_geom] = self._geom_object[ids[is_geom]]
+        if self._mjr is None:
+            raise RuntimeError("render after close")
+        self._context.make_current()
+        mujoco.mjv_updateScene(self.model, self.data, self._option, None, self._camera(view),
+                               mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
+        rgb = np.ascontiguousarray(self._draw(segmentation=False))
+        ids = self._draw(segmentation=True).astype(np.int64)
+        segment = ids[..., 0] + ids[..., 1] * 256 + ids[..., 2] * 65536  # segid + 1, 0 = none
+        # segment id -> model geom id of the visible scene geoms
+        lookup = np.full(self._scene.ngeom + 1, -1, dtype=np.int64)
+        for g in self._scene.geoms[: self._scene.ngeom]:
+            if g.segid != -1 and g.objtype == int(mujoco.mjtObj.mjOBJ_GEOM):
+                lookup[g.segid + 1] = g.objid
+        segment[segment > self._scene.ngeom] = 0
+        geom = lookup[segment]
+        owner = np.where(geom >= 0, self._geom_object[np.clip(geom, 0, None)], -1)
         masks = np.stack([owner == i for i in range(len(self.objects))]) if self.objects else \
-            np.zeros((0, *ids.shape), dtype=bool)
+            np.zeros((0, *owner.shape), dtype=bool)
         return rgb, masks
 
 
