@@ -26,7 +26,7 @@ while [ $# -gt 0 ]; do
 done
 case "$MODEL" in hiviscont|falcon) ;; *) echo "run_nodes.sh: --model must be hiviscont or falcon" >&2; exit 2 ;; esac
 if [ -z "$MEMORY" ]; then
-  MEMORY="$HIVISCONT_DATA/memories/study-house-$MODEL.json"
+  MEMORY="$HIVISCONT_DATA/memories/study-house-$MODEL"
 fi
 
 pids=()
