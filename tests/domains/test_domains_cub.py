@@ -120,3 +120,14 @@ def test_dataset_command_for_cub(tmp_path: Path) -> None:
     # a missing taxonomy is an error message, not a crash
     args = parser.parse_args(["dataset", "--domain", "cub", "--out", str(out), "--cub-root", str(cub)])
     assert args.handler(args) == 2
+
+
+def test_shipped_taxonomy_example_parses() -> None:
+    from hiviscont.paths import sim_assets_dir
+
+    taxonomy = load_taxonomy(sim_assets_dir() / "domains" / "cub_taxonomy_example.tsv")
+    domain = cub_domain(taxonomy)
+    assert len(domain.leaves) == 20
+    assert domain.concept_type("passeriformes") == "order"
+    assert set(domain.leaves_of("icteridae")) == {"brewer_blackbird", "red_winged_blackbird",
+                                                 "rusty_blackbird", "yellow_headed_blackbird", "bobolink"}
