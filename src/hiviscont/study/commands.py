@@ -165,6 +165,12 @@ def _run_train(args: argparse.Namespace) -> int:
         return 2
     from hiviscont.study.runner import study_memory_path
 
+    try:
+        import torch
+
+        torch.set_num_threads(max(1, args.threads))
+    except ImportError:
+        pass
     missing = []
     status = 0
     train_memories = _resolve(STUDY_MEMORY_TRAINERS)
@@ -228,4 +234,5 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     train.add_argument("--models", type=_models, default=_models(DEFAULT_MODELS))
     train.add_argument("--config", default="fast", help="fast (minutes) or paper (the full protocol)")
     train.add_argument("--force", action="store_true", help="retrain even when cached")
+    train.add_argument("--threads", type=int, default=2, help="torch CPU threads (default 2)")
     train.set_defaults(handler=_run_train)

@@ -445,8 +445,9 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
     """
     runs: dict[str, list[SessionRun]] = {model: [] for model in config.models}
     started = time.monotonic()
-    for model in config.models:
-        for plan in plans:
+    # Session by session, every model in turn: an interrupted study still has paired results.
+    for plan in plans:
+        for model in config.models:
             log(f"=== {model} / {plan.session.id} ===")
             preparing = time.monotonic()
             try:
