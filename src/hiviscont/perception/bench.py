@@ -16,6 +16,7 @@ import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
+import cv2
 import numpy as np
 from tqdm import tqdm
 
@@ -219,6 +220,9 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     config = BenchConfig.quick() if quick else BenchConfig()
     segmenter = TableSegmenter(SegmenterConfig())
     sim = Simulation()
+    # Measure as the perception node runs: OpenCV single-threaded (perception_node.main does the same).
+    cv2_threads = cv2.getNumThreads()
+    cv2.setNumThreads(1)
     collectors: dict[str, _Collector] = {}
     zoo_available = True
     try:
@@ -232,6 +236,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
         if zoo_available and zoo_types:
             _run_scenes(sim, segmenter, "zoo", config.zoo_scenes, config, collectors, 1, progress)
     sim.close()
+    cv2.setNumThreads(cv2_threads)
 
     house = collectors["house"].metrics()
     result = {
@@ -261,7 +266,8 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     result["all_objects"] = everything.metrics()
     result["machine"] = {"cpus": os.cpu_count(), "load_average_1_5_15": [round(v, 2) for v in os.getloadavg()],
                          "latency_note": "latency_ms = best of latency_repeats runs per frame (wall clock), "
-                                         "median/p95 over frames"}
+                                         "median/p95 over frames; cpu_ms = process CPU time of the best run; "
+                                         "OpenCV single-threaded as in the node"}
     result["plots"] = _plot(out_dir, collectors["house"], example)
     result["all_goals_met"] = all(goal["met"] for goal in result["goals"].values())
     return json.loads(json.dumps(result))  # plain JSON types only
