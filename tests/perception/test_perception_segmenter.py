@@ -158,3 +158,32 @@ def test_mask_refiner_hook_changes_masks_not_localisation():
     assert isinstance(TableSegmenter(), Segmenter)
     with pytest.raises(ValueError, match="unknown segmenter"):
         make_segmenter("sam-without-weights")
+
+
+def test_table_plane_is_reused_per_camera_pose_and_recalibrated_when_frames_disagree():
+    rng = np.random.default_rng(12)
+    boxes = random_boxes(rng, 6, *AREAS["pick"])
+    pose = POSES["pick"]
+    rgb, depth, _ = render(boxes, pose, CAM)
+    segmenter = TableSegmenter()
+    first = segmenter.segment(rgb, depth, CAM, pose)
+    calibrated = segmenter.last_table
+    again = segmenter.segment(rgb, depth, CAM, pose)
+    assert len(segmenter._plane_cache) == 1
+    np.testing.assert_array_equal(segmenter.last_table.normal, calibrated.normal)
+    fresh = TableSegmenter(SegmenterConfig(reuse_table_plane=False)).segment(rgb, depth, CAM, pose)
+    for a, b, c in zip(first, again, fresh):
+        np.testing.assert_array_equal(a.mask, b.mask)
+        np.testing.assert_allclose(a.centroid_base, c.centroid_base, atol=1e-6)
+    # The same pose seeing a table 2 cm lower (say the camera was bumped up): recalibrated, and
+    # heights are measured from the table actually seen.
+    lowered = pose.copy()
+    lowered[2, 3] += 0.02
+    rgb2, depth2, _ = render(boxes, lowered, CAM)
+    shifted = segmenter.segment(rgb2, depth2, CAM, pose)
+    assert segmenter.last_table.offset == pytest.approx(0.02, abs=1e-3)
+    assert len(shifted) == len(boxes)
+    for det, box in zip(shifted, sorted(boxes, key=lambda b: (round(b.centre_xy[0], 2), round(b.centre_xy[1], 2)))):
+        assert det.footprint.height == pytest.approx(box.size_xyz[2], abs=0.001)
+    segmenter.segment(*render(boxes, POSES["task"], CAM)[:2], CAM, POSES["task"])
+    assert len(segmenter._plane_cache) == 2

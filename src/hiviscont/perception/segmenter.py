@@ -108,6 +108,7 @@ class SegmenterConfig:
     plane_iterations: int = 64
     plane_sample_points: int = 2500
     plane_pixel_stride: int = 4
+    reuse_table_plane: bool = True        # keep the plane per camera pose while frames agree
     min_table_points: int = 200
     # Region of interest on the table (base frame x, y); None = the work-cell table.
     roi_min_xy: tuple[float, float] | None = None
@@ -378,6 +379,9 @@ class TableSegmenter:
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
+        # Table planes calibrated per camera pose: a static camera recalibrates only when a
+        # frame stops agreeing with its plane.
+        self._plane_cache: dict[tuple[bytes, CameraIntrinsics], TablePlane] = {}
 
     def with_config(self, **changes) -> "TableSegmenter":
         return TableSegmenter(replace(self.config, **changes), self.refiner)
@@ -392,9 +396,16 @@ class TableSegmenter:
             raise SegmentationError(str(error)) from error
         rng = np.random.default_rng(config.seed)
         view = DepthView(depth, self._rays(intrinsics), pose)
-        stride = config.plane_pixel_stride
-        sample_index = view.strided_index(stride)
-        table = fit_table_plane(view.points(sample_index), rgb.reshape(-1, 3)[sample_index], config, rng)
+        key = (pose.tobytes(), intrinsics)
+        table = self._plane_cache.get(key) if config.reuse_table_plane else None
+        if table is not None:
+            table = self._verify_plane(table, view, rgb)
+        if table is None:
+            sample_index = view.strided_index(config.plane_pixel_stride)
+            table = fit_table_plane(view.points(sample_index), rgb.reshape(-1, 3)[sample_index], config, rng)
+            if len(self._plane_cache) >= 8:
+                self._plane_cache.clear()
+            self._plane_cache[key] = table
         self.last_table = table
         height = view.height_image(table)  # NaN where depth is invalid
 
@@ -403,6 +414,26 @@ class TableSegmenter:
         if count == 0:
             return []
         return self._describe(rgb, height, table, labels, count, np.flatnonzero(seeds), seed_ab)
+
+    def _verify_plane(self, table: TablePlane, view: "DepthView", rgb: np.ndarray) -> TablePlane | None:
+        """The plane calibrated earlier for this camera pose, if a sparse sample of this frame
+        still agrees with it (as many inliers near the plane as at calibration); its noise and
+        colour re-measured on this frame. None: recalibrate."""
+        config = self.config
+        index = view.strided_index(2 * config.plane_pixel_stride)
+        heights = view.linear(table.normal, table.offset, index)
+        with np.errstate(invalid="ignore"):
+            near = np.abs(heights) < config.table_prior_band_m
+            inliers = np.abs(heights) < config.plane_inlier_m
+        if near.sum() < config.min_table_points // 4:
+            return None
+        fraction = float(inliers.sum() / near.sum())
+        if fraction < table.inlier_fraction - 0.1:
+            return None
+        residual = heights[inliers].astype(np.float64)
+        spread = float(1.4826 * np.median(np.abs(residual - np.median(residual))))
+        colour = np.median(rgb.reshape(-1, 3)[index[inliers]].astype(np.float32), axis=0)
+        return replace(table, noise_m=spread, colour_rgb=colour, inlier_fraction=fraction)
 
     def _rays(self, intrinsics: CameraIntrinsics) -> tuple[np.ndarray, np.ndarray]:
         if self._ray_cache is None or self._ray_cache[0] != intrinsics:
