@@ -26,3 +26,35 @@ def concept_tags(text: str, facts: DomainFacts) -> list[str]:
 def annotate(text: str, facts: DomainFacts) -> str:
     tags = concept_tags(text, facts)
     return f"{text} | {' '.join(tags)}" if tags else f"{text} |"
+
+
+# Words kept around the concept tags in a skeleton: negation, keeping, sides, and the words that
+# give a replacement its direction ("replace A with B", "B instead of A", "B where A were").
+SKELETON_WORDS = frozenset({
+    "not", "no", "don't", "dont", "never", "without", "keep", "same", "stay", "stays", "leave", "as",
+    "left", "right", "replace", "with", "instead", "of", "by", "for", "into", "where", "were", "was",
+    "and", "but", "change", "make", "use", "swap", "exchange", "switch", "rather", "than", "place",
+    "substitute", "trade", "rid", "put", "to", "only", "just", "again", "also", "plus", "exactly",
+    "other", "everything", "else", "another", "second", "first", "more",
+})
+
+
+def skeleton(text: str, facts: DomainFacts) -> str:
+    """The text reduced to canonical concept tags and the few words that structure them:
+    "Please build a house with blue walls and a yellow roof." -> "with blue pillar and yellow roof"."""
+    tokens, mentions = lexicon(facts).find(text)
+    starts = {m.start: m for m in mentions}
+    out, i = [], 0
+    while i < len(tokens):
+        mention = starts.get(i)
+        if mention is not None:
+            if mention.kind == "affordance":
+                out.append(ROLE_TAG.get(mention.concept, words(mention.concept)))
+            elif mention.kind in ("color", "shape", "object", "category"):
+                out.append(words(mention.concept))
+            i = mention.end
+            continue
+        if tokens[i] in SKELETON_WORDS:
+            out.append(tokens[i])
+        i += 1
+    return " ".join(out)

@@ -57,7 +57,7 @@ class ClassifierConfig:
     metrics: dict = field(default_factory=dict)
     domain: str = "house"
     ground: bool = True  # check extracted concepts against the request's words (language/grounding.py)
-    annotate: bool = True  # append canonical concept tags to both inputs (language/annotate.py)
+    input_form: str = "skeleton"  # raw | annotated (text + tags) | skeleton (tags + structure words)
 
 
 def candidate_text(identifier: str) -> str:
@@ -87,21 +87,25 @@ class NodeClassifierModel(nn.Module):
                                          nn.Linear(config.hidden, 2))
         self.pair_proj = nn.Linear(pair, config.hidden)
         self.cand_proj = nn.Linear(width, config.hidden)
-        self.score_head = nn.Sequential(nn.GELU(), nn.Linear(config.hidden, config.hidden), nn.GELU(),
-                                        nn.Linear(config.hidden, 1))
         self.types = list(config.candidates)
+        # A candidate's vector: its (standardised) name encoding, projected, plus a free vector of
+        # its own so that near-identical name encodings ("red", "blue") start apart.
+        self.cand_free = nn.ParameterDict()
         for concept_type in self.types:
-            self.register_buffer(f"cand_{concept_type}", torch.zeros(len(config.candidates[concept_type]) + 1, width))
+            n = len(config.candidates[concept_type]) + 1
+            self.register_buffer(f"cand_{concept_type}", torch.zeros(n, width))
+            self.cand_free[concept_type] = nn.Parameter(torch.randn(n, config.hidden) * 0.5)
 
     # --- encoding ---------------------------------------------------------------------------
     def tokenize(self, contexts: Sequence[str], requests: Sequence[str]) -> dict[str, torch.Tensor]:
-        if self.config.annotate:
-            from hiviscont.language.annotate import annotate
+        if self.config.input_form in ("annotated", "skeleton"):
+            from hiviscont.language.annotate import annotate, skeleton
             from hiviscont.language.vocabulary import DomainFacts
 
             facts = DomainFacts.load(self.config.domain)
-            contexts = [annotate(c, facts) for c in contexts]
-            requests = [annotate(r, facts) for r in requests]
+            form = annotate if self.config.input_form == "annotated" else skeleton
+            contexts = [form(c, facts) for c in contexts]
+            requests = [form(r, facts) for r in requests]
         return self.tokenizer(list(contexts), list(requests), padding=True, truncation=True,
                               max_length=self.config.max_length, return_tensors="pt")
 
@@ -133,17 +137,19 @@ class NodeClassifierModel(nn.Module):
             batch = self.tokenizer(texts, padding=True, return_tensors="pt")
             hidden = self.encoder(**batch).last_hidden_state
             weights = batch["attention_mask"].unsqueeze(-1).float()
-            getattr(self, f"cand_{concept_type}").copy_((hidden * weights).sum(1) / weights.sum(1))
+            pooled = (hidden * weights).sum(1) / weights.sum(1)
+            pooled = (pooled - pooled.mean(0, keepdim=True)) / (pooled.std(0, keepdim=True) + 1e-6)
+            getattr(self, f"cand_{concept_type}").copy_(pooled)
         self.train(was_training)
 
     def forward(self, batch: dict[str, torch.Tensor]) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
         pair = self.encode(batch)
         change_logits = self.change_head(pair)
-        projected = self.pair_proj(pair).unsqueeze(1)  # (B, 1, H)
+        projected = torch.nn.functional.gelu(self.pair_proj(pair))  # (B, H)
         scores = {}
         for concept_type in self.types:
-            candidates = self.cand_proj(getattr(self, f"cand_{concept_type}")).unsqueeze(0)  # (1, C, H)
-            scores[concept_type] = self.score_head(projected + candidates).squeeze(-1)  # (B, C)
+            candidates = self.cand_proj(getattr(self, f"cand_{concept_type}")) + self.cand_free[concept_type]  # (C, H)
+            scores[concept_type] = projected @ candidates.T / candidates.shape[1] ** 0.5  # (B, C)
         return change_logits, scores
 
 
@@ -158,17 +164,11 @@ def label_index(config: ClassifierConfig, concept_type: str, value: str | None) 
 
 
 def batches(examples: list[NodeExample], size: int, rng: np.random.Generator | None = None):
-    """Batches of similar length (less padding); shuffled when rng is given."""
+    """Batches in order, or shuffled when rng is given (mixed lengths: length-sorted batches
+    bunch request kinds together and made training slower)."""
     order = np.arange(len(examples)) if rng is None else rng.permutation(len(examples))
-    pool = size * 16
-    chunks = []
-    for start in range(0, len(order), pool):
-        part = sorted(order[start : start + pool], key=lambda i: len(examples[i].context) + len(examples[i].request))
-        chunks.extend(part[k : k + size] for k in range(0, len(part), size))
-    if rng is not None:
-        chunks = [chunks[i] for i in rng.permutation(len(chunks))]
-    for chunk in chunks:
-        yield [examples[i] for i in chunk]
+    for start in range(0, len(order), size):
+        yield [examples[i] for i in order[start : start + size]]
 
 
 def targets(config: ClassifierConfig, examples: list[NodeExample]) -> tuple[torch.Tensor, dict[str, torch.Tensor]]:
