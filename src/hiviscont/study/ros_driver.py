@@ -25,6 +25,7 @@ CAMERAS = ("pick_camera", "task_camera")
 FRESH_FRAMES = 2
 FRESH_FRAME_TIMEOUT_S = 5.0
 TEACH_TIMEOUT_S = 60.0
+TEACH_ATTEMPTS = 3
 
 
 def _yaw_of(orientation) -> float:
@@ -281,7 +282,16 @@ class RosStudyGraph:
         request = self._types["TeachConcept"].Request(name=name, description=description,
                                                       use_detection=False, camera=camera,
                                                       update_existing=False)
-        response = self._call("/concepts/teach", request, timeout_s=TEACH_TIMEOUT_S)
+        for attempt in range(TEACH_ATTEMPTS):
+            try:
+                response = self._call("/concepts/teach", request, timeout_s=TEACH_TIMEOUT_S)
+                break
+            except GraphError as failure:
+                # A view taken before the table settled can show more (or fewer) objects than the
+                # one being taught; look again on fresh frames, as a person would wait and retry.
+                if attempt + 1 == TEACH_ATTEMPTS or "in view" not in str(failure):
+                    raise
+                self.wait_fresh_frames(frames=3)
         relations = ", ".join(f"{kind}({concept})" for kind, concept in
                               zip(response.relation_types, response.related_concepts))
         return f"{response.message} [{relations}]" if relations else response.message
