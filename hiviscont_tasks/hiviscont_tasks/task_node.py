@@ -50,7 +50,8 @@ class TaskNode(Node):
         super().__init__("task_node")
         self.declare_parameter("domain", "house")
         self.declare_parameter("classifier_path", str(data_dir() / "node_classifier"))
-        # learned: the trained node classifier (lexical rules when no checkpoint exists); lexical: rules only
+        # learned: the trained node classifier (lexical rules when no checkpoint exists); lexical: rules
+        # only; hybrid: rules where they parse the request, the learned classifier for the rest
         self.declare_parameter("node_classifier", "learned")
         self.declare_parameter("service_timeout_s", 30.0)
         self.declare_parameter("pick_place_timeout_s", 180.0)
@@ -272,6 +273,10 @@ class TaskNode(Node):
             try:
                 self.classifier = NodeClassifier.load(path)
                 self.get_logger().info(f"node classifier loaded from {path}")
+                if self.get_parameter("node_classifier").value == "hybrid":
+                    from hiviscont.language.hybrid_classifier import HybridNodeClassifier
+
+                    self.classifier = HybridNodeClassifier(self.classifier, LexicalNodeClassifier(self.facts))
             except (OSError, ValueError) as error:
                 self.get_logger().warning(f"no trained node classifier ({error}); using the lexical rules")
                 self.classifier = LexicalNodeClassifier(self.facts)

@@ -29,6 +29,12 @@ def _goals(args: argparse.Namespace) -> int:
             raise LookupError
         classifier = NodeClassifier.load(classifier_dir, Path(args.encoder) if args.encoder else None,
                                          ground=not args.no_grounding)
+        if args.hybrid:
+            from hiviscont.language.hybrid_classifier import HybridNodeClassifier
+            from hiviscont.language.lexical_classifier import LexicalNodeClassifier
+            from hiviscont.language.vocabulary import DomainFacts
+
+            classifier = HybridNodeClassifier(classifier, LexicalNodeClassifier(DomainFacts.load("house")))
     except LookupError:
         pass
     except (FileNotFoundError, ValueError) as error:
@@ -41,6 +47,7 @@ def _goals(args: argparse.Namespace) -> int:
     result = evaluate_sessions(sessions, classifier)
     result["classifier"] = str(classifier_dir)
     result["grounding"] = not args.no_grounding
+    result["mode"] = "lexical" if args.lexical else "hybrid" if args.hybrid else "learned"
     out = Path(args.out)
     write_text_atomic(out / "goals.json", json.dumps(result, indent=2) + "\n")
     for session in result["sessions"]:
@@ -58,6 +65,7 @@ def register(subparsers) -> None:
     parser.add_argument("--encoder", default="", help="override the encoder directory of the checkpoint")
     parser.add_argument("--threads", type=int, default=1)
     parser.add_argument("--lexical", action="store_true", help="the rule-based lexical baseline instead of the classifier")
+    parser.add_argument("--hybrid", action="store_true", help="lexical rules first, the classifier for the rest")
     parser.add_argument("--no-grounding", action="store_true",
                         help="the classifier's raw output, without checking concepts against the request's words")
     parser.set_defaults(handler=_goals)
