@@ -11,6 +11,7 @@ services keep answering; the simulation's lock serialises physics, rendering and
 
 from __future__ import annotations
 
+import array
 import math
 import threading
 import time
@@ -225,15 +226,17 @@ class SimRobotNode(Node):
         self._view_requested.clear()
 
     @staticmethod
-    def _image_msg(array: np.ndarray, encoding: str, bytes_per_pixel: int, frame: str, stamp) -> Image:
+    def _image_msg(pixels: np.ndarray, encoding: str, bytes_per_pixel: int, frame: str, stamp) -> Image:
         message = Image()
         message.header.frame_id = frame
         message.header.stamp = stamp
-        message.height, message.width = int(array.shape[0]), int(array.shape[1])
+        message.height, message.width = int(pixels.shape[0]), int(pixels.shape[1])
         message.encoding = encoding
         message.is_bigendian = 0
-        message.step = int(array.shape[1] * bytes_per_pixel)
-        message.data = np.ascontiguousarray(array).tobytes()
+        message.step = int(pixels.shape[1] * bytes_per_pixel)
+        # array.array is what the field stores: assigning bytes costs ~50 ms per 640x480 frame
+        # (a per-element conversion), an array.array of the same bytes ~0.5 ms.
+        message.data = array.array("B", np.ascontiguousarray(pixels).tobytes())
         return message
 
     # ---------------------------------------------------------------- perception for retries
