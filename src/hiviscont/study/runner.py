@@ -507,7 +507,7 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
     def graph_for(model: str, plan: SessionPlan) -> StudyGraph:
         copy = fresh_memory_copy(memories[model], config.out_dir / "memories" / model / plan.session.id)
         processes.start(with_parameters(NodeSpec("hiviscont_concepts", "concept_server",
-                                                 {"model": model, "memory_path": str(copy)})))
+                                                 {"model": model, "memory_path": str(copy.resolve())})))
         started = time.monotonic()
         try:
             ready = driver.wait_until_ready(config.timeouts.ready_s, model=model)
