@@ -470,7 +470,12 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
                                {"wall_s": round(time.monotonic() - started, 1), "complete": True})
 
 
-LIVE_NODES = (NodeSpec("hiviscont_perception", "perception"), NodeSpec("hiviscont_tasks", "task_node"))
+# Perception refuses a colour image and a depth image whose stamps differ by more than
+# max_stamp_skew_s (0.5 s by default). On this loaded 2-core machine the two topics arrive up to
+# ~4 s apart (measured in the public study runs). The study only segments still scenes (objects at
+# rest after a spawn or a placement), so it allows 5 s; --param perception:max_stamp_skew_s=... overrides.
+LIVE_NODES = (NodeSpec("hiviscont_perception", "perception", {"max_stamp_skew_s": "5.0"}),
+              NodeSpec("hiviscont_tasks", "task_node"))
 
 
 def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Callable[[str], None] = print,
