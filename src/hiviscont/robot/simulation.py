@@ -20,6 +20,7 @@ import mujoco
 import numpy as np
 
 from hiviscont.domains import blocks
+from hiviscont.perception.camera import CameraIntrinsics  # one camera model for the simulator and perception
 from hiviscont.robot.world import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR,
                                    TCP_SITE, WorldConfig, world_xml)
 
@@ -49,19 +50,6 @@ class ObjectPose:
     position: tuple[float, float, float]
     quat_wxyz: tuple[float, float, float, float]
     yaw: float
-
-
-@dataclass(frozen=True)
-class CameraIntrinsics:
-    fx: float
-    fy: float
-    cx: float
-    cy: float
-    width: int
-    height: int
-
-    def matrix(self) -> np.ndarray:
-        return np.array([[self.fx, 0.0, self.cx], [0.0, self.fy, self.cy], [0.0, 0.0, 1.0]])
 
 
 @dataclass(frozen=True)
