@@ -308,7 +308,8 @@ class NodeClassifier:
         config = ClassifierConfig(**json.loads(config_path.read_text()))
         if encoder_path is not None:
             config.encoder_path = str(encoder_path)
-        elif not Path(config.encoder_path).exists():
+        elif not config.encoder_path or not Path(config.encoder_path).exists():
+            # "" (shipped checkpoints) or a path of another machine: the packaged MiniLM.
             config.encoder_path = str(default_encoder_path())
         model = NodeClassifierModel(config)
         missing, unexpected = model.load_state_dict(load_file(directory / "model.safetensors"), strict=False)
