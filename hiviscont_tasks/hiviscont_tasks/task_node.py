@@ -16,6 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import rclpy
+from rclpy.time import Time
 from geometry_msgs.msg import Point, Pose
 from hiviscont_msgs.msg import BuildStatus
 from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
@@ -49,6 +50,10 @@ class TaskNode(Node):
     def __init__(self) -> None:
         super().__init__("task_node")
         self.declare_parameter("domain", "house")
+        # After the arm moves, a camera's latest frame may still show the scene as it was before;
+        # segmentation waits up to this long for a frame taken after the motion ended.
+        self.declare_parameter("fresh_view_timeout_s", 5.0)
+        self.views_valid_after = None  # rclpy Time after which camera frames show the current scene
         self.declare_parameter("classifier_path", str(data_dir() / "node_classifier"))
         # learned: the trained node classifier (lexical rules when no checkpoint exists); lexical: rules
         # only; hybrid: rules where they parse the request, the learned classifier for the rest
@@ -56,7 +61,10 @@ class TaskNode(Node):
         self.declare_parameter("service_timeout_s", 30.0)
         self.declare_parameter("pick_place_timeout_s", 180.0)
         self.declare_parameter("max_attempts", 3)
-        self.declare_parameter("choice_threshold", 0.3)
+        # Least joint probability for an object to qualify for a node. The fast-config memories
+        # rank objects well but give true matches as little as 0.2 on pick-camera crops (measured on
+        # pub-01), so 0.1: below it the robot says nothing qualifies rather than guess.
+        self.declare_parameter("choice_threshold", 0.1)
         self.declare_parameter("classify_demonstrated_objects", True)
         self.facts = DomainFacts.load(self.get_parameter("domain").value)
         self.workcell = DEFAULT_WORKCELL
@@ -240,11 +248,17 @@ class TaskNode(Node):
         return result
 
     def segment(self, camera: str):
-        response = self.call(self.segment_client, SegmentView.Request(camera=camera),
-                             self.get_parameter("service_timeout_s").value)
-        if not response.success:
-            raise CallFailed(f"segmentation of {camera} failed: {response.message}")
-        return list(response.detections)
+        deadline = time.monotonic() + float(self.get_parameter("fresh_view_timeout_s").value)
+        while True:
+            response = self.call(self.segment_client, SegmentView.Request(camera=camera),
+                                 self.get_parameter("service_timeout_s").value)
+            if not response.success:
+                raise CallFailed(f"segmentation of {camera} failed: {response.message}")
+            if self.views_valid_after is None or time.monotonic() > deadline:
+                return list(response.detections)
+            if Time.from_msg(response.header.stamp) >= self.views_valid_after:
+                return list(response.detections)
+            time.sleep(0.2)  # the view predates the last motion: wait for the next frame
 
     def classify(self, detections, concepts: list[str]) -> list[dict[str, float]]:
         response = self.call(self.classify_client, ClassifyDetections.Request(detections=detections, concepts=concepts),
@@ -407,6 +421,8 @@ class TaskNode(Node):
                 except CallFailed as error:
                     last_error = str(error)
                     continue
+                finally:
+                    self.views_valid_after = self.get_clock().now()
                 if not result.success:
                     if result.failure_reason == "no_object":
                         last_error = (f"the object I chose ({choice.detection_id}) is no longer where I saw it; "
