@@ -9,7 +9,7 @@ import pytest
 from hiviscont.language.grounding import ground_predictions, request_mentions
 from hiviscont.language.lexical_classifier import LexicalNodeClassifier
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.paths import shared_dir
+from hiviscont.paths import sim_assets_dir
 from hiviscont.tasks.goals import NodePrediction
 from hiviscont.tasks.session_goals import evaluate_sessions, load_session_dicts
 
@@ -22,9 +22,7 @@ def facts():
 
 
 def test_lexical_classifier_on_public_and_paraphrased_sessions(facts):
-    public = shared_dir() / "study" / "public"
-    if not public.exists():
-        pytest.skip("no public sessions")
+    public = sim_assets_dir() / "study"  # the public sessions ship with the repository
     classifier = LexicalNodeClassifier(facts)
     assert evaluate_sessions(load_session_dicts([public]), classifier)["node_accuracy"] == 1.0
     paraphrased = evaluate_sessions(load_session_dicts([HERE / "paraphrase_sessions.yaml"]), classifier)

@@ -22,10 +22,10 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 def _session():
     from hiviscont.study.session import load_sessions
 
-    for root in (shared_dir() / "study" / "public", sim_assets_dir() / "study" / "public"):
+    for root in (sim_assets_dir() / "study", shared_dir() / "study" / "public"):
         if (root / "pub-01.yaml").exists():
             return load_sessions([root / "pub-01.yaml"])[0]
-    pytest.skip("pub-01.yaml not found")
+    raise FileNotFoundError("pub-01.yaml ships in sim_assets/study; it is missing")
 
 
 def test_pub01_demonstration_through_running_nodes(ros_context, ros_executor, start_node):

@@ -17,10 +17,10 @@ from hiviscont.workcell import DEFAULT_WORKCELL
 
 
 def pub01() -> dict:
-    for root in (shared_dir() / "study" / "public", sim_assets_dir() / "study" / "public"):
+    for root in (sim_assets_dir() / "study", shared_dir() / "study" / "public"):
         if (root / "pub-01.yaml").exists():
             return load_session_dicts([root / "pub-01.yaml"])[0]
-    pytest.skip("pub-01.yaml not found")
+    raise FileNotFoundError("pub-01.yaml ships in sim_assets/study; it is missing")
 
 
 def detections_of(graph: SceneGraph, upto: int, jitter: float = 0.0) -> list[TaskDetection]:
