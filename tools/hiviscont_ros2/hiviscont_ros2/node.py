@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import sys
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -79,3 +80,14 @@ def node_full_names(node, include_hidden: bool = False) -> list[str]:
             continue
         names.append(namespace.rstrip("/") + "/" + name)
     return sorted(names)
+
+
+def print_names_and_types(entries: list[tuple[str, list[str]]], show_types: bool, count: bool) -> int:
+    """What `service list` and `topic list` print: a count, or one name a line (with its types)."""
+    if count:
+        print(len(entries))
+        return 0
+    for name, types in entries:
+        print(f"{name} [{', '.join(types)}]" if show_types else name)
+    sys.stdout.flush()
+    return 0

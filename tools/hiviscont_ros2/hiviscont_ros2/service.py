@@ -7,7 +7,8 @@ import time
 
 from hiviscont_ros2.convert import message_from_yaml
 from hiviscont_ros2.interfaces import parse_interface_name
-from hiviscont_ros2.node import NODE_NAME_PREFIX, cli_node, service_names_and_types, settle, settle_graph
+from hiviscont_ros2.node import (NODE_NAME_PREFIX, cli_node, print_names_and_types, service_names_and_types, settle,
+                                 settle_graph)
 
 
 SERVICE_MATCH_SETTLE_S = 0.5
@@ -56,13 +57,7 @@ def list_services(show_types: bool, count: bool, include_hidden: bool, spin_time
     with cli_node() as node:
         settle_graph(node, spin_time)
         services = service_names_and_types(node, include_hidden)
-    if count:
-        print(len(services))
-        return 0
-    for name, types in services:
-        print(f"{name} [{', '.join(types)}]" if show_types else name)
-    sys.stdout.flush()
-    return 0
+    return print_names_and_types(services, show_types, count)
 
 
 def service_type(service_name: str, spin_time: float) -> int:

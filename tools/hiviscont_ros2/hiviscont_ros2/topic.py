@@ -8,7 +8,8 @@ from dataclasses import dataclass
 
 from hiviscont_ros2.convert import dump_yaml, fill_message, message_to_yaml, parse_values, value_to_plain
 from hiviscont_ros2.interfaces import get_message_class
-from hiviscont_ros2.node import cli_node, default_node_name, settle, settle_graph, topic_names_and_types
+from hiviscont_ros2.node import (cli_node, default_node_name, print_names_and_types, settle, settle_graph,
+                                 topic_names_and_types)
 
 
 class TopicError(RuntimeError):
@@ -217,13 +218,7 @@ def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: 
     with cli_node() as node:
         settle_graph(node, spin_time)
         topics = topic_names_and_types(node, include_hidden)
-    if count:
-        print(len(topics))
-        return 0
-    for name, types in topics:
-        print(f"{name} [{', '.join(types)}]" if show_types else name)
-    sys.stdout.flush()
-    return 0
+    return print_names_and_types(topics, show_types, count)
 
 
 
