@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import sys
 import time
 
 from hiviscont_ros2.convert import message_from_yaml
