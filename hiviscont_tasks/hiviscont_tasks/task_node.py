@@ -36,6 +36,7 @@ from hiviscont.tasks.goals import choose_object, infer_goal_graph
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
+from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 
 class CallFailed(RuntimeError):
@@ -234,18 +235,10 @@ class TaskNode(Node):
 
     # --- service calls ----------------------------------------------------------------------
     def call(self, client, request, timeout: float):
-        if not client.wait_for_service(timeout_sec=min(timeout, 5.0)):
-            raise CallFailed(f"service {client.srv_name} is not available")
-        future = client.call_async(request)
-        done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(timeout):
-            client.remove_pending_request(future)
-            raise CallFailed(f"service {client.srv_name} did not answer within {timeout:.0f} s")
-        result = future.result()
-        if result is None:
-            raise CallFailed(f"service {client.srv_name} failed: {future.exception()}")
-        return result
+        try:
+            return call_service(client, request, timeout)
+        except ServiceCallError as error:
+            raise CallFailed(str(error)) from error
 
     def segment(self, camera: str):
         deadline = time.monotonic() + float(self.get_parameter("fresh_view_timeout_s").value)

@@ -37,6 +37,21 @@ def test_dataset_is_deterministic_and_labels_are_consistent(facts):
     assert len(requests) > 60
 
 
+def test_every_label_is_decidable_from_the_node_context(facts):
+    """Each node is classified from its own context, so that context must carry what its label
+    depends on: a sided pillar says its side, and an unnamed object has an informative sentence."""
+    generator = HouseGenerator(facts, seed=5)
+    sided = 0
+    for _ in range(300):
+        for node in generator.house():
+            if node.side:
+                sided += 1
+                assert node.side in node.description.lower(), node.description
+    assert sided > 50
+    unnamed = [e for e in generate(facts, 3000, seed=6) if e.context.startswith("an object.")]
+    assert unnamed and all(len(e.context.split()) > 6 for e in unnamed)
+
+
 def test_generator_covers_request_kinds(facts):
     generator = HouseGenerator(facts, seed=0)
     nodes = generator.house()

@@ -21,7 +21,7 @@ def sim_robot_available() -> bool:
 
 @pytest.mark.skipif(not sim_robot_available(), reason="hiviscont_robot.sim_robot_node has not landed")
 def test_driver_spawns_the_demonstration_and_reads_ground_truth(start_node):
-    from hiviscont.study.ros_driver import RosStudyGraph
+    from hiviscont_tasks.study_client import RosStudyGraph
 
     sim = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=0.0")
     session = load_sessions([sim_assets_dir() / "study" / "pub-01.yaml"])[0]

@@ -36,7 +36,8 @@ def study_novel(domain: str = "house") -> list[str]:
 
 def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_dir: Path,
                  held_out: list[str], progress: bool = True) -> dict[str, Path]:
-    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source)
+    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
+                            config.images_per_leaf)
     graph = data.graph
     train_concepts = [c for c in graph.concepts if c not in set(held_out)]
     fold = Fold(train_concepts, [c for c in graph.concepts if c in set(held_out)])
@@ -63,12 +64,19 @@ def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_
     return paths
 
 
+def study_config(config: str = "fast") -> TrainConfig:
+    """The training configuration of the study memories: `config` on the renders (rendered when
+    needed), since the study's robot sees the simulator's blocks."""
+    train_config = load_config(config)
+    if train_config.data_source == "auto":
+        train_config = replace(train_config, data_source="rendered" if rendered_importable() else "synthetic")
+    return train_config
+
+
 def train_study_memories(domain: str = "house", models: tuple[str, ...] = ("hiviscont", "falcon"),
                          config: str = "fast", progress: bool = True) -> dict[str, Path]:
     """Memories of the study split, one per model: {model: memory directory}. Cached."""
-    train_config = load_config(config)
-    if train_config.data_source == "auto":  # the study runs on the renders: render them if needed
-        train_config = replace(train_config, data_source="rendered" if rendered_importable() else "synthetic")
+    train_config = study_config(config)
     root = data_dir() / "concepts" / "study" / f"{domain}-{train_config.name}-{train_config.digest()}"
     missing = [m for m in models if not (root / m / "memory.json").exists()]
     if missing:

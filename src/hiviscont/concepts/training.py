@@ -58,6 +58,9 @@ class TrainConfig:
     name: str = "fast"
     seed: int = 0
     data_source: str = "auto"
+    # rendered images per leaf (70 % of them for training); the paper's house and zoo have 10 on an
+    # ImageNet-pretrained encoder, ours learns from scratch, so configurations may render more
+    images_per_leaf: int = 10
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -80,6 +83,7 @@ def load_config(name_or_path: str) -> TrainConfig:
     return TrainConfig(
         name=str(raw.get("name", path.stem)), seed=int(raw.get("seed", 0)),
         data_source=str(raw.get("data_source", "auto")),
+        images_per_leaf=int(raw.get("images_per_leaf", 10)),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 
@@ -297,6 +301,7 @@ def save_model(directory: Path, encoder: VisualEncoder, learner: ConceptLearner,
 
 def config_from_dict(raw: dict) -> TrainConfig:
     return TrainConfig(name=raw["name"], seed=raw["seed"], data_source=raw["data_source"],
+                       images_per_leaf=int(raw.get("images_per_leaf", 10)),
                        encoder=EncoderConfig(**raw["encoder"]), learner=LearnerConfig(**raw["learner"]),
                        pretrain=PretrainConfig(**raw["pretrain"]), rounds=RoundsConfig(**raw["rounds"]))
 

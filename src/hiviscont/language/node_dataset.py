@@ -184,6 +184,10 @@ class HouseGenerator:
         template = rng.choice(templates)
         text = template.format(o=o, r=r, c=c, a=a, A=a.capitalize(), p=purpose, ra=_article(r), s=s,
                                side2=side or rng.choice(SIDES))
+        if side and side not in text.lower():
+            # every node is classified from its own context alone: a sided node whose sentence does
+            # not say its side could not be told from its twin ("make the right pillar red")
+            text = rng.choice([f"On the {side} {text[:1].lower() + text[1:]}", f"{text.rstrip('.')} on the {side}."])
         return self.informal(text)
 
     def informal(self, text: str) -> str:
@@ -214,7 +218,11 @@ class HouseGenerator:
         return nodes
 
     def context(self, node: _Node) -> str:
-        name = words(node.leaf) if self.rng.random() > 0.05 else "an object"
+        # Sometimes the object's name is unknown (the learner did not recognise it), but only when
+        # the sentence still says something about the node: "an object. and another one" carries
+        # no information, and its label would be noise.
+        informative = len(node.description.split()) > 4
+        name = words(node.leaf) if not informative or self.rng.random() > 0.05 else "an object"
         return f"{name}. {node.description}".strip()
 
     # --- requests -----------------------------------------------------------------------------

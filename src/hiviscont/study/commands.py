@@ -117,9 +117,14 @@ def _memory_info(directory: Path) -> dict:
         return {}
 
 
-def _memory_config(directory: Path) -> str | None:
-    """The training configuration a memory directory came from (None when there is none)."""
-    return _memory_info(directory).get("config")
+def _memory_is_current(directory: Path, config: str) -> bool:
+    """True when the memory was trained with `config` as it is now (name and content hash), so an
+    edited configuration file retrains instead of serving a memory of the old settings."""
+    from hiviscont.concepts.memories import study_config
+
+    info = _memory_info(directory)
+    wanted = study_config(config)
+    return info.get("config") == wanted.name and info.get("config_hash") == wanted.digest()
 
 
 def install_memory(trained: Path, target: Path) -> None:
@@ -180,7 +185,7 @@ def _run_train(args: argparse.Namespace) -> int:
     else:
         targets = {model: study_memory_path(model, args.domain) for model in args.models}
         todo = [model for model, path in targets.items()
-                if args.force or _memory_config(path) != args.config]
+                if args.force or not _memory_is_current(path, args.config)]
         for model in args.models:
             state = "cached" if model not in todo else f"training ({args.config} configuration)"
             print(f"train: {model} study memory {targets[model]}: {state}", flush=True)

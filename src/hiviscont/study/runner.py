@@ -1,7 +1,7 @@
 """The study runner's orchestration: one session through the graph, then every session per model.
 
 This module holds no ROS code. It drives a ``StudyGraph`` (the operations the runner needs from
-the ROS 2 graph); ``hiviscont.study.ros_driver`` is the one ROS-facing implementation and
+the ROS 2 graph); ``hiviscont_tasks.study_client`` (ROS glue, outside the core library) is the implementation and
 ``GraphProcesses`` starts the nodes with ``ros2 run``, every node in its own process.
 
 Per session (shared/study/FORMAT.md "Running one session"):
@@ -505,7 +505,7 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
                                              {"real_time_factor": repr(float(config.real_time_factor))})))
     for spec in LIVE_NODES:
         processes.start(with_parameters(spec))
-    from hiviscont.study.ros_driver import RosStudyGraph  # the one ROS-facing module of the study
+    from hiviscont_tasks.study_client import RosStudyGraph  # ROS glue lives in the ROS package
 
     driver = RosStudyGraph()
 

@@ -1,10 +1,15 @@
 # Demo / study memories: a few minutes on the 2-core machine. Deviations from the paper, openly:
-# small ResNet-10 backbone at 48 px, 2000 pre-training iterations at lr 1e-3 (paper 5000 at 1e-4),
-# 30 insertion rounds with decay every 8 (paper 100, decay every 25).
+# small ResNet-10 backbone at 48 px; 40 renders per leaf instead of 10 (our encoder learns from
+# scratch, the paper's starts from ImageNet: with 10 renders per leaf the test-image 1-NN leaf
+# accuracy of the embedding was 0.69 / 0.47 on seen / unseen leaves, with 40 it is 0.85 / 0.82);
+# 30 insertion rounds with decay every 8 (paper 100, decay every 25). Stage 1 keeps the paper's
+# Adam lr 1e-4 and 5000 iterations: lr 1e-3 (the earlier fast setting) diverged on 40 renders per
+# leaf (final QA loss 2.6 against 0.25).
 name: fast
 seed: 0
 data_source: auto
+images_per_leaf: 40
 encoder: {backbone: resnet10_small, image_size: 48}
 learner: {hidden: 128, particles: 8}
-pretrain: {iterations: 2000, batch_size: 10, lr: 0.001}
+pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 30, lr: 0.001, decay_every: 8, decay: 0.1, questions: 15}

@@ -7,6 +7,8 @@
 name: paper
 seed: 0
 data_source: auto
+# 40 renders per leaf as in `fast` (from-scratch encoder; see fast.yaml). Not yet run end to end.
+images_per_leaf: 40
 encoder: {backbone: resnet34, image_size: 32}
 learner: {hidden: 128, particles: 8}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}

@@ -1,8 +1,7 @@
-"""The study's one ROS-facing module: a small rclpy client of the graph for the study runner.
+"""The study runner's ROS glue: a small rclpy client of the graph (nav2_simple_commander style).
 
-The core library has no ROS imports; this module is the documented exception for the study
-runner (glue, not logic): rclpy and hiviscont_msgs are imported only inside ``RosStudyGraph``
-when it is created, so importing hiviscont.study never needs ROS. It implements
+The core library (hiviscont.study) has no ROS imports; it drives any ``StudyGraph`` and gets this
+one from here when it runs the study live. It implements
 ``hiviscont.study.runner.StudyGraph`` with the graph's fixed names (team CONTRACTS.md):
 /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth, /task/start_demonstration,
 /task/finish_demonstration, /task/cancel_build, /concepts/teach, /utterance, /task/scene_graph,
@@ -19,6 +18,7 @@ from collections.abc import Sequence
 from hiviscont.study.runner import TERMINAL_BUILD_STATES, BuildOutcome, GraphError
 from hiviscont.study.scoring import PlacedObject
 from hiviscont.study.session import InventoryItem, SpawnPose
+from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 SERVICE_CALL_TIMEOUT_S = 30.0
 CAMERAS = ("pick_camera", "task_camera")
@@ -160,18 +160,10 @@ class RosStudyGraph:
         self._rclpy.try_shutdown(context=self._context)
 
     def _call(self, service: str, request, timeout_s: float = SERVICE_CALL_TIMEOUT_S):
-        client = self._clients[service]
-        if not client.wait_for_service(timeout_sec=min(timeout_s, 10.0)):
-            raise GraphError(f"{service} is not available (is its node running?)")
-        future = client.call_async(request)
-        done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(timeout_s):
-            client.remove_pending_request(future)
-            raise GraphError(f"{service} did not answer within {timeout_s:.0f} s")
-        response = future.result()
-        if response is None:
-            raise GraphError(f"{service} failed: {future.exception()}")
+        try:
+            response = call_service(self._clients[service], request, timeout_s, wait_for_service_s=10.0)
+        except ServiceCallError as error:
+            raise GraphError(str(error)) from error
         if hasattr(response, "success") and not response.success:
             raise GraphError(f"{service} refused: {response.message}")
         return response

@@ -1,0 +1,31 @@
+"""One way to call a ROS 2 service from a node whose executor spins in another thread.
+
+`call_async` plus an event set by the future's done callback: the caller blocks on the event with
+a timeout, never on the executor (a blocking call inside a callback of a single-threaded executor
+deadlocks). A late answer is dropped with `remove_pending_request`, so it cannot arrive after the
+caller has given up.
+"""
+
+from __future__ import annotations
+
+import threading
+
+
+class ServiceCallError(RuntimeError):
+    """The service was unavailable, did not answer in time, or raised."""
+
+
+def call_service(client, request, timeout_s: float, wait_for_service_s: float = 5.0):
+    """The response of `client` to `request`, or ServiceCallError with a reason a person can act on."""
+    if not client.wait_for_service(timeout_sec=min(timeout_s, wait_for_service_s)):
+        raise ServiceCallError(f"service {client.srv_name} is not available (is its node running?)")
+    future = client.call_async(request)
+    done = threading.Event()
+    future.add_done_callback(lambda _: done.set())
+    if not done.wait(timeout_s):
+        client.remove_pending_request(future)
+        raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout_s:.0f} s")
+    response = future.result()
+    if response is None:
+        raise ServiceCallError(f"service {client.srv_name} failed: {future.exception()}")
+    return response
