@@ -369,6 +369,11 @@ class TaskNode(Node):
                     continue
                 if not detections:
                     last_error = "the pick area is empty"
+                    if attempts < max_attempts:
+                        # an empty view right after objects were put down can be a frame from
+                        # before they appeared: look again before concluding there is nothing
+                        time.sleep(1.0)
+                        continue
                     break
                 if not node.concepts:
                     last_error = "I do not know which object this node needs"
