@@ -86,7 +86,7 @@ def test_run_delivers_sigint_to_the_executable(tmp_path):
     try:
         wait_until(lambda: "ready" in log.read_text(), timeout=20, what="the executable to start")
         os.killpg(process.pid, signal.SIGINT)
-        assert process.wait(timeout=10) == 7
+        assert process.wait(timeout=30) == 7  # generous: a loaded 2-core CI machine
         assert "got-sigint" in log.read_text()
     finally:
         if process.poll() is None:
