@@ -12,7 +12,7 @@ import threading
 
 
 class ServiceCallError(RuntimeError):
-    """The service was unavailable, did not answer in time, or raised."""
+    """The service was unavailable, did not answer in time, raised, or answered that it failed."""
 
 
 def call_service(client, request, timeout_s: float, wait_for_service_s: float = 5.0):

@@ -39,10 +39,6 @@ from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
 from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 
-class CallFailed(RuntimeError):
-    pass
-
-
 class BuildCancelled(RuntimeError):
     pass
 
@@ -182,7 +178,7 @@ class TaskNode(Node):
         for attempt in range(tries):
             try:
                 return self.segment(camera)
-            except CallFailed as error:
+            except ServiceCallError as error:
                 if attempt == tries - 1:
                     raise
                 self.get_logger().info(f"segmenting {camera} again after: {error}")
@@ -197,7 +193,7 @@ class TaskNode(Node):
         self.get_logger().info(f"demonstration sentence: {sentence!r}")
         try:
             detections_msg = self.segment_with_retries("task_camera")
-        except CallFailed as error:
+        except ServiceCallError as error:
             self.status("demonstrating", f"could not see the task area, node not recorded: {error}")
             return
         detections = [self.task_detection(d) for d in detections_msg]
@@ -224,7 +220,7 @@ class TaskNode(Node):
         said = parse_concept_name(sentence, self.facts)
         try:
             scores = self.classify([detection_msg], list(self.facts.leaves))
-        except CallFailed as error:
+        except ServiceCallError as error:
             self.get_logger().warning(f"concept server unavailable ({error}); using the sentence's object name")
             return said
         probabilities = scores[0]
@@ -234,19 +230,13 @@ class TaskNode(Node):
         return best or said
 
     # --- service calls ----------------------------------------------------------------------
-    def call(self, client, request, timeout: float):
-        try:
-            return call_service(client, request, timeout)
-        except ServiceCallError as error:
-            raise CallFailed(str(error)) from error
-
     def segment(self, camera: str):
         deadline = time.monotonic() + float(self.get_parameter("fresh_view_timeout_s").value)
         while True:
-            response = self.call(self.segment_client, SegmentView.Request(camera=camera),
+            response = call_service(self.segment_client, SegmentView.Request(camera=camera),
                                  self.get_parameter("service_timeout_s").value)
             if not response.success:
-                raise CallFailed(f"segmentation of {camera} failed: {response.message}")
+                raise ServiceCallError(f"segmentation of {camera} failed: {response.message}")
             if self.views_valid_after is None or time.monotonic() > deadline:
                 return list(response.detections)
             if Time.from_msg(response.header.stamp) >= self.views_valid_after:
@@ -254,10 +244,10 @@ class TaskNode(Node):
             time.sleep(0.2)  # the view predates the last motion: wait for the next frame
 
     def classify(self, detections, concepts: list[str]) -> list[dict[str, float]]:
-        response = self.call(self.classify_client, ClassifyDetections.Request(detections=detections, concepts=concepts),
+        response = call_service(self.classify_client, ClassifyDetections.Request(detections=detections, concepts=concepts),
                              self.get_parameter("service_timeout_s").value)
         if not response.success:
-            raise CallFailed(f"classification failed: {response.message}")
+            raise ServiceCallError(f"classification failed: {response.message}")
         by_id = {s.detection_id: dict(zip(s.concepts, (float(p) for p in s.probabilities))) for s in response.scores}
         return [by_id.get(d.id, {}) for d in detections]
 
@@ -332,7 +322,7 @@ class TaskNode(Node):
         target, else the robot's report, else the target. Later nodes are placed relative to it."""
         try:
             seen = [self.task_detection(d).position_task(self.workcell) for d in self.segment("task_camera")]
-        except CallFailed as error:
+        except ServiceCallError as error:
             self.get_logger().info(f"could not re-perceive the task area: {error}")
             seen = []
         near = [p for p in seen if math.dist(p, target_task) < 0.03]
@@ -364,7 +354,7 @@ class TaskNode(Node):
                 try:
                     detections = [d for d in self.segment_with_retries("pick_camera")
                                   if self.workcell.pick_area.contains(d.centroid.x, d.centroid.y, margin=-0.03)]
-                except CallFailed as error:
+                except ServiceCallError as error:
                     last_error = str(error)
                     continue
                 if not detections:
@@ -380,7 +370,7 @@ class TaskNode(Node):
                     break
                 try:
                     scores = self.classify(detections, node.concepts)
-                except CallFailed as error:
+                except ServiceCallError as error:
                     last_error = str(error)
                     continue
                 by_id = {d.id: d for d in detections}
@@ -415,8 +405,8 @@ class TaskNode(Node):
                                             place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
                                             place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
                 try:
-                    result = self.call(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
-                except CallFailed as error:
+                    result = call_service(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
+                except ServiceCallError as error:
                     last_error = str(error)
                     continue
                 finally:

@@ -25,7 +25,7 @@ import yaml
 from tqdm import tqdm
 
 from hiviscont.concepts.box import membership_logits, object_box, stack_box
-from hiviscont.concepts.data import DomainData, Fold
+from hiviscont.concepts.data import IMAGES_PER_LEAF, DomainData, Fold
 from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
 from hiviscont.concepts.graph import ConceptGraph
 from hiviscont.concepts.learners import ConceptLearner, LearnerConfig, make_learner
@@ -60,7 +60,7 @@ class TrainConfig:
     data_source: str = "auto"
     # rendered images per leaf (70 % of them for training); the paper's house and zoo have 10 on an
     # ImageNet-pretrained encoder, ours learns from scratch, so configurations may render more
-    images_per_leaf: int = 10
+    images_per_leaf: int = IMAGES_PER_LEAF
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -79,11 +79,15 @@ def load_config(name_or_path: str) -> TrainConfig:
         path = CONFIG_DIR / f"{name_or_path}.yaml"
     if not path.exists():
         raise FileNotFoundError(f"no training configuration {name_or_path!r} (looked for {path})")
-    raw = yaml.safe_load(path.read_text())
+    return config_from_dict({"name": path.stem, **yaml.safe_load(path.read_text())})
+
+
+def config_from_dict(raw: dict) -> TrainConfig:
+    """A TrainConfig from a YAML file's or a checkpoint manifest's mapping; absent keys take the
+    defaults (manifests written before a field existed stay loadable)."""
     return TrainConfig(
-        name=str(raw.get("name", path.stem)), seed=int(raw.get("seed", 0)),
-        data_source=str(raw.get("data_source", "auto")),
-        images_per_leaf=int(raw.get("images_per_leaf", 10)),
+        name=str(raw["name"]), seed=int(raw.get("seed", 0)), data_source=str(raw.get("data_source", "auto")),
+        images_per_leaf=int(raw.get("images_per_leaf", IMAGES_PER_LEAF)),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 
@@ -297,13 +301,6 @@ def save_model(directory: Path, encoder: VisualEncoder, learner: ConceptLearner,
     tmp_json = directory / (MODEL_MANIFEST + ".tmp")
     tmp_json.write_text(json.dumps(manifest, indent=2) + "\n")
     os.replace(tmp_json, directory / MODEL_MANIFEST)
-
-
-def config_from_dict(raw: dict) -> TrainConfig:
-    return TrainConfig(name=raw["name"], seed=raw["seed"], data_source=raw["data_source"],
-                       images_per_leaf=int(raw.get("images_per_leaf", 10)),
-                       encoder=EncoderConfig(**raw["encoder"]), learner=LearnerConfig(**raw["learner"]),
-                       pretrain=PretrainConfig(**raw["pretrain"]), rounds=RoundsConfig(**raw["rounds"]))
 
 
 def load_model(directory: Path, model: str | None = None) -> tuple[VisualEncoder, ConceptLearner, TrainConfig]:

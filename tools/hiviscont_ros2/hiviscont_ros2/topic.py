@@ -130,6 +130,16 @@ def _wait_for_type(node, topic: str, wait: float) -> str:
         settle(node, 0.1)
 
 
+def _subscription_type(node, topic: str, type_name: str | None, discovery_wait: float,
+                       timeout: float | None) -> tuple[type, float]:
+    """The message class to subscribe with (the graph's, when no type was given) and how long
+    discovery may still wait: echo and hz both wait at most their own timeout."""
+    wait = discovery_wait if timeout is None else min(discovery_wait, timeout)
+    if type_name is None:
+        type_name = _wait_for_type(node, topic, wait)
+    return get_message_class(type_name), wait
+
+
 def _publisher_qos(node, topic: str, choice: QosChoice, wait: float):
     """Subscribe with QoS that matches the publishers (as ros2cli): reliable when all publishers are
     reliable, transient local when all are transient local, so latched topics are received."""
@@ -169,10 +179,7 @@ def echo(topic: str, type_name: str | None, *, once: bool, timeout: float | None
 
     with cli_node() as node:
         started = time.monotonic()
-        wait = discovery_wait if timeout is None else min(discovery_wait, timeout)
-        if type_name is None:
-            type_name = _wait_for_type(node, topic, wait)
-        msg_class = get_message_class(type_name)
+        msg_class, wait = _subscription_type(node, topic, type_name, discovery_wait, timeout)
         if qos.durability is None or qos.reliability is None:
             profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
         else:
@@ -267,10 +274,7 @@ def topic_hz(topic: str, type_name: str | None, *, window: int, timeout: float |
 
     with cli_node() as node:
         started = time.monotonic()
-        wait = discovery_wait if timeout is None else min(discovery_wait, timeout)
-        if type_name is None:
-            type_name = _wait_for_type(node, topic, wait)
-        msg_class = get_message_class(type_name)
+        msg_class, wait = _subscription_type(node, topic, type_name, discovery_wait, timeout)
         profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
         stamps: list[float] = []
         received = 0
