@@ -81,12 +81,15 @@ def test_run_delivers_sigint_to_the_executable(tmp_path):
     prefix = make_prefix(tmp_path, "demo_pkg", {"wait_for_sigint": script})
     log = tmp_path / "out.log"
     with open(log, "w") as out:
+        # SIGINT as a terminal delivers it: a test run started in the background of a shell without
+        # job control inherits SIGINT ignored, and a signal ignored on entry cannot be trapped by sh
         process = subprocess.Popen([*ros2_command(), "run", "demo_pkg", "wait_for_sigint"], stdout=out,
-                                   stderr=subprocess.STDOUT, env=env_with_prefix(prefix), start_new_session=True)
+                                   stderr=subprocess.STDOUT, env=env_with_prefix(prefix), start_new_session=True,
+                                   preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
     try:
         wait_until(lambda: "ready" in log.read_text(), timeout=20, what="the executable to start")
         os.killpg(process.pid, signal.SIGINT)
-        assert process.wait(timeout=30) == 7  # generous: a loaded 2-core CI machine
+        assert process.wait(timeout=10) == 7
         assert "got-sigint" in log.read_text()
     finally:
         if process.poll() is None:
