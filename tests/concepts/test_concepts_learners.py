@@ -44,3 +44,21 @@ def test_new_concept_box_is_valid_and_near_its_example():
         assert float(box[1].min()) > 0
     # the example GNN pulls the box centre towards the example
     assert float((hard[0] - example).abs().mean()) < float(example.abs().mean())
+
+
+def test_hiviscont_starts_a_concept_without_known_relatives_at_its_example():
+    """A root concept (a colour before any of its blocks is known) is its example box grown by the
+    ARGNN margin, so later children's updates make it the hull of what was seen; FALCON guesses."""
+    torch.manual_seed(0)
+    example = torch.randn(100) * 0.5
+    hiviscont = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4, hull_margin=0.1))
+    root = hiviscont.new_concept(example, [])
+    assert torch.allclose(root[0], example) and torch.allclose(root[1], torch.full((100,), 0.1))
+    child = example.clone()
+    child[:5] += 1.0
+    grown = hiviscont.update_ancestor(child, "has_color", root).detach()
+    lows, highs = grown[0] - grown[1], grown[0] + grown[1]
+    assert torch.allclose(lows, torch.minimum(example, child) - 0.1, atol=1e-5)
+    assert torch.allclose(highs, torch.maximum(example, child) + 0.1, atol=1e-5)
+    falcon = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=4, hull_margin=0.1))
+    assert not torch.allclose(falcon.new_concept(example, [], hard=True)[1], torch.full((100,), 0.1))

@@ -1,17 +1,25 @@
 """VQA evaluation as the paper: every concept (leaf and non-leaf) asked on test images no model saw.
 
 Per fold: one shared stage-1 encoder (paired comparison), a learner per model, a fresh concept table
-with training then test concepts inserted, then "is this object a <c>?" for every test image and
-every concept. Per-concept precision/recall/F1 are averaged within groups (all, leaf, non_leaf and
-the domain's concept types); mean and std over folds; paired t-tests between the models per group
-over (fold, concept) pairs (over folds alone a single fold has no variance).
+with training then test concepts inserted, then yes/no questions "is this object a <c>?".
+
+The question set is balanced per concept, as the generated question-answer pairs of the paper (and
+FALCON's protocol; domains.questions.evaluation_questions draws the same balance): every test image
+of which the concept holds, and as many test images of which it does not (seeded). That is the
+headline `models.<name>.{precision,recall,f1}`. The exhaustive variant, every concept asked of every
+test image (a leaf is then 1 yes per ~30 no, so precision dominates), is kept beside it under
+`exhaustive` with the same layout, so both readings can be compared.
+
+Per-concept precision/recall/F1 are averaged within groups (all, leaf, non_leaf and the domain's
+concept types); mean and std over folds; paired t-tests between the models per group over
+(fold, concept) pairs and over per-fold group means.
 """
 
 from __future__ import annotations
 
 import json
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
@@ -45,8 +53,21 @@ def concept_groups(data: DomainData, concept: str) -> list[str]:
 
 @dataclass
 class FoldResult:
-    per_concept: dict[str, dict[str, dict[str, float]]]  # model -> concept -> metric -> value
+    per_concept: dict[str, dict[str, dict[str, float]]]  # model -> concept -> metric -> value (balanced)
     seconds: dict[str, float]
+    exhaustive: dict[str, dict[str, dict[str, float]]] = field(default_factory=dict)  # every image asked
+
+
+def balanced_questions(truth: np.ndarray, rng: np.random.Generator) -> list[np.ndarray]:
+    """Per concept (column of `truth`, images x concepts): the test images asked about, all the
+    positives and as many negatives drawn without replacement (all of them where fewer)."""
+    asked = []
+    for column in truth.T:
+        positives, negatives = np.flatnonzero(column), np.flatnonzero(~column)
+        count = min(len(positives), len(negatives))
+        picked = rng.choice(negatives, size=count, replace=False) if count else negatives[:0]
+        asked.append(np.sort(np.concatenate([positives, picked])) if len(positives) else negatives)
+    return asked
 
 
 def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: TrainConfig,
@@ -62,7 +83,10 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
     train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
     support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
     truth_all = np.array(data.graph.label_matrix(data.test.leaves, data.graph.concepts)) > 0.5
+    # the same questions for every model of the fold (paired comparison)
+    asked = balanced_questions(truth_all, np.random.default_rng([config.seed, fold_index, 29]))
     per_concept: dict[str, dict[str, dict[str, float]]] = {}
+    exhaustive: dict[str, dict[str, dict[str, float]]] = {}
     for model in models:
         started = time.perf_counter()
         learner, _ = train_learner(model, train_pool, fold, config, progress)
@@ -72,15 +96,26 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
         with torch.no_grad():
             boxes = torch.stack([table[c] for c in names])
             predicted = (membership_logits(object_box(test_embeddings), boxes) > 0).numpy()
-        per_concept[model] = {}
+        per_concept[model], exhaustive[model] = {}, {}
         for j, concept in enumerate(names):
-            truth = truth_all[:, data.graph.concepts.index(concept)]
-            per_concept[model][concept] = concept_scores(predicted[:, j], truth)
+            column = data.graph.concepts.index(concept)
+            truth = truth_all[:, column]
+            rows = asked[column]
+            per_concept[model][concept] = concept_scores(predicted[rows, j], truth[rows])
+            exhaustive[model][concept] = concept_scores(predicted[:, j], truth)
         seconds[model] = time.perf_counter() - started
-    return FoldResult(per_concept, seconds)
+    return FoldResult(per_concept, seconds, exhaustive)
 
 
 def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> dict:
+    """Group means, std and t-tests of the balanced questions, and the same under `exhaustive`."""
+    result = summarise_scores(data, [fold.per_concept for fold in folds], models)
+    if all(fold.exhaustive for fold in folds):
+        result["exhaustive"] = summarise_scores(data, [fold.exhaustive for fold in folds], models)
+    return result
+
+
+def summarise_scores(data: DomainData, folds: list[dict], models: list[str]) -> dict:
     groups = ["all", "leaf", "non_leaf"] + [g for g in data.graph.type_groups() if g not in ("leaf", "non_leaf")]
     result: dict = {"models": {}, "t_tests": {}}
     paired: dict[str, dict[str, list[float]]] = {m: {g: [] for g in groups} for m in models}
@@ -90,16 +125,16 @@ def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> d
             for metric in METRICS:
                 per_fold = []
                 for fold in folds:
-                    values = [v[metric] for c, v in fold.per_concept[model].items() if group in concept_groups(data, c)]
+                    values = [v[metric] for c, v in fold[model].items() if group in concept_groups(data, c)]
                     if values:
                         per_fold.append(float(np.mean(values)))
                 if per_fold:
                     entry[metric][group] = {"mean": float(np.mean(per_fold)), "std": float(np.std(per_fold)),
                                             "folds": per_fold}
             for fold in folds:
-                for c in sorted(fold.per_concept[model]):
+                for c in sorted(fold[model]):
                     if group in concept_groups(data, c):
-                        paired[model][group].append(fold.per_concept[model][c]["f1"])
+                        paired[model][group].append(fold[model][c]["f1"])
         result["models"][model] = entry
     if len(models) == 2:
         a, b = models
@@ -126,7 +161,7 @@ def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> d
 
 def markdown_tables(summary: dict, domain: str) -> str:
     groups = summary["groups"]
-    lines = [f"## VQA F1 by concept group ({domain})", "",
+    lines = [f"## VQA F1 by concept group ({domain}; balanced yes/no questions per concept)", "",
              "| model | " + " | ".join(groups) + " |", "|---|" + "---|" * len(groups)]
     for model, entry in summary["models"].items():
         cells = [f"{entry['f1'][g]['mean']:.2f} ± {entry['f1'][g]['std']:.2f}" if g in entry["f1"] else "-" for g in groups]
@@ -192,11 +227,16 @@ def run_vqa(domain: str, models: list[str], folds: int, config: TrainConfig, out
                     "folds": folds, "seconds": time.perf_counter() - started,
                     "fold_seconds": [r.seconds for r in results],
                     "per_concept": [r.per_concept for r in results],
+                    "per_concept_exhaustive": [r.exhaustive for r in results],
                     "test_concepts": [data.folds[k].test_concepts for k in range(folds)]})
     out_dir.mkdir(parents=True, exist_ok=True)
     tmp = out_dir / "vqa.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2) + "\n")
     tmp.replace(out_dir / "vqa.json")
-    (out_dir / "vqa_tables.md").write_text(markdown_tables(summary, domain))
+    tables = markdown_tables(summary, domain)
+    if "exhaustive" in summary:
+        tables += ("\n# Exhaustive variant: every concept asked of every test image\n\n"
+                   + markdown_tables(summary["exhaustive"], domain))
+    (out_dir / "vqa_tables.md").write_text(tables)
     bar_chart(summary, out_dir / "vqa_f1.png", domain)
     return summary

@@ -12,7 +12,19 @@ Hi-Viscont adds the Ancestor Relational GNN: for every related concept c' with r
   e_c'^1 = ARGNN(o_c, r, e_c'^0)
 a message from the example box along the same relation replaces c''s current box. Its structural
 part is the hull of the old box and the example (margin learned per dimension), so a parent grows to
-cover a new child; a learned residual (zero at initialisation) corrects it.
+cover a new child; an optional learned residual MLP (zero at initialisation) corrects it.
+
+Two Hi-Viscont choices, each a LearnerConfig switch, measured on house fold 0 with a frozen encoder
+(balanced questions, see evaluation.py; exhaustive F1 in brackets):
+  * `root_from_example`: a concept with no known relatives (a colour, an affordance, a zoo root) starts
+    as its example box grown by the ARGNN margin, not as FALCON's guess of its extent from one
+    example: its descendants will grow it. FALCON's guess is wide in most dimensions, and the hull
+    can only grow, so every later update inherited it (affordance precision 58).
+  * `argnn_residual`: the MLP residual on top of the hull. Trained on validation questions that ask
+    about the parent's members at every step (also those of children not yet inserted), it learned
+    to shrink boxes and lost recall on the final memory (affordance recall 52). Off by default:
+    hull + margin with root_from_example gives colour 96.4 (89.1), affordance 86.9 (76.3), against
+    93.0 (82.6) and 58.5 (45.7) with the residual and FALCON's root boxes.
 """
 
 from __future__ import annotations
@@ -38,6 +50,8 @@ class LearnerConfig:
     relation_embedding: int = 16
     weight_temperature: float = 1.0
     hull_margin: float = 0.15
+    argnn_residual: bool = False  # Hi-Viscont: learned MLP correction of the hull (see module doc)
+    root_from_example: bool = True  # Hi-Viscont: a concept without known relatives starts at its example
 
 
 def box_features(box: torch.Tensor) -> torch.Tensor:
@@ -117,6 +131,8 @@ class ConceptLearner(nn.Module):
     def new_concept(self, example_centre: torch.Tensor, related: list[tuple[str, torch.Tensor]],
                     hard: bool = False) -> torch.Tensor:
         """Box (2, D) for a novel concept from one example (D,) and its related known boxes."""
+        if self.ancestor_update and self.config.root_from_example and not related:
+            return stack_box(example_centre, torch.exp(self.argnn_log_margin))
         example = object_box(example_centre, self.box_config)
         example_feat = box_features(example)
         particles = self.prior.sample(self.config.particles)  # (K, 2D)
@@ -151,6 +167,8 @@ class ConceptLearner(nn.Module):
         low, high = box[0] - box[1], box[0] + box[1]
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)
+        if not self.config.argnn_residual:
+            return stack_box((hull_low + hull_high) / 2, (hull_high - hull_low) / 2)
         rel = self.relation_embedding(self._relation_index(relation))
         inputs = torch.cat([box_features(box), box_features(object_box(example_centre, self.box_config)), rel])
         residual = self.argnn(inputs)
