@@ -1,7 +1,8 @@
 """Visual encoder: a ResNet over the six-channel crop pair, then a linear map to the box centre.
 
-Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet10_small` (one basic
-block per stage, narrow) is the configuration choice for tests, the demo and this 2-core machine.
+Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet34_narrow` keeps its
+depth at a quarter of its width (the `paper` configuration on this 2-core machine); `resnet10_small`
+(one basic block per stage, narrow) is the choice for the demo, and `resnet10_tiny` for tests.
 Input: hiviscont.perception.crops.CropPair.six_channel() arrays, (6, S, S) float in [0, 1].
 """
 
@@ -17,6 +18,9 @@ from hiviscont.concepts.box import CENTRE_LIMIT, EMBEDDING_DIM
 
 BACKBONES: dict[str, dict] = {
     "resnet34": {"depths": [3, 4, 6, 3], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
+    # ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width: 1.3 M parameters; the
+    # `paper` configuration's trade-off on a 2-core CPU (full width: 0.30 s per batch of 10 at 32 px)
+    "resnet34_narrow": {"depths": [3, 4, 6, 3], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
     "resnet18": {"depths": [2, 2, 2, 2], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
     "resnet10_small": {"depths": [1, 1, 1, 1], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
     "resnet10_tiny": {"depths": [1, 1, 1, 1], "hidden_sizes": [8, 16, 32, 64], "embedding_size": 8},
