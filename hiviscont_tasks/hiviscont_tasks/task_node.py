@@ -20,7 +20,7 @@ from rclpy.time import Time
 from geometry_msgs.msg import Point, Pose
 from hiviscont_msgs.msg import BuildStatus
 from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
-from hiviscont_msgs.srv import ClassifyDetections, PickPlace, SegmentView
+from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, PickPlace, SegmentView
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
@@ -32,7 +32,7 @@ from hiviscont.language.requests import demonstration_command, is_intelligible_r
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.paths import data_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
-from hiviscont.tasks.goals import choose_object, infer_goal_graph
+from hiviscont.tasks.goals import choose_object, infer_goal_graph, leaf_evidence
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
@@ -77,6 +77,7 @@ class TaskNode(Node):
         self.create_service(Trigger, "/task/cancel_build", self.on_cancel_build, callback_group=self.group)
         self.segment_client = self.create_client(SegmentView, "/perception/segment", callback_group=self.group)
         self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
+        self.list_client = self.create_client(ListConcepts, "/concepts/list", callback_group=self.group)
         self.pick_place_client = self.create_client(PickPlace, "/robot/pick_place", callback_group=self.group)
         self.lock = threading.Lock()
         self.demonstration_lock = threading.Lock()  # one demonstration step at a time, in order
@@ -213,21 +214,21 @@ class TaskNode(Node):
                     chosen=node.object_type if node else "")
 
     def classify_leaf(self, detection_msg, sentence: str) -> str | None:
-        """The demonstrated object's leaf concept: the sentence's object name when the concept
-        learner does not contradict it, else the learner's most probable leaf."""
-        from hiviscont.language.description import parse_concept_name
+        """The demonstrated object's leaf concept (hiviscont.tasks.demonstration.demonstrated_leaf):
+        the sentence's object name, else the concept learner among the leaves that fit what the
+        sentence says and the measured footprint."""
+        from hiviscont.tasks.demonstration import demonstrated_leaf
 
-        said = parse_concept_name(sentence, self.facts)
+        def rank(candidates: list[str]) -> dict[str, float]:
+            known = set(self.known_concepts())
+            asked = [c for c in candidates if c in known]
+            return self.classify([detection_msg], asked)[0] if asked else {}
+
         try:
-            scores = self.classify([detection_msg], list(self.facts.leaves))
+            return demonstrated_leaf(sentence, footprint_from_msg(detection_msg.footprint), self.facts, rank)
         except ServiceCallError as error:
-            self.get_logger().warning(f"concept server unavailable ({error}); using the sentence's object name")
-            return said
-        probabilities = scores[0]
-        if said and probabilities.get(said, 0.0) >= 0.2:
-            return said
-        best = max(probabilities, key=probabilities.get) if probabilities else None
-        return best or said
+            self.get_logger().warning(f"concept server unavailable ({error}); the object stays unnamed")
+            return demonstrated_leaf(sentence, footprint_from_msg(detection_msg.footprint), self.facts)
 
     # --- service calls ----------------------------------------------------------------------
     def segment(self, camera: str):
@@ -242,6 +243,13 @@ class TaskNode(Node):
             if Time.from_msg(response.header.stamp) >= self.views_valid_after:
                 return list(response.detections)
             time.sleep(0.2)  # the view predates the last motion: wait for the next frame
+
+    def known_concepts(self) -> list[str]:
+        """The concepts the concept server holds now (a novel one only once it is taught)."""
+        response = call_service(self.list_client, ListConcepts.Request(), self.get_parameter("service_timeout_s").value)
+        if not response.success:
+            raise ServiceCallError(f"listing concepts failed: {response.message}")
+        return [c.name for c in response.concepts]
 
     def classify(self, detections, concepts: list[str]) -> list[dict[str, float]]:
         response = call_service(self.classify_client, ClassifyDetections.Request(detections=detections, concepts=concepts),
@@ -369,7 +377,9 @@ class TaskNode(Node):
                     last_error = "I do not know which object this node needs"
                     break
                 try:
-                    scores = self.classify(detections, node.concepts)
+                    evidence = leaf_evidence(node.concepts, self.known_concepts(), self.facts)
+                    scores = self.classify(detections, list(dict.fromkeys([*node.concepts, *evidence.supporters,
+                                                                             *evidence.rivals])))
                 except ServiceCallError as error:
                     last_error = str(error)
                     continue
@@ -381,7 +391,8 @@ class TaskNode(Node):
                     return np.array([[table[i].get(c, 0.0) for c in concepts] for i in candidates])
 
                 # Physical objects already placed are gone from the pick area; ids are per view.
-                choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value)
+                choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value,
+                                       evidence=evidence)
                 if choice.detection_id is None:
                     last_error = choice.message
                     break

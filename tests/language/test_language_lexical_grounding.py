@@ -58,3 +58,15 @@ def test_canonical_tags(facts):
     assert annotate("can you build it with a green top", facts).endswith("| green roof")
     assert annotate("wooden columns this time", facts).endswith("| wood pillar")
     assert annotate("nothing here", facts).endswith("|")
+
+
+def test_named_leaf_reads_demonstration_sentences_with_colour_and_shape_apart():
+    from hiviscont.language.grounding import named_leaf
+
+    facts = DomainFacts.load("house")
+    assert named_leaf("The floor starts with a red square tile.", facts) == "red_square_tile"
+    assert named_leaf("This long wooden tile is a wall on the left.", facts) == "wood_long_rectangular_tile"
+    assert named_leaf("Here goes a green pillar, a short rectangular block that holds things up.",
+                      facts) == "green_short_rectangular_block"
+    assert named_leaf("Second blue column.", facts) is None  # a colour, no shape: unclear
+    assert named_leaf("a red square tile next to a blue curve block", facts) is None  # two objects

@@ -65,6 +65,31 @@ def test_choice_uses_joint_probability_each_object_once_and_refuses_when_nothing
     assert choose_object(["x", "y"], ["green", "sheltering"], soft).detection_id == "y"
 
 
+def test_leaf_evidence_orders_objects_that_tie_on_parent_concepts_but_never_disqualifies():
+    from hiviscont.tasks.goals import leaf_evidence
+
+    facts = DomainFacts.load("house")
+    known = ["wood_square_tile", "wood_short_rectangular_tile", "blue_curve_block"]
+    evidence = leaf_evidence(["wood", "supporting"], known, facts)
+    assert evidence.supporters == ("wood_short_rectangular_tile",)
+    assert evidence.rivals == ("wood_square_tile", "blue_curve_block")  # the wood tile is flooring
+    assert leaf_evidence(["wood_square_tile", "wood"], known, facts).rivals == ()  # a named leaf
+
+    # both objects pass as wood and supporting (a parent box grown over the wood tile); the tile
+    # looks more like the known wood square tile than like any supporting leaf, the pillar not
+    table = {"tile": {"wood": 1.0, "supporting": 1.0, "wood_square_tile": 0.9, "wood_short_rectangular_tile": 0.5},
+             "pillar": {"wood": 1.0, "supporting": 0.98, "wood_square_tile": 0.6, "wood_short_rectangular_tile": 0.9}}
+
+    def score(ids, concepts):
+        return np.array([[table[i].get(c, 0.0) for c in concepts] for i in ids])
+
+    assert choose_object(["tile", "pillar"], ["wood", "supporting"], score).detection_id == "tile"
+    choice = choose_object(["tile", "pillar"], ["wood", "supporting"], score, evidence=evidence)
+    assert choice.detection_id == "pillar" and "leaf agreement" in choice.message
+    # evidence alone does not make an object unqualified: the tile is still chosen when alone
+    assert choose_object(["tile"], ["wood", "supporting"], score, evidence=evidence).detection_id == "tile"
+
+
 def test_session_scoring_with_a_given_classifier():
     session = {
         "id": "t", "domain": "house",

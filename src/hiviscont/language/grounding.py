@@ -31,6 +31,28 @@ def request_mentions(request: str, facts: DomainFacts) -> dict[str, set[str]]:
     return {"color": colors, "shape": shapes}
 
 
+def named_leaf(sentence: str, facts: DomainFacts) -> str | None:
+    """The leaf a demonstration sentence names, also where its colour and shape stand apart ("a
+    green pillar, a short rectangular block") or a colour word sits inside the shape's name ("a long
+    wooden tile"): one object named, or exactly one colour and one shape. None when unclear."""
+    vocabulary = lexicon(facts)
+    tokens, mentions = vocabulary.find(sentence)
+    objects = {m.concept for m in mentions if m.kind == "object" and m.concept in facts.leaves}
+    if len(objects) == 1:
+        return objects.pop()
+    if objects:
+        return None
+    colors = {m.concept for m in mentions if m.kind == "color"}
+    shapes = {m.concept for m in mentions if m.kind == "shape"}
+    if not shapes:  # read the shape again without the colour words inside it
+        colour_tokens = {i for m in mentions if m.kind == "color" for i in range(m.start, m.end)}
+        _, again = vocabulary.find([t for i, t in enumerate(tokens) if i not in colour_tokens])
+        shapes = {m.concept for m in again if m.kind == "shape"}
+    if len(colors) == 1 and len(shapes) == 1:
+        return facts.leaf_of(colors.pop(), shapes.pop())
+    return None
+
+
 def ground_predictions(predictions: list[NodePrediction], request: str, facts: DomainFacts) -> list[NodePrediction]:
     if not facts.colors:  # only the house vocabulary has colours and shapes to check
         return predictions

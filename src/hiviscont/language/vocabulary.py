@@ -109,6 +109,7 @@ class DomainFacts:
     leaf_shape: dict[str, str] = field(default_factory=dict)
     parents: dict[str, str] = field(default_factory=dict)  # zoo: concept -> parent concept
     general: tuple[str, ...] = ()  # zoo: non-leaf concepts
+    shape_sizes: dict[str, tuple[float, float, float]] = field(default_factory=dict)  # house: x, y, z (m)
 
     @staticmethod
     def load(name: str, spec_path: Path | None = None) -> DomainFacts:
@@ -176,6 +177,7 @@ def _load_domain_facts(name: str, spec_path: str) -> DomainFacts:
         return DomainFacts(
             name=name, colors=tuple(domain["colors"]), affordances=tuple(domain["affordances"]),
             shapes=shapes, leaves=tuple(leaves), leaf_color=leaf_color, leaf_shape=leaf_shape,
+            shape_sizes={shape: tuple(float(v) for v in size) for shape, size in domain.get("sizes", {}).items()},
         )
     parents: dict[str, str] = {}
     leaves, general = [], []

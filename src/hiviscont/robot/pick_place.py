@@ -78,6 +78,13 @@ def wrap_angle(angle: float) -> float:
     return math.atan2(math.sin(angle), math.cos(angle))
 
 
+SQUARE_TOLERANCE_M = 0.005  # length and width this close: the object can be gripped either way
+
+
+def is_square(size: tuple[float, float, float] | None) -> bool:
+    return size is not None and abs(size[0] - size[1]) <= SQUARE_TOLERANCE_M
+
+
 def tcp_down_rotation(yaw: float) -> np.ndarray:
     """TCP pointing down with the hand's x axis (the grasped object's length) at yaw."""
     c, s = math.cos(yaw), math.sin(yaw)
@@ -245,6 +252,11 @@ class PickPlaceSkill:
         x, y, _ = estimate.position
         grasp_z = self._grasp_tcp_z(estimate)
         preferred = self._hand_yaw_for(estimate.yaw)
+        if attempt % 2 == 0 and is_square(estimate.size):
+            # A square object can be gripped across either pair of sides. A retry turns the jaws by
+            # 90 degrees: a neighbour a few millimetres away on one side (so close that a finger
+            # lands on it) is rarely as close on the other.
+            preferred = self._hand_yaw_for(estimate.yaw + math.pi / 2)
         # Either jaw orientation grips a block; try the other one if the first is out of reach.
         reason = ""
         for hand_yaw in (preferred, wrap_angle(preferred + math.pi)):

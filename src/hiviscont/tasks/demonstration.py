@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import dataclass
 
 from hiviscont.language.description import parse_concept_name
@@ -12,6 +13,50 @@ from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
 
 # A detection this close (task frame, m) to a recorded node is that node's object seen again.
 SAME_OBJECT_M = 0.02
+# A measured footprint matches a shape when its long side and height are this close to the shape's
+# nominal size (house shapes differ by 3 cm in length and 2 cm in height; perception errs < 1 mm).
+SHAPE_SIZE_TOLERANCE_M = 0.01
+
+
+def footprint_fits_shape(footprint: Footprint, size: tuple[float, float, float],
+                         tolerance: float = SHAPE_SIZE_TOLERANCE_M) -> bool:
+    long_side = max(footprint.length, footprint.width)
+    return abs(long_side - max(size[0], size[1])) <= tolerance and abs(footprint.height - size[2]) <= tolerance
+
+
+def demonstrated_leaf(sentence: str, footprint: Footprint | None, facts: DomainFacts,
+                      rank: Callable[[list[str]], dict[str, float]] | None = None) -> str | None:
+    """The leaf concept of a demonstrated object.
+
+    The person's words come first: the task camera looks straight down, where a tile and a block
+    of one footprint look the same, so the concept learner is not asked to overrule a named object.
+    Where the sentence names no object ("Second blue column."), the leaves consistent with what it
+    does say (colour, shape, role) and with the measured footprint remain, and `rank` (the concept
+    learner's probabilities over those it knows) picks among them. None when nothing fits.
+    """
+    from hiviscont.language.grounding import named_leaf
+    from hiviscont.language.mentions import lexicon
+
+    said = parse_concept_name(sentence, facts) or named_leaf(sentence, facts)
+    if said:
+        return said
+    _, mentions = lexicon(facts).find(sentence)
+    colors = {m.concept for m in mentions if m.kind == "color"}
+    shapes = {m.concept for m in mentions if m.kind == "shape"}
+    roles = {m.concept for m in mentions if m.kind == "affordance"}
+    candidates = [leaf for leaf in facts.leaves
+                  if (not colors or facts.leaf_color.get(leaf) in colors)
+                  and (not shapes or facts.leaf_shape.get(leaf) in shapes)
+                  and (not roles or facts.leaf_affordance(leaf) in roles)
+                  and (footprint is None or facts.leaf_shape.get(leaf) not in facts.shape_sizes
+                       or footprint_fits_shape(footprint, facts.shape_sizes[facts.leaf_shape[leaf]]))]
+    if len(candidates) == 1:
+        return candidates[0]
+    if not candidates or rank is None:
+        return None
+    scores = rank(candidates)
+    known = [c for c in candidates if c in scores]
+    return max(known, key=scores.get) if known else None
 
 
 @dataclass(frozen=True)

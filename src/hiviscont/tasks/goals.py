@@ -100,21 +100,63 @@ class ObjectChoice:
 
 
 def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: ScoreFn,
-                  used: set[str] | frozenset[str] = frozenset(), threshold: float = 0.3) -> ObjectChoice:
-    """The unused detection with the highest joint probability of all concepts, or none."""
+                  used: set[str] | frozenset[str] = frozenset(), threshold: float = 0.3,
+                  evidence: LeafEvidence | None = None) -> ObjectChoice:
+    """The unused detection with the highest joint probability of all concepts, or none.
+
+    With `evidence` (known leaves that satisfy the concepts and known leaves that contradict them),
+    qualified objects are ordered by joint x S / (S + R), S and R the object's summed probabilities
+    of being a supporting and a rival leaf: which known kinds of object it resembles. A parent box
+    grown by the ancestor update can cover a neighbour of the taught object (the hull of a wood
+    pillar's example and the other pillars also holds a wood square tile), and then both objects
+    score 1.0 on the parent concepts; the leaves tell them apart. Evidence never disqualifies.
+    """
     if not concepts:
         return ObjectChoice(None, 0.0, "the node has no concepts to look for")
     candidates = [d for d in detection_ids if d not in used]
     if not candidates:
         return ObjectChoice(None, 0.0, "no unused object is left in the pick area")
-    probabilities = np.asarray(score(candidates, list(concepts)), dtype=float).reshape(len(candidates), len(concepts))
-    joint = np.prod(np.clip(probabilities, 0.0, 1.0), axis=1)
-    best = int(np.argmax(joint))
+    evidence = evidence or LeafEvidence()
+    extra = [c for c in (*evidence.supporters, *evidence.rivals) if c not in concepts]
+    asked = list(concepts) + list(dict.fromkeys(extra))
+    probabilities = np.asarray(score(candidates, asked), dtype=float).reshape(len(candidates), len(asked))
+    probabilities = np.clip(probabilities, 0.0, 1.0)
+    column = {c: j for j, c in enumerate(asked)}
+    joint = np.prod(probabilities[:, : len(concepts)], axis=1)
+    support = probabilities[:, [column[c] for c in evidence.supporters]].sum(axis=1)
+    rival = probabilities[:, [column[c] for c in evidence.rivals]].sum(axis=1)
+    total = support + rival
+    agreement = np.where(total > 0, support / np.where(total > 0, total, 1.0), 1.0)
     wanted = " and ".join(words(c) for c in concepts)
-    if joint[best] < threshold:
+    qualified = [k for k in range(len(candidates)) if joint[k] >= threshold]
+    if not qualified:
+        best = int(np.argmax(joint))
         return ObjectChoice(None, float(joint[best]),
                             f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})")
-    return ObjectChoice(candidates[best], float(joint[best]), f"chose {candidates[best]} as {wanted} (p={joint[best]:.2f})")
+    order = sorted(qualified, key=lambda k: (joint[k] * agreement[k], joint[k]), reverse=True)
+    best = order[0]
+    described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" leaf agreement {agreement[k]:.2f}" if extra else "")
+                 for k in order[:2]]
+    message = f"chose {candidates[best]} as {wanted} ({described[0]}" + (f"; next {described[1]}" if len(order) > 1 else "")
+    return ObjectChoice(candidates[best], float(joint[best]), message + ")")
+
+
+@dataclass(frozen=True)
+class LeafEvidence:
+    """Known leaves that satisfy a node's concepts and known leaves that contradict them."""
+    supporters: tuple[str, ...] = ()
+    rivals: tuple[str, ...] = ()
+
+
+def leaf_evidence(concepts: Sequence[str], known: Sequence[str], facts: DomainFacts) -> LeafEvidence:
+    """For concepts that name no leaf (a colour, an affordance): the known leaves satisfying all of
+    them and those that do not. A node that names a leaf needs no evidence."""
+    if not concepts or any(c in facts.leaves for c in concepts):
+        return LeafEvidence()
+    wanted = set(concepts)
+    leaves = [leaf for leaf in known if leaf in facts.leaves]
+    return LeafEvidence(supporters=tuple(leaf for leaf in leaves if wanted <= facts.leaf_concepts(leaf)),
+                        rivals=tuple(leaf for leaf in leaves if not wanted <= facts.leaf_concepts(leaf)))
 
 
 def oracle_score(detection_types: dict[str, str], facts: DomainFacts) -> ScoreFn:
