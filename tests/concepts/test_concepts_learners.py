@@ -23,7 +23,7 @@ def test_ancestor_update_moves_parent_box_to_contain_the_new_childs_example():
     # the update is differentiable: ARGNN parameters receive gradient from a validation question
     loss = -torch.log(membership_probabilities(object_box(example[None]), updated[None])[0, 0] + 1e-9)
     loss.backward()
-    assert learner.argnn_log_margin.grad is not None
+    assert learner.argnn_relation_log_margin.grad is not None
 
 
 def test_falcon_never_changes_related_concepts():

@@ -29,7 +29,7 @@ Two Hi-Viscont choices, each a LearnerConfig switch, measured on house fold 0 wi
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import torch
 import torch.nn.functional as F
@@ -50,6 +50,8 @@ class LearnerConfig:
     relation_embedding: int = 16
     weight_temperature: float = 1.0
     hull_margin: float = 0.15
+    # Hi-Viscont: the ARGNN margin's starting value per relation type (others: hull_margin); learned
+    relation_margins: dict = field(default_factory=dict)
     argnn_residual: bool = False  # Hi-Viscont: learned MLP correction of the hull (see module doc)
     root_from_example: bool = True  # Hi-Viscont: a concept without known relatives starts at its example
 
@@ -118,7 +120,14 @@ class ConceptLearner(nn.Module):
         nn.init.constant_(self.relation_gate.bias, -2.0)
         # ARGNN (used only when ancestor_update): learned margin + residual around the hull
         self.argnn = _mlp(2 * d2 + config.relation_embedding, h, d2)
+        # root boxes start at their example grown by this margin; the ARGNN grows a related concept
+        # by a margin of its own per relation type (an affordance spans fewer dimensions than a colour)
         self.argnn_log_margin = nn.Parameter(torch.full((config.dim,), float(torch.log(torch.tensor(config.hull_margin)))))
+        unknown = set(config.relation_margins) - set(RELATION_TYPES)
+        if unknown:
+            raise ValueError(f"relation_margins names unknown relation types {sorted(unknown)}")
+        starts = torch.tensor([float(config.relation_margins.get(r, config.hull_margin)) for r in RELATION_TYPES])
+        self.argnn_relation_log_margin = nn.Parameter(torch.log(starts)[:, None].repeat(1, config.dim))
         self.box_config = BoxConfig(dim=config.dim)
 
     @property
@@ -163,7 +172,7 @@ class ConceptLearner(nn.Module):
         """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`."""
         if not self.ancestor_update:
             return box
-        margin = torch.exp(self.argnn_log_margin)
+        margin = torch.exp(self.argnn_relation_log_margin[RELATION_TYPES.index(relation)])
         low, high = box[0] - box[1], box[0] + box[1]
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)

@@ -10,6 +10,6 @@ seed: 0
 data_source: auto
 images_per_leaf: 40
 encoder: {backbone: resnet10_small, image_size: 48}
-learner: {hidden: 128, particles: 8}
+learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 30, lr: 0.001, decay_every: 8, decay: 0.1, questions: 15}

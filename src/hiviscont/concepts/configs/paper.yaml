@@ -11,6 +11,6 @@ seed: 0
 data_source: auto
 images_per_leaf: 40
 encoder: {backbone: resnet34_narrow, image_size: 48}
-learner: {hidden: 128, particles: 8}
+learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
