@@ -378,8 +378,7 @@ class TaskNode(Node):
                     break
                 try:
                     evidence = leaf_evidence(node.concepts, self.known_concepts(), self.facts)
-                    scores = self.classify(detections, list(dict.fromkeys([*node.concepts, *evidence.supporters,
-                                                                             *evidence.rivals])))
+                    scores = self.classify(detections, evidence.concepts_to_ask(node.concepts))
                 except ServiceCallError as error:
                     last_error = str(error)
                     continue

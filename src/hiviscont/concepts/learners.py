@@ -118,7 +118,7 @@ class ConceptLearner(nn.Module):
         nn.init.constant_(self.example_gate.bias, 2.0)  # particles start close to the example
         nn.init.zeros_(self.relation_gate.weight)
         nn.init.constant_(self.relation_gate.bias, -2.0)
-        # ARGNN (used only when ancestor_update): learned margin + residual around the hull
+        # ARGNN (used only when ancestor_update): learned margins + optional residual around the hull
         self.argnn = _mlp(2 * d2 + config.relation_embedding, h, d2)
         # root boxes start at their example grown by this margin; the ARGNN grows a related concept
         # by a margin of its own per relation type (an affordance spans fewer dimensions than a colour)
@@ -172,7 +172,7 @@ class ConceptLearner(nn.Module):
         """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`."""
         if not self.ancestor_update:
             return box
-        margin = torch.exp(self.argnn_relation_log_margin[RELATION_TYPES.index(relation)])
+        margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
         low, high = box[0] - box[1], box[0] + box[1]
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)

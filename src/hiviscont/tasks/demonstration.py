@@ -7,6 +7,8 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from hiviscont.language.description import parse_concept_name
+from hiviscont.language.grounding import named_leaf
+from hiviscont.language.mentions import lexicon
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode
 from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
@@ -34,9 +36,6 @@ def demonstrated_leaf(sentence: str, footprint: Footprint | None, facts: DomainF
     does say (colour, shape, role) and with the measured footprint remain, and `rank` (the concept
     learner's probabilities over those it knows) picks among them. None when nothing fits.
     """
-    from hiviscont.language.grounding import named_leaf
-    from hiviscont.language.mentions import lexicon
-
     said = parse_concept_name(sentence, facts) or named_leaf(sentence, facts)
     if said:
         return said

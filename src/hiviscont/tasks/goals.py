@@ -117,8 +117,8 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
     if not candidates:
         return ObjectChoice(None, 0.0, "no unused object is left in the pick area")
     evidence = evidence or LeafEvidence()
-    extra = [c for c in (*evidence.supporters, *evidence.rivals) if c not in concepts]
-    asked = list(concepts) + list(dict.fromkeys(extra))
+    asked = evidence.concepts_to_ask(concepts)
+    extra = len(asked) > len(concepts)
     probabilities = np.asarray(score(candidates, asked), dtype=float).reshape(len(candidates), len(asked))
     probabilities = np.clip(probabilities, 0.0, 1.0)
     column = {c: j for j, c in enumerate(asked)}
@@ -146,6 +146,10 @@ class LeafEvidence:
     """Known leaves that satisfy a node's concepts and known leaves that contradict them."""
     supporters: tuple[str, ...] = ()
     rivals: tuple[str, ...] = ()
+
+    def concepts_to_ask(self, concepts: Sequence[str]) -> list[str]:
+        """What to ask the concept learner about: the node's concepts first, then the leaves."""
+        return list(dict.fromkeys([*concepts, *self.supporters, *self.rivals]))
 
 
 def leaf_evidence(concepts: Sequence[str], known: Sequence[str], facts: DomainFacts) -> LeafEvidence:
