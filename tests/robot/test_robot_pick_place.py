@@ -76,3 +76,24 @@ def test_failure_reasons(robot):
     assert not nothing.success and nothing.failure_reason == "no_object" and nothing.attempts == 1
     bad = skill.run(PickPlaceRequest(estimate, (math.nan, 0.0, 0.015), 0.0))
     assert bad.failure_reason == "invalid"
+
+
+def test_grasp_between_neighbours_one_inch_away_leaves_them_in_place(robot):
+    """The study's inventory and structures are one inch (25 mm) apart: the fingers open only as
+    wide as the object needs, so a tile between two others comes out without touching them."""
+    sim, controller, skill = robot
+    sim.reset()
+    controller.sync()
+    gap = 0.025
+    sim.spawn([SpawnRequest("middle", "red_square_tile", (0.44, -0.22, 0.0), 0.0),
+               SpawnRequest("below", "yellow_curve_block", (0.44, -0.22 - 0.03 - gap, 0.0), 0.0),
+               SpawnRequest("above", "blue_square_block", (0.44, -0.22 + 0.03 + gap, 0.0), 0.0)])
+    before = {name: sim.object_pose(name) for name in ("below", "above")}
+    middle = sim.object_pose("middle")
+    result = skill.run(PickPlaceRequest(ObjectEstimate(middle.position, middle.yaw, sim.object_size("middle")),
+                                        (0.46, 0.20, 0.005), 0.0))
+    assert result.success and result.attempts == 1, result
+    for name, pose in before.items():
+        after = sim.object_pose(name)
+        assert math.dist(after.position, pose.position) < 0.001, (name, pose, after)
+        assert abs(after.yaw - pose.yaw) < math.radians(1.0), name

@@ -68,6 +68,10 @@ class SkillConfig:
     release_drop: float = 0.001  # place the object this far above its target before releasing
     reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
     clear_view_before_perceive: bool = False  # go home first, so the arm does not hide the object
+    # Open each finger only this far beyond the object's side, not fully: fully open (40 mm per
+    # finger) the 16 mm fingers of a 30 mm-wide tile land 25-41 mm from its centre line, on a
+    # neighbour one inch away; the study inventory and the built structures are that dense.
+    pregrasp_clearance: float = 0.007
 
 
 Perceive = Callable[[ObjectEstimate], ObjectEstimate | None]
@@ -150,6 +154,13 @@ class PickPlaceSkill:
         # its upper quarter (tall figurines: grip the body, not the head); tips off the table.
         high = min(top - PAD_HALF_HEIGHT - 0.001, z + 0.25 * height)
         return max(high, bottom + PAD_HALF_HEIGHT + FINGERTIP_CLEARANCE)
+
+    def _pregrasp_opening(self, estimate: ObjectEstimate, turned: bool) -> float:
+        """Finger opening (per finger) for a grasp across the width, or across the length if turned."""
+        if estimate.size is None:
+            return GRIPPER_OPEN
+        across = estimate.size[0] if turned else estimate.size[1]
+        return min(GRIPPER_OPEN, across / 2 + self.config.pregrasp_clearance)
 
     def _hand_yaw_for(self, object_yaw: float, reference: float = 0.0) -> float:
         """Hand yaw aligned with the object, the 180-degree twin closest to reference."""
@@ -252,7 +263,8 @@ class PickPlaceSkill:
         x, y, _ = estimate.position
         grasp_z = self._grasp_tcp_z(estimate)
         preferred = self._hand_yaw_for(estimate.yaw)
-        if attempt % 2 == 0 and is_square(estimate.size):
+        turned = attempt % 2 == 0 and is_square(estimate.size)
+        if turned:
             # A square object can be gripped across either pair of sides. A retry turns the jaws by
             # 90 degrees: a neighbour a few millimetres away on one side (so close that a finger
             # lands on it) is rarely as close on the other.
@@ -270,13 +282,14 @@ class PickPlaceSkill:
             return "unreachable", reason, None
         if self.before_grasp is not None:
             self.before_grasp(attempt)
-        ctrl.move_to(above, gripper=GRIPPER_OPEN, settle=False)
-        ctrl.move_to(grasp, linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN)
+        open_to = self._pregrasp_opening(estimate, turned)
+        ctrl.move_to(above, gripper=open_to, settle=False)
+        ctrl.move_to(grasp, linear_speed=ctrl.config.slow_linear_speed, gripper=open_to)
         ctrl.hold(cfg.close_time_s, gripper=0.0)
         opening = self.sim.gripper_opening()
         touching = {name: sides for name, sides in self.sim.objects_touching_fingers().items() if len(sides) == 2}
         if opening < MIN_GRASP_OPENING or not touching:
-            self._release_and_rise(above)
+            self._release_and_rise(above, open_to)
             return "fingers closed on nothing", "", None
         name = next(iter(touching))
         z_before = self.sim.object_pose(name).position[2]
@@ -284,16 +297,17 @@ class PickPlaceSkill:
         ctrl.move_to(lift, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0, settle=False)
         risen = self.sim.object_pose(name).position[2] - z_before
         if risen < 0.7 * cfg.lift_check_height or self.sim.gripper_opening() < MIN_GRASP_OPENING:
-            self._release_and_rise(above)
+            self._release_and_rise(above, open_to)
             return f"{name} did not rise with the hand ({risen * 1000:.1f} mm)", "", None
         # The object sits in the hand as planned: grasped at its perceived centre, and the coupled
         # fingers centre it across the jaws.
         return "ok", name, {"hand_yaw": hand_yaw, "object_yaw": estimate.yaw,
-                            "tcp_above_centre": grasp_z - estimate.position[2], "rotation": rotation}
+                            "tcp_above_centre": grasp_z - estimate.position[2], "rotation": rotation,
+                            "opening": open_to}
 
-    def _release_and_rise(self, above: np.ndarray) -> None:
-        self.controller.hold(0.3, gripper=GRIPPER_OPEN)
-        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=GRIPPER_OPEN,
+    def _release_and_rise(self, above: np.ndarray, opening: float) -> None:
+        self.controller.hold(0.3, gripper=opening)
+        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=opening,
                                 settle=False)
 
     def _transport_and_place(self, request: PickPlaceRequest, name: str, grasp: dict) -> ObjectPose:
@@ -314,9 +328,10 @@ class PickPlaceSkill:
         ctrl.move_to(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, settle=False)
         ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation), gripper=0.0, settle=False)
         ctrl.move_to(place, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
-        ctrl.hold(0.3, gripper=GRIPPER_OPEN)
+        # Release no wider than the grasp opened: the structure's next piece is an inch away.
+        ctrl.hold(0.3, gripper=grasp["opening"])
         ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation),
-                     linear_speed=ctrl.config.slow_linear_speed, gripper=GRIPPER_OPEN, settle=False)
+                     linear_speed=ctrl.config.slow_linear_speed, gripper=grasp["opening"], settle=False)
         self._go_home()
         return self.sim.object_pose(name)
 
