@@ -62,3 +62,37 @@ def test_hiviscont_starts_a_concept_without_known_relatives_at_its_example():
     assert torch.allclose(highs, torch.maximum(example, child) + 0.1, atol=1e-5)
     falcon = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=4, hull_margin=0.1))
     assert not torch.allclose(falcon.new_concept(example, [], hard=True)[1], torch.full((100,), 0.1))
+
+
+def _two_colour_pool():
+    from hiviscont.concepts.graph import ConceptGraph
+    from hiviscont.concepts.training import EpisodePool
+
+    graph = ConceptGraph("toy", ["green", "blue", "green_block", "blue_block"],
+                         {"green_block": [("has_color", "green")], "blue_block": [("has_color", "blue")]},
+                         ["green_block", "blue_block"],
+                         {"green": "color", "blue": "color", "green_block": "object", "blue_block": "object"})
+    generator = torch.Generator().manual_seed(0)
+    embeddings = torch.cat([torch.randn(6, 100, generator=generator) * 0.1 + 1.0,
+                            torch.randn(6, 100, generator=generator) * 0.1 - 1.0])
+    return graph, EpisodePool(embeddings, ["green_block"] * 6 + ["blue_block"] * 6, graph)
+
+
+def test_hiviscont_episode_keeps_the_new_concepts_questions_at_full_weight():
+    """With own_full_weight the episode loss is the concept's own question loss plus the mean of its
+    ancestors' (not one mean over all), so the shared one-shot learner trains as FALCON's does."""
+    import numpy as np
+
+    from hiviscont.concepts.training import insert_concept
+
+    graph, pool = _two_colour_pool()
+    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4))
+    losses = {}
+    for full in (False, True):
+        torch.manual_seed(0)
+        table = {"green": stack_box(torch.full((100,), 1.0), torch.full((100,), 0.3))}
+        loss, _ = insert_concept(learner, table, "green_block", graph, pool, np.random.default_rng(3),
+                                 questions=4, own_full_weight=full)
+        losses[full] = float(loss)
+    # one ancestor: mean = (own + parent) / 2, full weight = own + parent
+    assert abs(losses[True] - 2 * losses[False]) < 1e-5

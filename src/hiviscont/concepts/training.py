@@ -51,6 +51,12 @@ class RoundsConfig:
     questions: int = 15  # positives and negatives per validated concept
     hard_negatives: bool = False  # half the negatives share a related concept with the positive
     hard_inference: bool = True  # the best particle (FALCON) rather than the weighted mixture
+    # Hi-Viscont's episode loss: the new concept's own questions at full weight plus the mean over
+    # its updated ancestors', rather than one mean over all of them. The mean halved (or thirded)
+    # the weight of the questions that train the shared one-shot learner against FALCON's, whose
+    # episodes have no ancestor questions; the ancestors' questions only train the ARGNN margins
+    # (table boxes are detached).
+    own_questions_full_weight: bool = False
 
 
 @dataclass(frozen=True)
@@ -190,7 +196,8 @@ class EpisodePool:
 def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], concept: str,
                    graph: ConceptGraph, pool: EpisodePool, rng: np.random.Generator,
                    questions: int = 0, hard: bool = False, support: int | None = None,
-                   hard_negatives: bool = False) -> tuple[torch.Tensor | None, float]:
+                   hard_negatives: bool = False, own_full_weight: bool = False
+                   ) -> tuple[torch.Tensor | None, float]:
     """One episode: learn `concept` from one support example, update ancestors (Hi-Viscont).
 
     Writes the new (and updated) boxes into `table` detached. With questions > 0 it returns the
@@ -212,17 +219,26 @@ def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], conc
     if questions <= 0:
         return None, float("nan")
     losses, correct, total = [], 0, 0
+    own_loss = None
     for name, candidate in validated:
         index, labels = pool.questions(name, questions, support, rng, hard_negatives)
         if len(index) == 0:
             continue
         logits = membership_logits(object_box(pool.embeddings[index]), candidate[None])[:, 0]
-        losses.append(F.binary_cross_entropy_with_logits(logits, labels))
+        loss = F.binary_cross_entropy_with_logits(logits, labels)
+        if name == concept:
+            own_loss = loss
+        else:
+            losses.append(loss)
         correct += int(((logits > 0).float() == labels).sum())
         total += len(labels)
-    if not losses:
+    if own_loss is None and not losses:
         return None, float("nan")
-    return torch.stack(losses).mean(), correct / max(total, 1)
+    if own_full_weight and own_loss is not None:
+        episode_loss = own_loss + torch.stack(losses).mean() if losses else own_loss
+    else:
+        episode_loss = torch.stack(([own_loss] if own_loss is not None else []) + losses).mean()
+    return episode_loss, correct / max(total, 1)
 
 
 def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: TrainConfig,
@@ -244,7 +260,8 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
         for concept in order:
             loss, accuracy = insert_concept(learner, table, concept, train_pool.graph, train_pool, rng,
                                             questions=config.rounds.questions,
-                                            hard_negatives=config.rounds.hard_negatives)
+                                            hard_negatives=config.rounds.hard_negatives,
+                                            own_full_weight=config.rounds.own_questions_full_weight)
             if loss is None:
                 continue
             optimizer.zero_grad()
