@@ -218,27 +218,22 @@ def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], conc
     table[concept] = box.detach()
     if questions <= 0:
         return None, float("nan")
-    losses, correct, total = [], 0, 0
-    own_loss = None
+    losses, own_asked, correct, total = [], False, 0, 0
     for name, candidate in validated:
         index, labels = pool.questions(name, questions, support, rng, hard_negatives)
         if len(index) == 0:
             continue
         logits = membership_logits(object_box(pool.embeddings[index]), candidate[None])[:, 0]
-        loss = F.binary_cross_entropy_with_logits(logits, labels)
-        if name == concept:
-            own_loss = loss
-        else:
-            losses.append(loss)
+        losses.append(F.binary_cross_entropy_with_logits(logits, labels))
+        own_asked |= name == concept
         correct += int(((logits > 0).float() == labels).sum())
         total += len(labels)
-    if own_loss is None and not losses:
+    if not losses:
         return None, float("nan")
-    if own_full_weight and own_loss is not None:
-        episode_loss = own_loss + torch.stack(losses).mean() if losses else own_loss
-    else:
-        episode_loss = torch.stack(([own_loss] if own_loss is not None else []) + losses).mean()
-    return episode_loss, correct / max(total, 1)
+    if own_full_weight and own_asked and len(losses) > 1:
+        # `validated` lists the new concept first, then its updated ancestors
+        return losses[0] + torch.stack(losses[1:]).mean(), correct / max(total, 1)
+    return torch.stack(losses).mean(), correct / max(total, 1)
 
 
 def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: TrainConfig,
