@@ -115,3 +115,25 @@ def test_cache_key_ignores_physics_only_attributes() -> None:
     b = '<geom name="x/body" type="box" size="0.1 0.1 0.1" rgba="1 0 0 1" friction="0.5 0.01 0.0001" condim="6"/>'
     c = '<geom name="x/body" type="box" size="0.1 0.1 0.2" rgba="1 0 0 1" friction="1 0.02 0.0001" condim="4"/>'
     assert _visual_xml(a) == _visual_xml(b) != _visual_xml(c)
+
+
+def test_workcell_views_face_the_camera_at_the_pick_cameras_angle(tmp_path: Path) -> None:
+    from hiviscont.domains.dataset import WORKCELL_DISTANCE_M, WORKCELL_ELEVATION_DEG
+
+    leaves = ("green_curve_block", "red_square_tile")
+    plain = DatasetConfig("house", images_per_leaf=4, scenes=0, width=96, height=72, leaves=leaves)
+    turned = DatasetConfig("house", images_per_leaf=4, scenes=0, width=96, height=72, leaves=leaves,
+                           workcell_views=1.0)
+    assert plain.config_hash() != turned.config_hash()
+    ds = build_dataset(turned, cache_root=tmp_path, progress=False)
+    for record in ds.object_records():
+        view = record.camera
+        assert WORKCELL_ELEVATION_DEG[0] <= view["elevation_deg"] <= WORKCELL_ELEVATION_DEG[1]
+        assert WORKCELL_DISTANCE_M[0] <= view["distance"] <= WORKCELL_DISTANCE_M[1]
+        # the object is turned square to the viewing direction, within the few degrees of jitter
+        relative = (np.degrees(record.objects[0].yaw) - view["azimuth_deg"]) % 90.0
+        assert min(relative, 90.0 - relative) < 15.0, (record.id, relative)
+    # without work-cell views the object is turned at random: not all square to the camera
+    plain_ds = build_dataset(plain, cache_root=tmp_path, progress=False)
+    offsets = [(np.degrees(r.objects[0].yaw) - r.camera["azimuth_deg"]) % 90.0 for r in plain_ds.object_records()]
+    assert max(min(o, 90.0 - o) for o in offsets) > 15.0

@@ -40,16 +40,28 @@ def test_dataset_is_deterministic_and_labels_are_consistent(facts):
 def test_every_label_is_decidable_from_the_node_context(facts):
     """Each node is classified from its own context, so that context must carry what its label
     depends on: a sided pillar says its side, and an unnamed object has an informative sentence."""
+    from hiviscont.language.mentions import lexicon
+
     generator = HouseGenerator(facts, seed=5)
     sided = 0
     for _ in range(300):
-        for node in generator.house():
+        house = generator.house()
+        supports = [n for n in house if n.role == "supporting"]
+        # a pair of supports is sided together or not at all
+        assert len({n.side is None for n in supports}) == 1, [(n.side, n.description) for n in supports]
+        for node in house:
+            words = node.description.lower().replace(",", " ").replace(".", " ").split()
             if node.side:
                 sided += 1
                 assert node.side in node.description.lower(), node.description
+            else:
+                assert "left" not in words and "right" not in words, node.description
     assert sided > 50
     unnamed = [e for e in generate(facts, 3000, seed=6) if e.context.startswith("an object.")]
-    assert unnamed and all(len(e.context.split()) > 6 for e in unnamed)
+    assert unnamed
+    for example in unnamed:  # the sentence of an unnamed object still names its role
+        _, mentions = lexicon(facts).find(example.context)
+        assert any(m.kind == "affordance" for m in mentions), example.context
 
 
 def test_generator_covers_request_kinds(facts):

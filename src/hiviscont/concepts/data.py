@@ -58,23 +58,25 @@ def concept_folds(graph: ConceptGraph, count: int = 5, seed: int = 0) -> list[Fo
     return folds
 
 
-def rendered_available(domain: str, images_per_leaf: int = IMAGES_PER_LEAF) -> bool:
+def rendered_available(domain: str, images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0) -> bool:
     """True when the rendered dataset is importable and already in the cache (no render needed)."""
     try:
         from hiviscont.domains.dataset import DatasetConfig, dataset_dir
     except ImportError:
         return False
-    return (dataset_dir(DatasetConfig(domain, images_per_leaf=images_per_leaf)) / "index.json").exists()
+    return (dataset_dir(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views))
+            / "index.json").exists()
 
 
 def rendered_data(domain: str, image_size: int, seed: int = 0, progress: bool = True,
-                  images_per_leaf: int = IMAGES_PER_LEAF) -> DomainData:
+                  images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0) -> DomainData:
     """The MuJoCo renders of hiviscont.domains.dataset (rendered on first use, then cached), with the
     domains engineer's image splits (70/30 per leaf) and hierarchy-respecting concept folds."""
     from hiviscont.domains.dataset import DatasetConfig, build_dataset, object_input
     from hiviscont.domains.splits import concept_folds as domain_folds
 
-    dataset = build_dataset(DatasetConfig(domain, images_per_leaf=images_per_leaf), progress=progress)
+    dataset = build_dataset(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views),
+                            progress=progress)
     graph = load_graph(domain)
     parts: dict[str, tuple[list[np.ndarray], list[str]]] = {"train": ([], []), "test": ([], [])}
     for record in dataset.object_records():
@@ -99,13 +101,13 @@ def synthetic_data(domain: str, image_size: int, seed: int = 0, per_leaf: int = 
 
 
 def load_domain_data(domain: str, image_size: int, seed: int = 0, source: str = "auto",
-                     images_per_leaf: int = IMAGES_PER_LEAF) -> DomainData:
+                     images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0) -> DomainData:
     """auto: the rendered dataset when it is already cached, else the synthetic stand-in.
 
     images_per_leaf applies to the renders (split 70/30 per leaf); the synthetic stand-in keeps its
     fixed 10 (7 train / 3 test) because it only serves tests."""
-    if source == "rendered" or (source == "auto" and rendered_available(domain, images_per_leaf)):
-        return rendered_data(domain, image_size, seed, images_per_leaf=images_per_leaf)
+    if source == "rendered" or (source == "auto" and rendered_available(domain, images_per_leaf, workcell_views)):
+        return rendered_data(domain, image_size, seed, images_per_leaf=images_per_leaf, workcell_views=workcell_views)
     if source not in ("auto", "synthetic"):
         raise ValueError(f"unknown data source {source!r}; expected auto, rendered or synthetic")
     return synthetic_data(domain, image_size, seed)

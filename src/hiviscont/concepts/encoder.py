@@ -50,8 +50,10 @@ class VisualEncoder(nn.Module):
         if images.ndim != 4 or images.shape[1] != 6:
             raise ValueError(f"encoder input must be (N, 6, S, S), got {tuple(images.shape)}")
         if images.shape[-1] != self.config.image_size or images.shape[-2] != self.config.image_size:
+            # antialiased: the training crops were cut at this size with area interpolation, and
+            # plain bilinear subsampling of a larger crop (perception cuts 64 px) aliases the stripes
             images = nn.functional.interpolate(images, size=(self.config.image_size,) * 2,
-                                               mode="bilinear", align_corners=False)
+                                               mode="bilinear", align_corners=False, antialias=True)
         pooled = self.backbone(pixel_values=images).pooler_output.flatten(1)
         # tanh keeps centres inside the clamp range without a dead gradient at the boundary
         return CENTRE_LIMIT * 0.5 * torch.tanh(self.head(pooled))

@@ -218,7 +218,7 @@ def run_vqa(domain: str, models: list[str], folds: int, config: TrainConfig, out
             progress: bool = True) -> dict:
     started = time.perf_counter()
     data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf)
+                            config.images_per_leaf, config.workcell_views)
     if folds < 1 or folds > len(data.folds):
         raise ValueError(f"folds must be 1..{len(data.folds)}")
     results = [evaluate_fold(data, k, models, config, progress) for k in range(folds)]

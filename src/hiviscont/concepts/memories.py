@@ -37,7 +37,7 @@ def study_novel(domain: str = "house") -> list[str]:
 def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_dir: Path,
                  held_out: list[str], progress: bool = True) -> dict[str, Path]:
     data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf)
+                            config.images_per_leaf, config.workcell_views)
     graph = data.graph
     train_concepts = [c for c in graph.concepts if c not in set(held_out)]
     fold = Fold(train_concepts, [c for c in graph.concepts if c in set(held_out)])

@@ -67,6 +67,8 @@ class TrainConfig:
     # rendered images per leaf (70 % of them for training); the paper's house and zoo have 10 on an
     # ImageNet-pretrained encoder, ours learns from scratch, so configurations may render more
     images_per_leaf: int = IMAGES_PER_LEAF
+    # fraction of the renders seen as the work cell's pick camera sees its inventory (DatasetConfig)
+    workcell_views: float = 0.0
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -76,7 +78,10 @@ class TrainConfig:
         return asdict(self)
 
     def digest(self) -> str:
-        return hashlib.sha256(json.dumps(self.to_dict(), sort_keys=True).encode()).hexdigest()[:12]
+        described = self.to_dict()
+        if not described["workcell_views"]:
+            del described["workcell_views"]  # memories trained before the field existed stay cached
+        return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 
 def load_config(name_or_path: str) -> TrainConfig:
@@ -94,6 +99,7 @@ def config_from_dict(raw: dict) -> TrainConfig:
     return TrainConfig(
         name=str(raw["name"]), seed=int(raw.get("seed", 0)), data_source=str(raw.get("data_source", "auto")),
         images_per_leaf=int(raw.get("images_per_leaf", IMAGES_PER_LEAF)),
+        workcell_views=float(raw.get("workcell_views", 0.0)),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 

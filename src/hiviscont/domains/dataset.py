@@ -62,6 +62,11 @@ class DatasetConfig:
     seed: int = 0
     train_fraction: float = 0.7
     leaves: tuple[str, ...] | None = None  # a subset (tests); None = every leaf of the domain
+    # Fraction of object images seen as the work cell's pick camera sees its inventory: about 47
+    # degrees down, at its pixel scale, the object turned square to the camera (the inventory grid
+    # turns every object by 0 or 90 degrees), so that a curve block is often seen end-on as
+    # a striped box. Random views alone rarely show that, and the study's recognition failed on it.
+    workcell_views: float = 0.0
 
     def to_json(self) -> dict:
         data = asdict(self)
@@ -88,7 +93,10 @@ class DatasetConfig:
     def config_hash(self) -> str:
         """Config + renderer version + every object's MJCF: a new hash when anything visible changes."""
         digest = hashlib.sha256()
-        digest.update(json.dumps(self.to_json(), sort_keys=True).encode())
+        described = self.to_json()
+        if not described["workcell_views"]:
+            del described["workcell_views"]  # caches rendered before the field existed stay valid
+        digest.update(json.dumps(described, sort_keys=True).encode())
         digest.update(f"render-v{RENDER_VERSION}".encode())
         for leaf in load_domain(self.domain).leaves:
             digest.update(_visual_xml(object_body_xml(self.domain, leaf, "x", (0, 0, 0))).encode())
@@ -249,6 +257,15 @@ def _render_object_image(config: DatasetConfig, leaf: str, index: int, renderer:
                           float(rng.uniform(0, 2 * np.pi)))
     lighting = _lighting(rng)
     extent = float(np.linalg.norm([length, width, height]))
+    # a generator of its own: images of configurations without work-cell views stay as they were
+    workcell_rng = np.random.default_rng([config.seed, zlib.crc32(leaf.encode()), index, 17])
+    if workcell_rng.random() < config.workcell_views:
+        view, placed = _workcell_view(placed, workcell_rng)
+        renderer.move_object(0, placed)
+        renderer.set_lighting(lighting)
+        rgb, masks = renderer.render(view)
+        if _inside(masks[0], margin=3):
+            return rgb, masks, [placed], view, lighting
     renderer.move_object(0, placed)
     renderer.set_lighting(lighting)
     for attempt in range(12):
@@ -265,6 +282,25 @@ def _render_object_image(config: DatasetConfig, leaf: str, index: int, renderer:
         if _inside(masks[0], margin=3):
             return rgb, masks, [placed], view, lighting
     raise RuntimeError(f"could not frame {leaf} image {index} inside the view")
+
+
+# The pick camera (robot/world.py): 0.54 m from the pick area's centre, 47 degrees down, 640 x 480
+# at a 45-degree field of view; the object images are 320 x 240, so half the distance gives the same
+# pixels per metre. Elevation and distance spread over where the inventory lies in the pick area.
+WORKCELL_ELEVATION_DEG = (-56.0, -38.0)
+WORKCELL_DISTANCE_M = (0.23, 0.32)
+
+
+def _workcell_view(placed: PlacedObject, rng: np.random.Generator) -> tuple[CameraView, PlacedObject]:
+    azimuth = float(rng.uniform(0, 360))
+    # square to the camera, as the inventory grid lays objects out, within a few degrees
+    yaw = np.radians(azimuth) + int(rng.integers(4)) * np.pi / 2 + float(rng.normal(0, np.radians(4)))
+    turned = PlacedObject(placed.leaf, placed.position, float(yaw % (2 * np.pi)))
+    view = CameraView(lookat=(placed.position[0] + float(rng.normal(0, 0.006)),
+                              placed.position[1] + float(rng.normal(0, 0.006)), placed.position[2]),
+                      distance=float(rng.uniform(*WORKCELL_DISTANCE_M)), azimuth_deg=azimuth,
+                      elevation_deg=float(rng.uniform(*WORKCELL_ELEVATION_DEG)))
+    return view, turned
 
 
 def _scene_leaves(rng: np.random.Generator, leaves: tuple[str, ...], count: int) -> list[str]:

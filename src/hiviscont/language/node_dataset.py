@@ -16,6 +16,7 @@ from __future__ import annotations
 import random
 from dataclasses import asdict, dataclass
 
+from hiviscont.language.mentions import lexicon
 from hiviscont.language.vocabulary import DomainFacts, words
 
 ROLE_WORDS = {
@@ -182,8 +183,9 @@ class HouseGenerator:
         else:
             templates = templates + ["{A} {o} standing on the floor as {ra} {r}", "{o} between the floor and the roof"]
         template = rng.choice(templates)
+        # an unsided node's sentence names no side: "on the left" would make it answer to "the left pillar"
         text = template.format(o=o, r=r, c=c, a=a, A=a.capitalize(), p=purpose, ra=_article(r), s=s,
-                               side2=side or rng.choice(SIDES))
+                               side2=side or rng.choice(["table", "mat"]))
         if side and side not in text.lower():
             # every node is classified from its own context alone: a sided node whose sentence does
             # not say its side could not be told from its twin ("make the right pillar red")
@@ -208,20 +210,22 @@ class HouseGenerator:
         nodes: list[_Node] = []
         for role in ("flooring", "supporting", "sheltering"):
             leaf = rng.choice(self.by_role[role])
+            # a pair of supports is either both sided or neither: a sided twin beside an unsided
+            # one would label "the left pillar" on a node whose sentence cannot say which it is
+            sided = role == "supporting" and counts[role] == 2 and rng.random() < 0.5
             for k in range(counts[role]):
                 if k and rng.random() < 0.15:  # a role built from mixed pieces
                     leaf = rng.choice(self.by_role[role])
-                side = None
-                if role == "supporting" and counts[role] == 2 and rng.random() < 0.5:
-                    side = SIDES[k]
+                side = SIDES[k] if sided else None
                 nodes.append(_Node(leaf, role, side, self.describe(leaf, role, side, k == 0, k > 0)))
         return nodes
 
     def context(self, node: _Node) -> str:
         # Sometimes the object's name is unknown (the learner did not recognise it), but only when
-        # the sentence still says something about the node: "an object. and another one" carries
-        # no information, and its label would be noise.
-        informative = len(node.description.split()) > 4
+        # the sentence still names the node's role: "an object. Then another red block next to it."
+        # says nothing a request could refer to, and its label would be noise.
+        _, mentions = lexicon(self.facts).find(node.description)
+        informative = any(m.kind == "affordance" for m in mentions)
         name = words(node.leaf) if not informative or self.rng.random() > 0.05 else "an object"
         return f"{name}. {node.description}".strip()
 
