@@ -64,9 +64,11 @@ def register(subparsers) -> None:
     parser.add_argument("--out", default=str(default_classifier_dir()), help="checkpoint directory")
     parser.add_argument("--encoder", default="", help="local Hugging Face BERT directory (default: packaged MiniLM)")
     parser.add_argument("--domain", default="house")
-    parser.add_argument("--train", type=int, default=7200, help="training examples (nodes)")
+    # 28800 distinct examples seen twice beat 7200 seen eight times in the same 1800 steps
+    # (validation 98.37% against 97.70%): the errors were generalisation, not fit
+    parser.add_argument("--train", type=int, default=28800, help="training examples (nodes)")
     parser.add_argument("--val", type=int, default=3000, help="validation examples (nodes)")
-    parser.add_argument("--epochs", type=int, default=4)
+    parser.add_argument("--epochs", type=int, default=2)
     parser.add_argument("--batch-size", type=int, default=32)
     parser.add_argument("--use-layers", type=int, default=3, help="lower encoder layers kept")
     parser.add_argument("--trainable-layers", type=int, default=2, help="top kept layers fine-tuned")
