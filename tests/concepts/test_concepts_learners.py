@@ -96,3 +96,30 @@ def test_hiviscont_episode_keeps_the_new_concepts_questions_at_full_weight():
         losses[full] = float(loss)
     # one ancestor: mean = (own + parent) / 2, full weight = own + parent
     assert abs(losses[True] - 2 * losses[False]) < 1e-5
+
+
+def test_best_of_k_supports_avoids_an_unrepresentative_example():
+    """A deployed memory tries several examples per concept and keeps the box that best separates
+    the pool's members: one green block seen like the blue ones must not become the concept."""
+    import numpy as np
+
+    from hiviscont.concepts.graph import ConceptGraph
+    from hiviscont.concepts.training import EpisodePool, _balanced_accuracy, build_concept_table, insert_concept
+
+    graph = ConceptGraph("toy", ["green_block", "blue_block"], {}, ["green_block", "blue_block"],
+                         {"green_block": "object", "blue_block": "object"})
+    generator = torch.Generator().manual_seed(0)
+    green = torch.randn(6, 100, generator=generator) * 0.01 + 1.0
+    green[0] = torch.randn(100, generator=generator) * 0.01 - 1.0  # the unrepresentative view
+    blue = torch.randn(6, 100, generator=generator) * 0.01 - 1.0
+    pool = EpisodePool(torch.cat([green, blue]), ["green_block"] * 6 + ["blue_block"] * 6, graph)
+    torch.manual_seed(0)
+    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4)).eval()
+    with torch.no_grad():
+        outlier_table: dict = {}
+        insert_concept(learner, outlier_table, "green_block", graph, pool, np.random.default_rng(0), support=0, hard=True)
+        chosen = build_concept_table(learner, pool, graph, ["green_block", "blue_block"], [], seed=0,
+                                     support_candidates=6)
+    outlier_score = _balanced_accuracy(pool, "green_block", outlier_table["green_block"])
+    chosen_score = _balanced_accuracy(pool, "green_block", chosen["green_block"])
+    assert chosen_score >= 0.9 > outlier_score, (chosen_score, outlier_score)

@@ -69,6 +69,9 @@ class TrainConfig:
     images_per_leaf: int = IMAGES_PER_LEAF
     # fraction of the renders seen as the work cell's pick camera sees its inventory (DatasetConfig)
     workcell_views: float = 0.0
+    # deployed memories (concept server, study) only: examples tried per known concept, the best
+    # kept (build_concept_table); evaluations always learn each concept from one random example
+    memory_support_candidates: int = 1
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -79,8 +82,11 @@ class TrainConfig:
 
     def digest(self) -> str:
         described = self.to_dict()
+        # memories trained before these fields existed stay cached
         if not described["workcell_views"]:
-            del described["workcell_views"]  # memories trained before the field existed stay cached
+            del described["workcell_views"]
+        if described["memory_support_candidates"] == 1:
+            del described["memory_support_candidates"]
         return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -100,6 +106,7 @@ def config_from_dict(raw: dict) -> TrainConfig:
         name=str(raw["name"]), seed=int(raw.get("seed", 0)), data_source=str(raw.get("data_source", "auto")),
         images_per_leaf=int(raw.get("images_per_leaf", IMAGES_PER_LEAF)),
         workcell_views=float(raw.get("workcell_views", 0.0)),
+        memory_support_candidates=int(raw.get("memory_support_candidates", 1)),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 
@@ -281,15 +288,49 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
 @torch.no_grad()
 def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: ConceptGraph,
                         train_concepts: list[str], test_concepts: list[str], seed: int,
-                        hard: bool = True) -> dict[str, torch.Tensor]:
-    """A fresh memory: training concepts (ancestors first), then the test concepts."""
+                        hard: bool = True, support_candidates: int = 1) -> dict[str, torch.Tensor]:
+    """A fresh memory: training concepts (ancestors first), then the test concepts.
+
+    Each concept is learned from one example, as in the evaluation protocol. With
+    support_candidates = k > 1 (a deployed memory, not an evaluation), k random examples are
+    tried per training concept and the one whose box (after its ancestor updates) best tells the
+    pool's members from the rest is kept: a robot's prior knowledge should not hinge on one
+    unlucky view. Test concepts keep a single random example.
+    """
     rng = np.random.default_rng(seed + 2)
     table: dict[str, torch.Tensor] = {}
     learner.eval()
-    for concept in graph.insertion_order(train_concepts) + graph.insertion_order(test_concepts):
+    for concept in graph.insertion_order(train_concepts):
+        members = pool.members(concept)
+        if not len(members):
+            continue
+        if support_candidates <= 1 or len(members) == 1:
+            insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=hard)
+            continue
+        supports = rng.choice(members, size=min(support_candidates, len(members)), replace=False)
+        best, best_score = None, -1.0
+        for support in supports:
+            trial = dict(table)
+            insert_concept(learner, trial, concept, graph, pool, rng, questions=0, hard=hard, support=int(support))
+            score = _balanced_accuracy(pool, concept, trial[concept])
+            if score > best_score:
+                best, best_score = trial, score
+        table = best
+    for concept in graph.insertion_order(test_concepts):
         if len(pool.members(concept)):
             insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=hard)
     return table
+
+
+@torch.no_grad()
+def _balanced_accuracy(pool: EpisodePool, concept: str, box: torch.Tensor) -> float:
+    """Mean of the true-positive and true-negative rates of `box` on every pool object."""
+    positive = torch.zeros(len(pool.leaves), dtype=torch.bool)
+    positive[torch.from_numpy(pool.members(concept))] = True
+    said = membership_logits(object_box(pool.embeddings), box[None])[:, 0] > 0
+    tpr = (said & positive).sum() / positive.sum().clamp(min=1)
+    tnr = (~said & ~positive).sum() / (~positive).sum().clamp(min=1)
+    return float((tpr + tnr) / 2)
 
 
 def model_state(encoder: VisualEncoder, learner: ConceptLearner) -> dict[str, torch.Tensor]:

@@ -5,10 +5,17 @@
 # 30 insertion rounds with decay every 8 (paper 100, decay every 25). Stage 1 keeps the paper's
 # Adam lr 1e-4 and 5000 iterations: lr 1e-3 (the earlier fast setting) diverged on 40 renders per
 # leaf (final QA loss 2.6 against 0.25).
+# Half of the renders are work-cell views (the pick camera's angle and scale, the object square to
+# it, as the study's inventory lies): on the study inventories (tools/recognition_probe.py, 16
+# sessions) the embedding's 1-NN leaf accuracy went from 0.82 to 0.90, the memory's inventory choice
+# accuracy from 0.87 to 0.93. Deployed memories try 8 examples per known concept and keep the
+# best-separating box (0.94); evaluations keep the paper's one random example.
 name: fast
 seed: 0
 data_source: auto
 images_per_leaf: 40
+workcell_views: 0.5
+memory_support_candidates: 8
 encoder: {backbone: resnet10_small, image_size: 48}
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
