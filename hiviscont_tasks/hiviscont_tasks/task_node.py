@@ -300,6 +300,9 @@ class TaskNode(Node):
             self.mode = "building"
             self.cancel_event.clear()
             graph = self.graph
+            # the request is about the scene as it is now: a camera frame from before it (objects
+            # put out for this build not yet in view) must not be chosen from
+            self.views_valid_after = self.get_clock().now()
         self.build_thread = threading.Thread(target=self.build, args=(graph, request), daemon=True)
         self.build_thread.start()
 

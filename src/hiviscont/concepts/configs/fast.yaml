@@ -12,7 +12,9 @@
 # best-separating box (0.94); evaluations keep the paper's one random example.
 name: fast
 seed: 0
-data_source: auto
+# rendered on first use (about a minute per domain): `auto` would fall back to the procedural
+# stand-in whenever these renders are not cached yet, and a figure of it says little
+data_source: rendered
 images_per_leaf: 40
 workcell_views: 0.5
 memory_support_candidates: 8

@@ -5,11 +5,14 @@
 # (1.3 M parameters instead of 21.3 M), crops at 48 px. The full-width ResNet-34 costs 0.30 s per
 # batch of 10 at 32 px on one core of this machine (stage 1 alone ~25 min per fold, ~2.5 h for five
 # folds); the narrow one ~0.1 s at 48 px, which keeps the five-fold protocol near the 90-minute goal.
-# 40 renders per leaf as in `fast` (from-scratch encoder; see fast.yaml).
+# 40 renders per leaf, half of them work-cell views, as in `fast` (from-scratch encoder; see fast.yaml).
 name: paper
 seed: 0
-data_source: auto
+# rendered on first use (about a minute per domain): `auto` would fall back to the procedural
+# stand-in whenever these renders are not cached yet, and a figure of it says little
+data_source: rendered
 images_per_leaf: 40
+workcell_views: 0.5  # as in fast.yaml
 encoder: {backbone: resnet34_narrow, image_size: 48}
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
