@@ -397,6 +397,14 @@ class TaskNode(Node):
                                        evidence=evidence)
                 if choice.detection_id is None:
                     last_error = choice.message
+                    if attempts < max_attempts:
+                        # one view can mislead (an object half in shadow, a frame caught mid-update;
+                        # full study runs under load saw a kept node score 0.00 on every object
+                        # whose fresh memory scores the same objects 1.00): look again first
+                        self.get_logger().info(f"node {node.index}: {choice.message}; looking again")
+                        time.sleep(1.0)
+                        self.views_valid_after = self.get_clock().now()
+                        continue
                     break
                 detection = by_id[choice.detection_id]
                 chosen_fp = footprint_from_msg(detection.footprint)

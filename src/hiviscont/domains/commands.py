@@ -99,7 +99,8 @@ def _run(args: argparse.Namespace) -> int:
     if args.domain == "cub":
         return _cub(args, out)
     config = DatasetConfig(args.domain, images_per_leaf=args.images_per_leaf, scenes=args.scenes,
-                           width=args.width, height=args.height, seed=args.seed)
+                           width=args.width, height=args.height, seed=args.seed,
+                           workcell_views=args.workcell_views)
     cache_root = Path(args.cache) if args.cache else None
     dataset = build_dataset(config, cache_root=cache_root, progress=not args.no_progress, force=args.force)
     out.mkdir(parents=True, exist_ok=True)
@@ -124,6 +125,8 @@ def register(subparsers) -> None:
     parser.add_argument("--width", type=int, default=320)
     parser.add_argument("--height", type=int, default=240)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--workcell-views", type=float, default=0.0,
+                        help="fraction of object images seen as the pick camera sees the inventory (fast/paper: 0.5)")
     parser.add_argument("--cache", default=None, help="cache root (default: data_dir()/datasets)")
     parser.add_argument("--force", action="store_true", help="render again even if cached")
     parser.add_argument("--no-progress", action="store_true")
