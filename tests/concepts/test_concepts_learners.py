@@ -120,6 +120,7 @@ def test_best_of_k_supports_avoids_an_unrepresentative_example():
         insert_concept(learner, outlier_table, "green_block", graph, pool, np.random.default_rng(0), support=0, hard=True)
         chosen = build_concept_table(learner, pool, graph, ["green_block", "blue_block"], [], seed=0,
                                      support_candidates=6)
-    outlier_score = _balanced_accuracy(pool, "green_block", outlier_table["green_block"])
-    chosen_score = _balanced_accuracy(pool, "green_block", chosen["green_block"])
+    objects = object_box(pool.embeddings)
+    outlier_score = _balanced_accuracy(pool, objects, "green_block", outlier_table["green_block"])
+    chosen_score = _balanced_accuracy(pool, objects, "green_block", chosen["green_block"])
     assert chosen_score >= 0.9 > outlier_score, (chosen_score, outlier_score)

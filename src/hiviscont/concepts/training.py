@@ -299,6 +299,7 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
     """
     rng = np.random.default_rng(seed + 2)
     table: dict[str, torch.Tensor] = {}
+    objects = None  # the pool's object boxes, computed once when candidates are scored
     learner.eval()
     for concept in graph.insertion_order(train_concepts):
         members = pool.members(concept)
@@ -307,12 +308,14 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
         if support_candidates <= 1 or len(members) == 1:
             insert_concept(learner, table, concept, graph, pool, rng, questions=0, hard=hard)
             continue
+        if objects is None:
+            objects = object_box(pool.embeddings)
         supports = rng.choice(members, size=min(support_candidates, len(members)), replace=False)
         best, best_score = None, -1.0
         for support in supports:
             trial = dict(table)
             insert_concept(learner, trial, concept, graph, pool, rng, questions=0, hard=hard, support=int(support))
-            score = _balanced_accuracy(pool, concept, trial[concept])
+            score = _balanced_accuracy(pool, objects, concept, trial[concept])
             if score > best_score:
                 best, best_score = trial, score
         table = best
@@ -323,11 +326,12 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
 
 
 @torch.no_grad()
-def _balanced_accuracy(pool: EpisodePool, concept: str, box: torch.Tensor) -> float:
-    """Mean of the true-positive and true-negative rates of `box` on every pool object."""
+def _balanced_accuracy(pool: EpisodePool, objects: torch.Tensor, concept: str, box: torch.Tensor) -> float:
+    """Mean of the true-positive and true-negative rates of `box` on every pool object (`objects`:
+    their boxes, object_box(pool.embeddings))."""
     positive = torch.zeros(len(pool.leaves), dtype=torch.bool)
     positive[torch.from_numpy(pool.members(concept))] = True
-    said = membership_logits(object_box(pool.embeddings), box[None])[:, 0] > 0
+    said = membership_logits(objects, box[None])[:, 0] > 0
     tpr = (said & positive).sum() / positive.sum().clamp(min=1)
     tnr = (~said & ~positive).sum() / (~positive).sum().clamp(min=1)
     return float((tpr + tnr) / 2)

@@ -259,15 +259,14 @@ def _render_object_image(config: DatasetConfig, leaf: str, index: int, renderer:
     extent = float(np.linalg.norm([length, width, height]))
     # a generator of its own: images of configurations without work-cell views stay as they were
     workcell_rng = np.random.default_rng([config.seed, zlib.crc32(leaf.encode()), index, 17])
+    renderer.set_lighting(lighting)
     if workcell_rng.random() < config.workcell_views:
-        view, placed = _workcell_view(placed, workcell_rng)
-        renderer.move_object(0, placed)
-        renderer.set_lighting(lighting)
+        view, turned = _workcell_view(placed, workcell_rng)
+        renderer.move_object(0, turned)
         rgb, masks = renderer.render(view)
         if _inside(masks[0], margin=3):
-            return rgb, masks, [placed], view, lighting
+            return rgb, masks, [turned], view, lighting
     renderer.move_object(0, placed)
-    renderer.set_lighting(lighting)
     for attempt in range(12):
         # object extent / view height: from about the robot pick camera's scale (a 3 cm cube is
         # ~30 px of its 480) up to close-ups, so crops are sometimes upsampled, sometimes not
