@@ -1,11 +1,20 @@
-"""Recognition probe: how well a study memory tells the inventory's objects apart, without ROS.
+"""Recognition probe: how well a study memory picks the inventory's objects, without ROS.
 
 For each session, the inventory is laid out as the study lays it out and rendered by the pick
 camera; each object is cut with its ground-truth mask (segmentation is not what is measured), the
-session's taught concept is taught from the taught object alone in view (as the study does), and
-then for every leaf of the inventory the k objects scoring highest on it (k = how many of that leaf
-there are) must all be of that leaf: the choice a build makes for a node that keeps its object.
-Prints JSON: choice accuracy, per-object top-1 leaf accuracy, and the failures.
+session's taught concept is taught from the taught object alone in view (as the study does). Then
+the build's own choice (hiviscont.tasks.goals.choose_object, with the leaf evidence the task node
+asks for) is made for two kinds of node:
+  * `leaf`: a node that keeps its object, concepts [leaf], for every known leaf of the inventory;
+  * `colour_affordance`: a changed node asking for a colour and an affordance ("a red roof"), for
+    every pair that some inventory object satisfies.
+Each is chosen k times (k = how many objects qualify), removing the chosen object each time, as a
+build uses up objects; a choice is right when all k chosen objects qualify.
+And the session's own build (`build`): the goal graph the shipped node classifier infers from the
+request, its nodes chosen in order as the task node chooses them (each with the nodes still to
+come, `later`), against the session's expected objects; `build_greedy` chooses each node alone.
+Prints JSON: choice accuracy per kind, build accuracy per node and per session, per-object top-1
+leaf accuracy, and the failures.
 
     python tools/recognition_probe.py MEMORY_DIR SESSION.yaml... [--out FILE.json]
 """
@@ -21,12 +30,18 @@ import numpy as np
 import torch
 
 from hiviscont.concepts.service import ConceptService
+from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.perception.crops import crop_pair
 from hiviscont.robot.simulation import Simulation, SpawnRequest
 from hiviscont.study.runner import fresh_memory_copy
 from hiviscont.study.session import inventory_layout, load_sessions, teach_spawn_pose
+from hiviscont.language.commands import default_classifier_dir
+from hiviscont.language.node_classifier import NodeClassifier
+from hiviscont.tasks.goals import NodeNeed, choose_object, infer_goal_graph, leaf_evidence
+from hiviscont.tasks.session_goals import demonstration_graph, load_session_dicts
 
 CROP_SIZE = 64  # as perception cuts them (SegmenterConfig.crop_size)
+CHOICE_THRESHOLD = 0.1  # the task node's choice_threshold default
 
 
 def render_crops(items) -> tuple[list[np.ndarray], list[str]]:
@@ -35,41 +50,108 @@ def render_crops(items) -> tuple[list[np.ndarray], list[str]]:
     sim.step(0.3)
     rgb, _ = sim.render_rgbd("pick_camera")
     crops, truth = [], []
-    for name, mask in sim.render_instance_masks("pick_camera").items():
-        crops.append(crop_pair(rgb, mask, size=CROP_SIZE).six_channel())
+    masks = sim.render_instance_masks("pick_camera")
+    for name, mask in masks.items():
+        others = np.zeros_like(mask)
+        for other, other_mask in masks.items():
+            if other != name:
+                others |= other_mask
+        crops.append(crop_pair(rgb, mask, size=CROP_SIZE, others=others).six_channel())
         truth.append(sim.object_type(name))
     return crops, truth
 
 
+def node_queries(truth: list[str], known: list[str], facts: DomainFacts) -> list[tuple[str, list[str]]]:
+    """(kind, concepts) of the nodes a build could ask this inventory for."""
+    queries = [("leaf", [leaf]) for leaf in sorted(set(truth) & set(known))]
+    pairs = {(facts.leaf_color[leaf], facts.leaf_affordance(leaf)) for leaf in truth
+             if leaf in facts.leaf_color and facts.leaf_affordance(leaf)}
+    queries += [("colour_affordance", [c, a]) for c, a in sorted(pairs) if c in known and a in known]
+    return queries
+
+
+def build_choices(goal, known: list[str], facts: DomainFacts, ids: list[str], score, plan: bool) -> list[str | None]:
+    """The detection chosen for every node of the goal, in order, as the task node chooses."""
+    needs = [NodeNeed(tuple(n.concepts), leaf_evidence(n.concepts, known, facts)) for n in goal.objects]
+    used: set[str] = set()
+    chosen: list[str | None] = []
+    for index, need in enumerate(needs):
+        later = [n for n in needs[index + 1:] if n.concepts] if plan else []
+        choice = choose_object(ids, need.concepts, score, used, CHOICE_THRESHOLD, need.evidence, later)
+        chosen.append(choice.detection_id)
+        if choice.detection_id is not None:
+            used.add(choice.detection_id)
+    return chosen
+
+
 def probe(memory: Path, session_paths: list[str]) -> dict:
-    choices = choice_ok = objects = top1_ok = 0
+    classifier = NodeClassifier.load(default_classifier_dir())
+    session_dicts = {d["id"]: d for d in load_session_dicts([Path(p) for p in session_paths])}
+    builds: dict[str, list[int]] = {}
+    counts: dict[str, list[int]] = {}
+    objects = top1_ok = 0
     failures = []
     for session in load_sessions(session_paths):
+        facts = DomainFacts.load(session.domain)
         with tempfile.TemporaryDirectory() as scratch:
             service = ConceptService(fresh_memory_copy(memory, Path(scratch)))
             taught = service.memory.names()
             if session.teach is not None:
                 crops, _ = render_crops([teach_spawn_pose(session)])
                 service.teach(session.teach.object_type, session.teach.say, crops[0])
-            leaves = [n for n, r in service.memory.records.items() if r.kind == "leaf"]
+            known = service.memory.names()
             crops, truth = render_crops(inventory_layout(session))
-            names, probs = service.classify(np.stack(crops), leaves)
-        for leaf in sorted(set(truth) & set(names)):
-            k = truth.count(leaf)
-            top = np.argsort(-probs[:, names.index(leaf)])[:k]
-            chosen = [truth[i] for i in top]
-            choices += 1
-            choice_ok += all(c == leaf for c in chosen)
-            if any(c != leaf for c in chosen):
-                failures.append({"session": session.id, "choose": leaf, "got": chosen,
-                                 "taught": leaf not in taught})
+            names, probs = service.classify(np.stack(crops))
+        ids = [str(i) for i in range(len(truth))]
+        column = {n: j for j, n in enumerate(names)}
+
+        def score(candidates, concepts):
+            return np.array([[probs[int(i), column[c]] for c in concepts] for i in candidates])
+
+        for kind, concepts in node_queries(truth, known, facts):
+            qualifies = [set(concepts) <= facts.leaf_concepts(t) for t in truth]
+            used: set[str] = set()
+            chosen = []
+            for _ in range(sum(qualifies)):
+                choice = choose_object(ids, concepts, score, used, CHOICE_THRESHOLD,
+                                       leaf_evidence(concepts, known, facts))
+                if choice.detection_id is None:
+                    chosen.append("(none)")
+                    break
+                used.add(choice.detection_id)
+                chosen.append(truth[int(choice.detection_id)])
+            ok = len(chosen) == sum(qualifies) and all(set(concepts) <= facts.leaf_concepts(c) for c in chosen)
+            tally = counts.setdefault(kind, [0, 0])
+            tally[0] += ok
+            tally[1] += 1
+            if not ok:
+                failures.append({"session": session.id, "choose": concepts, "got": chosen,
+                                 "taught": any(c not in taught for c in concepts)})
+        raw = session_dicts[session.id]
+        goal = infer_goal_graph(demonstration_graph(raw), raw["request"]["say"], classifier, facts)
+        for kind, plan in (("build", True), ("build_greedy", False)):
+            chosen = [truth[int(c)] if c is not None else "(none)"
+                      for c in build_choices(goal, known, facts, ids, score, plan)]
+            right = [c == e for c, e in zip(chosen, raw["expected"])]
+            tally = builds.setdefault(kind, [0, 0, 0, 0])
+            tally[0] += sum(right)
+            tally[1] += len(right)
+            tally[2] += all(right)
+            tally[3] += 1
+            if not all(right):
+                failures.append({"session": session.id, "kind": kind, "expected": raw["expected"], "got": chosen})
+        leaves = [n for n in names if service.memory.records[n].kind == "leaf"]
         for leaf, p in zip(truth, probs):
-            if leaf in names:
+            if leaf in leaves:
                 objects += 1
-                top1_ok += names[int(np.argmax(p))] == leaf
-    return {"memory": str(memory), "sessions": len(session_paths), "choice_accuracy": choice_ok / max(1, choices),
-            "choices": choices, "top1_leaf_accuracy": top1_ok / max(1, objects), "objects": objects,
-            "failures": failures}
+                top1_ok += leaves[int(np.argmax([p[column[n]] for n in leaves]))] == leaf
+    right = sum(c[0] for c in counts.values())
+    total = sum(c[1] for c in counts.values())
+    return {"memory": str(memory), "sessions": len(session_paths), "choice_accuracy": right / max(1, total),
+            "choices": total, "by_kind": {k: {"accuracy": c[0] / c[1], "choices": c[1]} for k, c in counts.items()},
+            "builds": {k: {"node_accuracy": b[0] / max(1, b[1]), "success_rate": b[2] / max(1, b[3]),
+                           "sessions": b[3]} for k, b in builds.items()},
+            "top1_leaf_accuracy": top1_ok / max(1, objects), "objects": objects, "failures": failures}
 
 
 def main() -> int:

@@ -32,7 +32,7 @@ from hiviscont.language.requests import demonstration_command, is_intelligible_r
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.paths import data_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
-from hiviscont.tasks.goals import choose_object, infer_goal_graph, leaf_evidence
+from hiviscont.tasks.goals import NodeNeed, choose_object, infer_goal_graph, leaf_evidence
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
@@ -354,7 +354,7 @@ class TaskNode(Node):
         placed_task: dict[int, tuple[float, float]] = {0: (0.0, 0.0)}
         placed_footprints: dict[int, Footprint] = {}
         max_attempts = int(self.get_parameter("max_attempts").value)
-        for node in goal.objects:
+        for position, node in enumerate(goal.objects):
             self.check_cancel()
             attempts, last_error = 0, ""
             while attempts < max_attempts:
@@ -380,8 +380,14 @@ class TaskNode(Node):
                     last_error = "I do not know which object this node needs"
                     break
                 try:
-                    evidence = leaf_evidence(node.concepts, self.known_concepts(), self.facts)
-                    scores = self.classify(detections, evidence.concepts_to_ask(node.concepts))
+                    known = self.known_concepts()
+                    need = NodeNeed(tuple(node.concepts), leaf_evidence(node.concepts, known, self.facts))
+                    # the nodes still to come share the pick area's objects: this node's choice is
+                    # its part of the best assignment of objects to all of them (choose_object)
+                    later = [NodeNeed(tuple(n.concepts), leaf_evidence(n.concepts, known, self.facts))
+                             for n in goal.objects[position + 1:] if n.concepts]
+                    asked = list(dict.fromkeys(c for n in [need, *later] for c in n.concepts_to_ask()))
+                    scores = self.classify(detections, asked)
                 except ServiceCallError as error:
                     last_error = str(error)
                     continue
@@ -394,7 +400,7 @@ class TaskNode(Node):
 
                 # Physical objects already placed are gone from the pick area; ids are per view.
                 choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value,
-                                       evidence=evidence)
+                                       evidence=need.evidence, later=later)
                 if choice.detection_id is None:
                     last_error = choice.message
                     if attempts < max_attempts:

@@ -107,8 +107,10 @@ def test_crops_are_the_shared_crop_pair_of_the_mask():
     rng = np.random.default_rng(7)
     boxes = random_boxes(rng, 5, *AREAS["task"])
     rgb, depth, _ = render(boxes, POSES["task"], CAM)
-    for det in TableSegmenter().segment(rgb, depth, CAM, POSES["task"]):
-        reference = crop_pair(rgb, det.mask)
+    detections = TableSegmenter().segment(rgb, depth, CAM, POSES["task"])
+    for det in detections:
+        others = np.any([d.mask for d in detections if d is not det], axis=0)
+        reference = crop_pair(rgb, det.mask, others=others)
         assert det.crops.box_xyxy == reference.box_xyxy
         np.testing.assert_array_equal(det.crops.object_rgb, reference.object_rgb)
         np.testing.assert_array_equal(det.crops.context_rgb, reference.context_rgb)
@@ -187,3 +189,22 @@ def test_table_plane_is_reused_per_camera_pose_and_recalibrated_when_frames_disa
         assert det.footprint.height == pytest.approx(box.size_xyz[2], abs=0.001)
     segmenter.segment(*render(boxes, POSES["task"], CAM)[:2], CAM, POSES["task"])
     assert len(segmenter._plane_cache) == 2
+
+
+def test_other_objects_are_painted_out_of_the_context_crop_only():
+    table, red, blue = (90, 100, 120), (200, 30, 30), (30, 40, 210)
+    rgb = np.full((120, 160, 3), table, np.uint8)
+    mask = np.zeros((120, 160), bool)
+    mask[40:80, 50:90] = True
+    rgb[mask] = red
+    neighbour = np.zeros_like(mask)
+    neighbour[40:80, 93:120] = True  # 3 px away: inside the padded context square
+    rgb[neighbour] = blue
+    plain = crop_pair(rgb, mask, size=32)
+    painted = crop_pair(rgb, mask, size=32, others=neighbour)
+    is_blue = lambda image: (np.abs(image.astype(int) - blue).sum(axis=2) < 30).any()
+    assert is_blue(plain.context_rgb) and not is_blue(painted.context_rgb)
+    np.testing.assert_array_equal(painted.object_rgb, plain.object_rgb)
+    # painted with the surface colour around the object, never over the object itself
+    assert np.abs(painted.context_rgb[16, -1].astype(int) - table).sum() < 6
+    np.testing.assert_array_equal(painted.context_rgb[16, 16], red)

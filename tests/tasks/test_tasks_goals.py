@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.tasks.goals import NodePrediction, choose_object, infer_goal_graph, oracle_score
+from hiviscont.tasks.goals import NodeNeed, NodePrediction, choose_object, infer_goal_graph, oracle_score
 from hiviscont.tasks.scene_graph import SceneGraph, SceneNode
 from hiviscont.tasks.session_goals import evaluate_session
 
@@ -105,3 +105,19 @@ def test_session_scoring_with_a_given_classifier():
     assert good["node_accuracy"] == 1.0
     bad = evaluate_session(session, FixedClassifier("roof", {"color": "green", "affordance": None, "shape": None}))
     assert bad["node_accuracy"] == 0.5  # "green" alone is ambiguous: the first green object is a tile
+
+
+def test_a_choice_leaves_a_later_node_the_only_object_that_suits_it():
+    # "a" suits the roof a little better than "b", but "a" is the only object that can be a pillar
+    table = {"a": {"sheltering": 0.9, "supporting": 0.8}, "b": {"sheltering": 0.7, "supporting": 0.05}}
+
+    def score(ids, concepts):
+        return np.array([[table[i].get(c, 0.0) for c in concepts] for i in ids])
+
+    alone = choose_object(["a", "b"], ["sheltering"], score, threshold=0.1)
+    assert alone.detection_id == "a"
+    planned = choose_object(["a", "b"], ["sheltering"], score, threshold=0.1, later=[NodeNeed(("supporting",))])
+    assert planned.detection_id == "b" and "suits a later node better" in planned.message
+    # a later node nothing qualifies for does not change the choice
+    unmet = choose_object(["a", "b"], ["sheltering"], score, threshold=0.1, later=[NodeNeed(("flooring",))])
+    assert unmet.detection_id == "a"

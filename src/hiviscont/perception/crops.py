@@ -47,16 +47,32 @@ def bbox_of_mask(mask: np.ndarray) -> tuple[int, int, int, int]:
     return int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1
 
 
-def crop_pair(rgb: np.ndarray, mask: np.ndarray, size: int = 64, padding: float = 0.15) -> CropPair:
-    """Cut the object crop and context crop of one object, resized to size x size."""
+# other objects' masks grow by this many pixels before they are painted over: their anti-aliased
+# rims are not in the masks but are not table either
+OTHERS_DILATION_PX = 2
+
+
+def crop_pair(rgb: np.ndarray, mask: np.ndarray, size: int = 64, padding: float = 0.15,
+              others: np.ndarray | None = None) -> CropPair:
+    """Cut the object crop and context crop of one object, resized to size x size.
+
+    `others` (a mask of every other object in the image) paints those objects out of the context
+    with the colour of the surface around them: the encoder learns concepts from single objects
+    on the table, and a neighbour at the edge of a crowded inventory's context crop moved its
+    embedding far enough to lose the object's concepts (the same yellow curve block scored
+    "sheltering" 1.00 or 0.05 depending on which blocks lay next to it)."""
     if rgb.ndim != 3 or rgb.shape[2] != 3 or rgb.dtype != np.uint8:
         raise ValueError(f"rgb must be (H, W, 3) uint8, got {rgb.shape} {rgb.dtype}")
     if mask.shape != rgb.shape[:2]:
         raise ValueError(f"mask shape {mask.shape} differs from image {rgb.shape[:2]}")
+    if others is not None and others.shape != mask.shape:
+        raise ValueError(f"others mask shape {others.shape} differs from image {rgb.shape[:2]}")
     region = square_region(bbox_of_mask(mask), rgb.shape[:2], padding)
     x0, y0, x1, y1 = region
     context = rgb[y0:y1, x0:x1]
     inside = mask[y0:y1, x0:x1].astype(bool)
+    if others is not None:
+        context = _paint_out(context, inside, others[y0:y1, x0:x1].astype(bool))
     masked = np.where(inside[..., None], context, 0).astype(np.uint8)
     interpolation = cv2.INTER_AREA
     return CropPair(
@@ -64,3 +80,18 @@ def crop_pair(rgb: np.ndarray, mask: np.ndarray, size: int = 64, padding: float 
         context_rgb=cv2.resize(np.ascontiguousarray(context), (size, size), interpolation=interpolation),
         box_xyxy=region,
     )
+
+
+def _paint_out(context: np.ndarray, inside: np.ndarray, others: np.ndarray) -> np.ndarray:
+    """The context with other objects' pixels (grown, never over the object) set to the median
+    colour of the remaining background; unchanged when no background pixel is left."""
+    if not others.any():
+        return context
+    kernel = np.ones((2 * OTHERS_DILATION_PX + 1,) * 2, np.uint8)
+    grown = cv2.dilate(others.astype(np.uint8), kernel).astype(bool) & ~inside
+    background = ~inside & ~grown
+    if not background.any():
+        return context
+    painted = context.copy()
+    painted[grown] = np.median(context[background], axis=0).astype(np.uint8)
+    return painted

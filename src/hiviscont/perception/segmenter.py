@@ -117,6 +117,8 @@ class SegmenterConfig:
     rect_fill_min: float = 0.9            # hull/rectangle below this: irregular, principal axis
     crop_size: int = 64
     crop_padding: float = 0.15
+    # other detected objects are painted out of each context crop (crops.crop_pair `others`)
+    paint_out_others: bool = True
     seed: int = 0
 
     def roi(self) -> tuple[tuple[float, float], tuple[float, float]]:
@@ -602,6 +604,8 @@ class TableSegmenter:
             refined = self.refiner.refine(rgb, [item["bbox"] for _, item in found], masks)
             masks = [m.astype(bool) if m is not None and m.any() else c for m, c in zip(refined, masks)]
 
+        # how many masks cover each pixel: "another object" is a pixel covered by a mask not its own
+        coverage = np.sum(masks, axis=0, dtype=np.int16) if masks and self.config.paint_out_others else None
         detections = []
         for number, ((_, item), mask) in enumerate(zip(found, masks)):
             if self.refiner is None:
@@ -611,23 +615,27 @@ class TableSegmenter:
                 bbox = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
             detections.append(ObjectDetection(
                 id=number, bbox_xyxy=bbox, mask=mask,
-                crops=self._crops(rgb, mask, bbox),
+                crops=self._crops(rgb, mask, bbox, coverage),
                 centroid_base=np.asarray(item["centroid"], dtype=np.float64),
                 footprint=item["footprint"], confidence=item["confidence"],
                 pixel_count=item["pixel_count"] if self.refiner is None else int(mask.sum())))
         return detections
 
-    def _crops(self, rgb: np.ndarray, mask: np.ndarray, bbox: tuple[int, int, int, int]) -> CropPair:
+    def _crops(self, rgb: np.ndarray, mask: np.ndarray, bbox: tuple[int, int, int, int],
+               coverage: np.ndarray | None = None) -> CropPair:
         """crop_pair on a window around the object: the same crops as on the full image (the
         window contains the padded square and starts at even offsets, so rounding agrees),
-        without scanning the whole mask for its box."""
+        without scanning the whole mask for its box. `coverage` (masks per pixel) marks the other
+        objects to paint out of the context."""
         config = self.config
         height, width = mask.shape
         x0, y0, x1, y1 = square_region(bbox, (height, width), config.crop_padding)
         wx0, wy0 = max(0, x0 - 2) & ~1, max(0, y0 - 2) & ~1
         wx1, wy1 = min(width, x1 + 2), min(height, y1 + 2)
-        window = crop_pair(rgb[wy0:wy1, wx0:wx1], mask[wy0:wy1, wx0:wx1],
-                           size=config.crop_size, padding=config.crop_padding)
+        window_mask = mask[wy0:wy1, wx0:wx1]
+        others = None if coverage is None else (coverage[wy0:wy1, wx0:wx1] - window_mask) > 0
+        window = crop_pair(rgb[wy0:wy1, wx0:wx1], window_mask, size=config.crop_size,
+                           padding=config.crop_padding, others=others)
         bx0, by0, bx1, by1 = window.box_xyxy
         return CropPair(object_rgb=window.object_rgb, context_rgb=window.context_rgb,
                         box_xyxy=(bx0 + wx0, by0 + wy0, bx1 + wx0, by1 + wy0))

@@ -99,48 +99,6 @@ class ObjectChoice:
     message: str
 
 
-def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: ScoreFn,
-                  used: set[str] | frozenset[str] = frozenset(), threshold: float = 0.3,
-                  evidence: LeafEvidence | None = None) -> ObjectChoice:
-    """The unused detection with the highest joint probability of all concepts, or none.
-
-    With `evidence` (known leaves that satisfy the concepts and known leaves that contradict them),
-    qualified objects are ordered by joint x S / (S + R), S and R the object's summed probabilities
-    of being a supporting and a rival leaf: which known kinds of object it resembles. A parent box
-    grown by the ancestor update can cover a neighbour of the taught object (the hull of a wood
-    pillar's example and the other pillars also holds a wood square tile), and then both objects
-    score 1.0 on the parent concepts; the leaves tell them apart. Evidence never disqualifies.
-    """
-    if not concepts:
-        return ObjectChoice(None, 0.0, "the node has no concepts to look for")
-    candidates = [d for d in detection_ids if d not in used]
-    if not candidates:
-        return ObjectChoice(None, 0.0, "no unused object is left in the pick area")
-    evidence = evidence or LeafEvidence()
-    asked = evidence.concepts_to_ask(concepts)
-    extra = len(asked) > len(concepts)
-    probabilities = np.asarray(score(candidates, asked), dtype=float).reshape(len(candidates), len(asked))
-    probabilities = np.clip(probabilities, 0.0, 1.0)
-    column = {c: j for j, c in enumerate(asked)}
-    joint = np.prod(probabilities[:, : len(concepts)], axis=1)
-    support = probabilities[:, [column[c] for c in evidence.supporters]].sum(axis=1)
-    rival = probabilities[:, [column[c] for c in evidence.rivals]].sum(axis=1)
-    total = support + rival
-    agreement = np.where(total > 0, support / np.where(total > 0, total, 1.0), 1.0)
-    wanted = " and ".join(words(c) for c in concepts)
-    qualified = [k for k in range(len(candidates)) if joint[k] >= threshold]
-    if not qualified:
-        best = int(np.argmax(joint))
-        return ObjectChoice(None, float(joint[best]),
-                            f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})")
-    order = sorted(qualified, key=lambda k: (joint[k] * agreement[k], joint[k]), reverse=True)
-    best = order[0]
-    described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" leaf agreement {agreement[k]:.2f}" if extra else "")
-                 for k in order[:2]]
-    message = f"chose {candidates[best]} as {wanted} ({described[0]}" + (f"; next {described[1]}" if len(order) > 1 else "")
-    return ObjectChoice(candidates[best], float(joint[best]), message + ")")
-
-
 @dataclass(frozen=True)
 class LeafEvidence:
     """Known leaves that satisfy a node's concepts and known leaves that contradict them."""
@@ -150,6 +108,97 @@ class LeafEvidence:
     def concepts_to_ask(self, concepts: Sequence[str]) -> list[str]:
         """What to ask the concept learner about: the node's concepts first, then the leaves."""
         return list(dict.fromkeys([*concepts, *self.supporters, *self.rivals]))
+
+
+@dataclass(frozen=True)
+class NodeNeed:
+    """What one node of a build asks of an object: its concepts, and the leaf evidence for them."""
+    concepts: tuple[str, ...]
+    evidence: LeafEvidence = field(default_factory=LeafEvidence)
+
+    def concepts_to_ask(self) -> list[str]:
+        return self.evidence.concepts_to_ask(self.concepts)
+
+
+def _suitability(candidates: Sequence[str], need: NodeNeed, score: ScoreFn) -> tuple[np.ndarray, np.ndarray]:
+    """(joint probability of the node's concepts, leaf agreement) per candidate."""
+    asked = need.concepts_to_ask()
+    probabilities = np.asarray(score(candidates, asked), dtype=float).reshape(len(candidates), len(asked))
+    probabilities = np.clip(probabilities, 0.0, 1.0)
+    column = {c: j for j, c in enumerate(asked)}
+    joint = np.prod(probabilities[:, : len(need.concepts)], axis=1)
+    support = probabilities[:, [column[c] for c in need.evidence.supporters]].sum(axis=1)
+    rival = probabilities[:, [column[c] for c in need.evidence.rivals]].sum(axis=1)
+    total = support + rival
+    agreement = np.where(total > 0, support / np.where(total > 0, total, 1.0), 1.0)
+    return joint, agreement
+
+
+# a pair that does not qualify still enters the assignment, far below any that does
+UNQUALIFIED_LOG_SCORE = -50.0
+
+
+def _plan_choice(candidates: Sequence[str], needs: Sequence[NodeNeed], score: ScoreFn,
+                 threshold: float) -> int | None:
+    """The candidate the current node (needs[0]) gets in the assignment of candidates to all the
+    remaining nodes that maximises the summed log of joint x agreement; None if it gets none."""
+    from scipy.optimize import linear_sum_assignment
+
+    table = np.full((len(needs), len(candidates)), UNQUALIFIED_LOG_SCORE)
+    for row, need in enumerate(needs):
+        joint, agreement = _suitability(candidates, need, score)
+        fit = np.log(np.clip(joint * agreement, 1e-12, None)) + 1e-3 * np.log(np.clip(joint, 1e-12, None))
+        table[row] = np.where(joint >= threshold, fit, UNQUALIFIED_LOG_SCORE)
+    rows, cols = linear_sum_assignment(-table)
+    assigned = {int(r): int(c) for r, c in zip(rows, cols)}
+    if 0 not in assigned or table[0, assigned[0]] <= UNQUALIFIED_LOG_SCORE:
+        return None
+    return assigned[0]
+
+
+def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: ScoreFn,
+                  used: set[str] | frozenset[str] = frozenset(), threshold: float = 0.3,
+                  evidence: LeafEvidence | None = None, later: Sequence[NodeNeed] = ()) -> ObjectChoice:
+    """The unused detection with the highest joint probability of all concepts, or none.
+
+    With `evidence` (known leaves that satisfy the concepts and known leaves that contradict them),
+    qualified objects are ordered by joint x S / (S + R), S and R the object's summed probabilities
+    of being a supporting and a rival leaf: which known kinds of object it resembles. A parent box
+    grown by the ancestor update can cover a neighbour of the taught object (the hull of a wood
+    pillar's example and the other pillars also holds a wood square tile), and then both objects
+    score 1.0 on the parent concepts; the leaves tell them apart. Evidence never disqualifies.
+
+    With `later` (the nodes still to be built after this one), the choice is this node's share of
+    the best joint assignment of objects to all of them: an object that suits this node a little
+    better than the runner-up but is the only good one for a later node goes to that later node
+    (greedy choice built pub-01's roofs from a short block and left a pillar node a curve block).
+    """
+    if not concepts:
+        return ObjectChoice(None, 0.0, "the node has no concepts to look for")
+    candidates = [d for d in detection_ids if d not in used]
+    if not candidates:
+        return ObjectChoice(None, 0.0, "no unused object is left in the pick area")
+    need = NodeNeed(tuple(concepts), evidence or LeafEvidence())
+    extra = len(need.concepts_to_ask()) > len(concepts)
+    joint, agreement = _suitability(candidates, need, score)
+    wanted = " and ".join(words(c) for c in concepts)
+    qualified = [k for k in range(len(candidates)) if joint[k] >= threshold]
+    if not qualified:
+        best = int(np.argmax(joint))
+        return ObjectChoice(None, float(joint[best]),
+                            f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})")
+    order = sorted(qualified, key=lambda k: (joint[k] * agreement[k], joint[k]), reverse=True)
+    planned = _plan_choice(candidates, [need, *later], score, threshold) if later else None
+    note = ""
+    if planned is not None and planned != order[0]:
+        note = f"; {candidates[order[0]]} suits a later node better"
+        order.remove(planned)
+        order.insert(0, planned)
+    best = order[0]
+    described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" leaf agreement {agreement[k]:.2f}" if extra else "")
+                 for k in order[:2]]
+    message = f"chose {candidates[best]} as {wanted} ({described[0]}" + (f"; next {described[1]}" if len(order) > 1 else "")
+    return ObjectChoice(candidates[best], float(joint[best]), message + note + ")")
 
 
 def leaf_evidence(concepts: Sequence[str], known: Sequence[str], facts: DomainFacts) -> LeafEvidence:
