@@ -13,6 +13,8 @@ build uses up objects; a choice is right when all k chosen objects qualify.
 And the session's own build (`build`): the goal graph the shipped node classifier infers from the
 request, its nodes chosen in order as the task node chooses them (each with the nodes still to
 come, `later`), against the session's expected objects; `build_greedy` chooses each node alone.
+Objects' footprints are their nominal sizes (perception measures them to a millimetre), used as
+the task node uses them (hiviscont.tasks.goals.node_need; --no-footprints: concepts alone).
 Prints JSON: choice accuracy per kind, build accuracy per node and per session, per-object top-1
 leaf accuracy, and the failures.
 
@@ -37,7 +39,8 @@ from hiviscont.study.runner import fresh_memory_copy
 from hiviscont.study.session import inventory_layout, load_sessions, teach_spawn_pose
 from hiviscont.language.commands import default_classifier_dir
 from hiviscont.language.node_classifier import NodeClassifier
-from hiviscont.tasks.goals import NodeNeed, choose_object, infer_goal_graph, leaf_evidence
+from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need
+from hiviscont.tasks.scene_graph import Footprint
 from hiviscont.tasks.session_goals import demonstration_graph, load_session_dicts
 
 CROP_SIZE = 64  # as perception cuts them (SegmenterConfig.crop_size)
@@ -70,21 +73,33 @@ def node_queries(truth: list[str], known: list[str], facts: DomainFacts) -> list
     return queries
 
 
-def build_choices(goal, known: list[str], facts: DomainFacts, ids: list[str], score, plan: bool) -> list[str | None]:
+def nominal_footprints(truth: list[str], facts: DomainFacts) -> dict[str, Footprint]:
+    """Each object's footprint as perception measures it (to a millimetre): its nominal size."""
+    out = {}
+    for index, leaf in enumerate(truth):
+        size = facts.shape_sizes.get(facts.leaf_shape.get(leaf, ""))
+        if size:
+            out[str(index)] = Footprint(length=size[0], width=size[1], height=size[2])
+    return out
+
+
+def build_choices(goal, known: list[str], facts: DomainFacts, ids: list[str], score, plan: bool,
+                  footprints: dict[str, Footprint]) -> list[str | None]:
     """The detection chosen for every node of the goal, in order, as the task node chooses."""
-    needs = [NodeNeed(tuple(n.concepts), leaf_evidence(n.concepts, known, facts)) for n in goal.objects]
+    needs = [node_need(n.concepts, known, facts) for n in goal.objects]
     used: set[str] = set()
     chosen: list[str | None] = []
     for index, need in enumerate(needs):
         later = [n for n in needs[index + 1:] if n.concepts] if plan else []
-        choice = choose_object(ids, need.concepts, score, used, CHOICE_THRESHOLD, need.evidence, later)
+        choice = choose_object(ids, need.concepts, score, used, CHOICE_THRESHOLD, need.evidence, later,
+                               footprints, need.sizes)
         chosen.append(choice.detection_id)
         if choice.detection_id is not None:
             used.add(choice.detection_id)
     return chosen
 
 
-def probe(memory: Path, session_paths: list[str]) -> dict:
+def probe(memory: Path, session_paths: list[str], use_footprints: bool = True) -> dict:
     classifier = NodeClassifier.load(default_classifier_dir())
     session_dicts = {d["id"]: d for d in load_session_dicts([Path(p) for p in session_paths])}
     builds: dict[str, list[int]] = {}
@@ -108,13 +123,15 @@ def probe(memory: Path, session_paths: list[str]) -> dict:
         def score(candidates, concepts):
             return np.array([[probs[int(i), column[c]] for c in concepts] for i in candidates])
 
+        footprints = nominal_footprints(truth, facts) if use_footprints else {}
         for kind, concepts in node_queries(truth, known, facts):
             qualifies = [set(concepts) <= facts.leaf_concepts(t) for t in truth]
             used: set[str] = set()
             chosen = []
+            need = node_need(concepts, known, facts)
             for _ in range(sum(qualifies)):
-                choice = choose_object(ids, concepts, score, used, CHOICE_THRESHOLD,
-                                       leaf_evidence(concepts, known, facts))
+                choice = choose_object(ids, concepts, score, used, CHOICE_THRESHOLD, need.evidence,
+                                       footprints=footprints, sizes=need.sizes)
                 if choice.detection_id is None:
                     chosen.append("(none)")
                     break
@@ -131,7 +148,7 @@ def probe(memory: Path, session_paths: list[str]) -> dict:
         goal = infer_goal_graph(demonstration_graph(raw), raw["request"]["say"], classifier, facts)
         for kind, plan in (("build", True), ("build_greedy", False)):
             chosen = [truth[int(c)] if c is not None else "(none)"
-                      for c in build_choices(goal, known, facts, ids, score, plan)]
+                      for c in build_choices(goal, known, facts, ids, score, plan, footprints)]
             right = [c == e for c, e in zip(chosen, raw["expected"])]
             tally = builds.setdefault(kind, [0, 0, 0, 0])
             tally[0] += sum(right)
@@ -159,9 +176,11 @@ def main() -> int:
     parser.add_argument("memory")
     parser.add_argument("sessions", nargs="+")
     parser.add_argument("--out", default="")
+    parser.add_argument("--no-footprints", action="store_true",
+                        help="choose by the concepts alone, as the task node with use_footprints:=false")
     args = parser.parse_args()
     torch.set_num_threads(1)
-    result = probe(Path(args.memory), args.sessions)
+    result = probe(Path(args.memory), args.sessions, not args.no_footprints)
     text = json.dumps(result, indent=1)
     print(text)
     if args.out:

@@ -32,7 +32,7 @@ from hiviscont.language.requests import demonstration_command, is_intelligible_r
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.paths import data_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
-from hiviscont.tasks.goals import NodeNeed, choose_object, infer_goal_graph, leaf_evidence
+from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
@@ -62,6 +62,8 @@ class TaskNode(Node):
         # rank objects well but give true matches as little as 0.2 on pick-camera crops (measured on
         # pub-01), so 0.1: below it the robot says nothing qualifies rather than guess.
         self.declare_parameter("choice_threshold", 0.1)
+        # rank objects whose measured footprint fits none of a node's shapes last (goals.choose_object)
+        self.declare_parameter("use_footprints", True)
         self.declare_parameter("classify_demonstrated_objects", True)
         self.facts = DomainFacts.load(self.get_parameter("domain").value)
         self.workcell = DEFAULT_WORKCELL
@@ -381,10 +383,10 @@ class TaskNode(Node):
                     break
                 try:
                     known = self.known_concepts()
-                    need = NodeNeed(tuple(node.concepts), leaf_evidence(node.concepts, known, self.facts))
+                    need = node_need(node.concepts, known, self.facts)
                     # the nodes still to come share the pick area's objects: this node's choice is
                     # its part of the best assignment of objects to all of them (choose_object)
-                    later = [NodeNeed(tuple(n.concepts), leaf_evidence(n.concepts, known, self.facts))
+                    later = [node_need(n.concepts, known, self.facts)
                              for n in goal.objects[position + 1:] if n.concepts]
                     asked = list(dict.fromkeys(c for n in [need, *later] for c in n.concepts_to_ask()))
                     scores = self.classify(detections, asked)
@@ -399,8 +401,10 @@ class TaskNode(Node):
                     return np.array([[table[i].get(c, 0.0) for c in concepts] for i in candidates])
 
                 # Physical objects already placed are gone from the pick area; ids are per view.
+                footprints = ({d.id: footprint_from_msg(d.footprint) for d in detections}
+                              if self.get_parameter("use_footprints").value else None)
                 choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value,
-                                       evidence=need.evidence, later=later)
+                                       evidence=need.evidence, later=later, footprints=footprints, sizes=need.sizes)
                 if choice.detection_id is None:
                     last_error = choice.message
                     if attempts < max_attempts:

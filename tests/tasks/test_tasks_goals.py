@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.tasks.goals import NodeNeed, NodePrediction, choose_object, infer_goal_graph, oracle_score
-from hiviscont.tasks.scene_graph import SceneGraph, SceneNode
+from hiviscont.tasks.goals import NodeNeed, NodePrediction, choose_object, infer_goal_graph, node_need, oracle_score
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode
 from hiviscont.tasks.session_goals import evaluate_session
 
 
@@ -85,7 +85,7 @@ def test_leaf_evidence_orders_objects_that_tie_on_parent_concepts_but_never_disq
 
     assert choose_object(["tile", "pillar"], ["wood", "supporting"], score).detection_id == "tile"
     choice = choose_object(["tile", "pillar"], ["wood", "supporting"], score, evidence=evidence)
-    assert choice.detection_id == "pillar" and "leaf agreement" in choice.message
+    assert choice.detection_id == "pillar" and "agreement" in choice.message
     # evidence alone does not make an object unqualified: the tile is still chosen when alone
     assert choose_object(["tile"], ["wood", "supporting"], score, evidence=evidence).detection_id == "tile"
 
@@ -121,3 +121,27 @@ def test_a_choice_leaves_a_later_node_the_only_object_that_suits_it():
     # a later node nothing qualifies for does not change the choice
     unmet = choose_object(["a", "b"], ["sheltering"], score, threshold=0.1, later=[NodeNeed(("flooring",))])
     assert unmet.detection_id == "a"
+
+
+def test_an_object_whose_footprint_fits_no_allowed_shape_is_ranked_last():
+    facts = DomainFacts.load("house")
+    need = node_need(["yellow_short_rectangular_tile"], list(facts.leaves), facts)
+    assert need.sizes == (facts.shape_sizes["short_rectangular_tile"],)
+    # a curve block seen end-on can look more like the taught tile than the tile itself does
+    table = {"curve": {"yellow_short_rectangular_tile": 0.9}, "tile": {"yellow_short_rectangular_tile": 0.6}}
+
+    def score(ids, concepts):
+        return np.array([[table[i].get(c, 0.0) for c in concepts] for i in ids])
+
+    footprints = {"curve": Footprint(0.060, 0.030, 0.030), "tile": Footprint(0.061, 0.030, 0.011)}
+    assert choose_object(["curve", "tile"], need.concepts, score, threshold=0.1).detection_id == "curve"
+    fitted = choose_object(["curve", "tile"], need.concepts, score, threshold=0.1, footprints=footprints, sizes=need.sizes)
+    assert fitted.detection_id == "tile"
+    # never disqualifying: with only the misfit left, it is still chosen
+    alone = choose_object(["curve", "tile"], need.concepts, score, used={"tile"}, threshold=0.1,
+                          footprints=footprints, sizes=need.sizes)
+    assert alone.detection_id == "curve"
+    # a colour and a use allow every shape that has them: blocks and tiles
+    pillars = node_need(["yellow", "supporting"], list(facts.leaves), facts)
+    assert facts.shape_sizes["short_rectangular_block"] in pillars.sizes
+    assert facts.shape_sizes["short_rectangular_tile"] in pillars.sizes

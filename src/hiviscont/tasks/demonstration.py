@@ -10,22 +10,11 @@ from hiviscont.language.description import parse_concept_name
 from hiviscont.language.grounding import named_leaf
 from hiviscont.language.mentions import lexicon
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode, footprint_fits_shape
 from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
 
 # A detection this close (task frame, m) to a recorded node is that node's object seen again.
 SAME_OBJECT_M = 0.02
-# A measured footprint matches a shape when its long side and height are this close to the shape's
-# nominal size (house shapes differ by 3 cm in length and 2 cm in height; perception errs < 1 mm).
-SHAPE_SIZE_TOLERANCE_M = 0.01
-
-
-def footprint_fits_shape(footprint: Footprint, size: tuple[float, float, float],
-                         tolerance: float = SHAPE_SIZE_TOLERANCE_M) -> bool:
-    long_side = max(footprint.length, footprint.width)
-    return abs(long_side - max(size[0], size[1])) <= tolerance and abs(footprint.height - size[2]) <= tolerance
-
-
 def demonstrated_leaf(sentence: str, footprint: Footprint | None, facts: DomainFacts,
                       rank: Callable[[list[str]], dict[str, float]] | None = None) -> str | None:
     """The leaf concept of a demonstrated object.

@@ -10,14 +10,14 @@ the joint probability of a node's concepts under the concept learner, each objec
 from __future__ import annotations
 
 import copy
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import Protocol
 
 import numpy as np
 
 from hiviscont.language.vocabulary import DomainFacts, words
-from hiviscont.tasks.scene_graph import SceneGraph, SceneNode
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode, footprint_fits_shape
 
 
 @dataclass(frozen=True)
@@ -110,18 +110,41 @@ class LeafEvidence:
         return list(dict.fromkeys([*concepts, *self.supporters, *self.rivals]))
 
 
+# An object whose measured footprint fits none of the shapes a node allows is ranked as if its
+# concepts were this much less likely: chosen only when no object that fits qualifies.
+FOOTPRINT_MISFIT_WEIGHT = 0.05
+
+
 @dataclass(frozen=True)
 class NodeNeed:
-    """What one node of a build asks of an object: its concepts, and the leaf evidence for them."""
+    """What one node of a build asks of an object: its concepts, the leaf evidence for them, and the
+    nominal sizes (x, y, z) of the shapes an object satisfying them can have (empty: unknown)."""
     concepts: tuple[str, ...]
     evidence: LeafEvidence = field(default_factory=LeafEvidence)
+    sizes: tuple[tuple[float, float, float], ...] = ()
 
     def concepts_to_ask(self) -> list[str]:
         return self.evidence.concepts_to_ask(self.concepts)
 
+    def footprint_fits(self, footprint: Footprint | None) -> bool:
+        return footprint is None or not self.sizes or any(footprint_fits_shape(footprint, s) for s in self.sizes)
 
-def _suitability(candidates: Sequence[str], need: NodeNeed, score: ScoreFn) -> tuple[np.ndarray, np.ndarray]:
-    """(joint probability of the node's concepts, leaf agreement) per candidate."""
+
+def node_need(concepts: Sequence[str], known: Sequence[str], facts: DomainFacts) -> NodeNeed:
+    """A node's need: its concepts, the leaf evidence among the known concepts, and the sizes of
+    every leaf of the domain (known or not) that satisfies all the concepts."""
+    wanted = set(concepts)
+    shapes = {facts.leaf_shape[leaf] for leaf in facts.leaves
+              if leaf in facts.leaf_shape and wanted <= facts.leaf_concepts(leaf)}
+    sizes = tuple(facts.shape_sizes[shape] for shape in sorted(shapes) if shape in facts.shape_sizes)
+    if concepts and len(sizes) < len(shapes):
+        sizes = ()  # a shape of unknown size may fit anything
+    return NodeNeed(tuple(concepts), leaf_evidence(concepts, known, facts), sizes)
+
+
+def _suitability(candidates: Sequence[str], need: NodeNeed, score: ScoreFn,
+                 footprints: Mapping[str, Footprint] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    """(joint probability of the node's concepts, leaf agreement x footprint fit) per candidate."""
     asked = need.concepts_to_ask()
     probabilities = np.asarray(score(candidates, asked), dtype=float).reshape(len(candidates), len(asked))
     probabilities = np.clip(probabilities, 0.0, 1.0)
@@ -131,6 +154,9 @@ def _suitability(candidates: Sequence[str], need: NodeNeed, score: ScoreFn) -> t
     rival = probabilities[:, [column[c] for c in need.evidence.rivals]].sum(axis=1)
     total = support + rival
     agreement = np.where(total > 0, support / np.where(total > 0, total, 1.0), 1.0)
+    if footprints:
+        agreement = agreement * np.array([1.0 if need.footprint_fits(footprints.get(c)) else FOOTPRINT_MISFIT_WEIGHT
+                                          for c in candidates])
     return joint, agreement
 
 
@@ -139,14 +165,14 @@ UNQUALIFIED_LOG_SCORE = -50.0
 
 
 def _plan_choice(candidates: Sequence[str], needs: Sequence[NodeNeed], score: ScoreFn,
-                 threshold: float) -> int | None:
+                 threshold: float, footprints: Mapping[str, Footprint] | None = None) -> int | None:
     """The candidate the current node (needs[0]) gets in the assignment of candidates to all the
     remaining nodes that maximises the summed log of joint x agreement; None if it gets none."""
     from scipy.optimize import linear_sum_assignment
 
     table = np.full((len(needs), len(candidates)), UNQUALIFIED_LOG_SCORE)
     for row, need in enumerate(needs):
-        joint, agreement = _suitability(candidates, need, score)
+        joint, agreement = _suitability(candidates, need, score, footprints)
         fit = np.log(np.clip(joint * agreement, 1e-12, None)) + 1e-3 * np.log(np.clip(joint, 1e-12, None))
         table[row] = np.where(joint >= threshold, fit, UNQUALIFIED_LOG_SCORE)
     rows, cols = linear_sum_assignment(-table)
@@ -158,7 +184,9 @@ def _plan_choice(candidates: Sequence[str], needs: Sequence[NodeNeed], score: Sc
 
 def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: ScoreFn,
                   used: set[str] | frozenset[str] = frozenset(), threshold: float = 0.3,
-                  evidence: LeafEvidence | None = None, later: Sequence[NodeNeed] = ()) -> ObjectChoice:
+                  evidence: LeafEvidence | None = None, later: Sequence[NodeNeed] = (),
+                  footprints: Mapping[str, Footprint] | None = None,
+                  sizes: tuple[tuple[float, float, float], ...] = ()) -> ObjectChoice:
     """The unused detection with the highest joint probability of all concepts, or none.
 
     With `evidence` (known leaves that satisfy the concepts and known leaves that contradict them),
@@ -172,15 +200,20 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
     the best joint assignment of objects to all of them: an object that suits this node a little
     better than the runner-up but is the only good one for a later node goes to that later node
     (greedy choice built pub-01's roofs from a short block and left a pillar node a curve block).
+
+    With `footprints` (measured, per detection) and `sizes` (the nominal sizes of the shapes the
+    node allows, see node_need), an object that fits none of them has its agreement scaled by
+    FOOTPRINT_MISFIT_WEIGHT: perception measures footprints to a millimetre, and a curve block seen
+    end-on resembles a tile of its colour to the encoder but stands 3 cm tall, not 1 cm.
     """
     if not concepts:
         return ObjectChoice(None, 0.0, "the node has no concepts to look for")
     candidates = [d for d in detection_ids if d not in used]
     if not candidates:
         return ObjectChoice(None, 0.0, "no unused object is left in the pick area")
-    need = NodeNeed(tuple(concepts), evidence or LeafEvidence())
-    extra = len(need.concepts_to_ask()) > len(concepts)
-    joint, agreement = _suitability(candidates, need, score)
+    need = NodeNeed(tuple(concepts), evidence or LeafEvidence(), sizes)
+    extra = len(need.concepts_to_ask()) > len(concepts) or bool(footprints and sizes)
+    joint, agreement = _suitability(candidates, need, score, footprints)
     wanted = " and ".join(words(c) for c in concepts)
     qualified = [k for k in range(len(candidates)) if joint[k] >= threshold]
     if not qualified:
@@ -188,14 +221,14 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
         return ObjectChoice(None, float(joint[best]),
                             f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})")
     order = sorted(qualified, key=lambda k: (joint[k] * agreement[k], joint[k]), reverse=True)
-    planned = _plan_choice(candidates, [need, *later], score, threshold) if later else None
+    planned = _plan_choice(candidates, [need, *later], score, threshold, footprints) if later else None
     note = ""
     if planned is not None and planned != order[0]:
         note = f"; {candidates[order[0]]} suits a later node better"
         order.remove(planned)
         order.insert(0, planned)
     best = order[0]
-    described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" leaf agreement {agreement[k]:.2f}" if extra else "")
+    described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" agreement {agreement[k]:.2f}" if extra else "")
                  for k in order[:2]]
     message = f"chose {candidates[best]} as {wanted} ({described[0]}" + (f"; next {described[1]}" if len(order) > 1 else "")
     return ObjectChoice(candidates[best], float(joint[best]), message + note + ")")

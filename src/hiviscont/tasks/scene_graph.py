@@ -68,6 +68,17 @@ class SceneNode:
         return (0.0, 0.0) if self.index == 0 else self.footprint.task_extents(workcell)
 
 
+# A measured footprint matches a shape when its long side and height are this close to the shape's
+# nominal size (house shapes differ by 3 cm in length and 2 cm in height; perception errs < 1 mm).
+SHAPE_SIZE_TOLERANCE_M = 0.01
+
+
+def footprint_fits_shape(footprint: Footprint, size: tuple[float, float, float],
+                         tolerance: float = SHAPE_SIZE_TOLERANCE_M) -> bool:
+    long_side = max(footprint.length, footprint.width)
+    return abs(long_side - max(size[0], size[1])) <= tolerance and abs(footprint.height - size[2]) <= tolerance
+
+
 def offset(relation: str, extents_ref: tuple[float, float], extents_obj: tuple[float, float],
            spacing: float = SPACING_M) -> tuple[float, float]:
     """Displacement of an object from its reference under the spacing rule."""
