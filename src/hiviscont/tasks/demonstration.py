@@ -15,6 +15,8 @@ from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
 
 # A detection this close (task frame, m) to a recorded node is that node's object seen again.
 SAME_OBJECT_M = 0.02
+
+
 def demonstrated_leaf(sentence: str, footprint: Footprint | None, facts: DomainFacts,
                       rank: Callable[[list[str]], dict[str, float]] | None = None) -> str | None:
     """The leaf concept of a demonstrated object.

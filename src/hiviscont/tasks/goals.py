@@ -199,7 +199,8 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
     With `later` (the nodes still to be built after this one), the choice is this node's share of
     the best joint assignment of objects to all of them: an object that suits this node a little
     better than the runner-up but is the only good one for a later node goes to that later node
-    (greedy choice built pub-01's roofs from a short block and left a pillar node a curve block).
+    (a roof node would otherwise take the one object that could also be a pillar, leaving a later
+    pillar node nothing that qualifies).
 
     With `footprints` (measured, per detection) and `sizes` (the nominal sizes of the shapes the
     node allows, see node_need), an object that fits none of them has its agreement scaled by
