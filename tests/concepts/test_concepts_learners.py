@@ -124,3 +124,47 @@ def test_best_of_k_supports_avoids_an_unrepresentative_example():
     outlier_score = _balanced_accuracy(pool, objects, "green_block", outlier_table["green_block"])
     chosen_score = _balanced_accuracy(pool, objects, "green_block", chosen["green_block"])
     assert chosen_score >= 0.9 > outlier_score, (chosen_score, outlier_score)
+
+
+def test_taught_ancestor_questions_ask_only_about_members_of_children_already_taught():
+    """ancestor_positives="taught": an updated parent's positives are members of its children in the
+    memory, never of a child the round has not inserted yet; its negatives stay every non-member."""
+    import numpy as np
+
+    from hiviscont.concepts.graph import ConceptGraph
+    from hiviscont.concepts.training import EpisodePool
+
+    graph = ConceptGraph("toy", ["green", "green_block", "green_tile", "blue_block"],
+                         {"green_block": [("has_color", "green")], "green_tile": [("has_color", "green")]},
+                         ["green_block", "green_tile", "blue_block"],
+                         {"green": "color", "green_block": "object", "green_tile": "object", "blue_block": "object"})
+    leaves = ["green_block"] * 4 + ["green_tile"] * 4 + ["blue_block"] * 4
+    pool = EpisodePool(torch.zeros(12, 100), leaves, graph)
+    index, labels = pool.questions("green", 20, exclude=0, rng=np.random.default_rng(0),
+                                   taught={"green", "green_block"})
+    positives = {leaves[i] for i in index[labels == 1].tolist()}
+    negatives = {leaves[i] for i in index[labels == 0].tolist()}
+    assert positives == {"green_block"} and negatives == {"blue_block"}
+    assert 0 not in index[labels == 1].tolist()  # the support example is never asked about
+    index, labels = pool.questions("green", 20, exclude=0, rng=np.random.default_rng(0))
+    assert {leaves[i] for i in index[labels == 1].tolist()} == {"green_block", "green_tile"}
+
+
+def test_unseen_images_split_each_training_leaf_between_stage_one_and_the_rounds():
+    from dataclasses import replace
+
+    import pytest
+
+    from hiviscont.concepts.training import RoundsConfig, TrainConfig, stage_images
+
+    leaves = ["a"] * 10 + ["b"] * 3 + ["held_out"] * 5
+    config = TrainConfig(rounds=RoundsConfig(unseen_images=0.3))
+    first, rounds = stage_images(leaves, ["a", "b"], config)
+    assert not set(first) & set(rounds)
+    assert sorted(first + rounds) == list(range(13))  # test concepts' images go to neither
+    assert sum(leaves[i] == "a" for i in rounds) == 3 and sum(leaves[i] == "b" for i in rounds) == 2
+    assert stage_images(leaves, ["a", "b"], config) == (first, rounds)  # seeded
+    everything = list(range(13))
+    assert stage_images(leaves, ["a", "b"], TrainConfig()) == (everything, everything)
+    with pytest.raises(ValueError, match="unseen_images"):
+        stage_images(leaves, ["a"], replace(config, rounds=RoundsConfig(unseen_images=1.0)))

@@ -29,7 +29,7 @@ from scipy import stats
 from hiviscont.concepts.box import membership_logits, object_box
 from hiviscont.concepts.data import DomainData, load_domain_data
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed,
-                                         pretrain_encoder, train_learner)
+                                         pretrain_encoder, stage_images, train_learner)
 
 METRICS = ("precision", "recall", "f1")
 
@@ -78,8 +78,7 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
     seconds = {"pretrain": time.perf_counter() - started}
     train_embeddings = embed(encoder, data.train.images)
     test_embeddings = embed(encoder, data.test.images)
-    train_set = set(fold.train_concepts)
-    keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in train_set]
+    _, keep = stage_images(data.train.leaves, fold.train_concepts, config)
     train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
     support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
     truth_all = np.array(data.graph.label_matrix(data.test.leaves, data.graph.concepts)) > 0.5

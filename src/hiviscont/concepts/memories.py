@@ -17,7 +17,8 @@ import yaml
 from hiviscont.concepts.data import Fold, load_domain_data
 from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
-                                         pretrain_encoder, save_model, train_learner)
+                                         pretrain_encoder, save_model, stage_images,
+                                         train_learner)
 from hiviscont.paths import data_dir, sim_assets_dir
 
 
@@ -45,9 +46,11 @@ def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_
     embeddings = embed(encoder, data.train.images)
     keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in set(train_concepts)]
     pool = EpisodePool(embeddings[keep], [data.train.leaves[i] for i in keep], graph)
+    _, rounds_keep = stage_images(data.train.leaves, train_concepts, config)
+    rounds_pool = EpisodePool(embeddings[rounds_keep], [data.train.leaves[i] for i in rounds_keep], graph)
     paths = {}
     for model in models:
-        learner, history = train_learner(model, pool, fold, config, progress)
+        learner, history = train_learner(model, rounds_pool, fold, config, progress)
         table = build_concept_table(learner, pool, graph, train_concepts, [], config.seed,
                                     support_candidates=config.memory_support_candidates)
         records = {c: ConceptRecord(c, graph.kind(c), graph.concept_types[c],

@@ -57,6 +57,16 @@ class RoundsConfig:
     # episodes have no ancestor questions; the ancestors' questions only train the ARGNN margins
     # (table boxes are detached).
     own_questions_full_weight: bool = False
+    # Hi-Viscont: which members of an updated ancestor its validation questions count as positives.
+    # "all": every pool member, also those of children not inserted yet in this round, which trains
+    # the ARGNN margin to cover leaves it has never been shown (too wide once the hierarchy is
+    # complete). "taught": only members of descendants already in the table (the new concept
+    # included), as the final memory's ancestors have been taught exactly those.
+    ancestor_positives: str = "all"
+    # Fraction of each training leaf's images kept out of stage 1; the rounds then draw their
+    # examples and questions from these alone (0: from every training image). Boxes sized on images
+    # the encoder has fit come out too tight for images it has not (test recall below precision).
+    unseen_images: float = 0.0
 
 
 @dataclass(frozen=True)
@@ -87,6 +97,9 @@ class TrainConfig:
             del described["workcell_views"]
         if described["memory_support_candidates"] == 1:
             del described["memory_support_candidates"]
+        for key, default in (("ancestor_positives", "all"), ("unseen_images", 0.0)):
+            if described["rounds"][key] == default:
+                del described["rounds"][key]
         return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -128,14 +141,36 @@ def augment_batch(images: torch.Tensor, rng: np.random.Generator, max_shift: int
     return out
 
 
+def stage_images(leaves: list[str], train_concepts: list[str], config: TrainConfig) -> tuple[list[int], list[int]]:
+    """Indices of the training concepts' images (into `leaves`) for stage 1 and for the rounds.
+
+    With rounds.unseen_images = f > 0, a seeded share f of each training leaf's images (at least
+    two, at least one left for stage 1) goes to the rounds only; otherwise both use all of them."""
+    train_set = set(train_concepts)
+    keep = [i for i, leaf in enumerate(leaves) if leaf in train_set]
+    fraction = config.rounds.unseen_images
+    if not 0.0 <= fraction < 1.0:
+        raise ValueError(f"rounds.unseen_images must be in [0, 1), not {fraction}")
+    if fraction == 0.0:
+        return keep, keep
+    rng = np.random.default_rng([config.seed, 41])
+    unseen: set[int] = set()
+    for leaf in sorted({leaves[i] for i in keep}):
+        own = [i for i in keep if leaves[i] == leaf]
+        count = min(max(2, round(fraction * len(own))), len(own) - 1)
+        if count > 0:
+            unseen.update(int(i) for i in rng.choice(own, size=count, replace=False))
+    return [i for i in keep if i not in unseen], [i for i in keep if i in unseen]
+
+
 def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress: bool = True
                      ) -> tuple[VisualEncoder, dict]:
-    """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded)."""
+    """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded,
+    and the share kept for the rounds, stage_images)."""
     rng = seed_everything(config.seed)
     graph = data.graph
     concepts = fold.train_concepts
-    train_set = set(concepts)
-    keep = [i for i, leaf in enumerate(data.train.leaves) if leaf in train_set]
+    keep, _ = stage_images(data.train.leaves, concepts, config)
     images = torch.from_numpy(data.train.images[keep])
     labels = torch.tensor(graph.label_matrix([data.train.leaves[i] for i in keep], concepts))
     encoder = VisualEncoder(config.encoder)
@@ -188,10 +223,17 @@ class EpisodePool:
         return np.array([i for i, leaf in enumerate(self.leaves) if concept in self.graph.positives(leaf)], int)
 
     def questions(self, concept: str, count: int, exclude: int, rng: np.random.Generator,
-                  hard_negatives: bool = False) -> tuple[torch.Tensor, torch.Tensor]:
-        """Balanced yes/no questions about `concept`: count positives and count negatives."""
+                  hard_negatives: bool = False, taught: set[str] | None = None
+                  ) -> tuple[torch.Tensor, torch.Tensor]:
+        """Balanced yes/no questions about `concept`: count positives and count negatives.
+
+        With `taught` (concepts in the memory), positives are only members of `concept` that some
+        taught strict descendant of it holds of; negatives stay every non-member."""
         members = set(self.members(concept).tolist())
         pos = [i for i in sorted(members) if i != exclude]
+        if taught is not None:
+            below = {c for c in taught if c != concept and concept in self.graph.ancestors(c)}
+            pos = [i for i in pos if below & self.graph.positives(self.leaves[i])]
         neg = sorted(set(range(len(self.leaves))) - members)
         # half of the negatives are near misses: objects sharing a related concept (same colour,
         # same use, same parent), so a box cannot pass by covering a whole parent
@@ -209,8 +251,8 @@ class EpisodePool:
 def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], concept: str,
                    graph: ConceptGraph, pool: EpisodePool, rng: np.random.Generator,
                    questions: int = 0, hard: bool = False, support: int | None = None,
-                   hard_negatives: bool = False, own_full_weight: bool = False
-                   ) -> tuple[torch.Tensor | None, float]:
+                   hard_negatives: bool = False, own_full_weight: bool = False,
+                   ancestor_positives: str = "all") -> tuple[torch.Tensor | None, float]:
     """One episode: learn `concept` from one support example, update ancestors (Hi-Viscont).
 
     Writes the new (and updated) boxes into `table` detached. With questions > 0 it returns the
@@ -231,9 +273,13 @@ def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], conc
     table[concept] = box.detach()
     if questions <= 0:
         return None, float("nan")
+    if ancestor_positives not in ("all", "taught"):
+        raise ValueError(f"ancestor_positives must be 'all' or 'taught', not {ancestor_positives!r}")
+    taught = set(table) if ancestor_positives == "taught" else None
     losses, own_asked, correct, total = [], False, 0, 0
     for name, candidate in validated:
-        index, labels = pool.questions(name, questions, support, rng, hard_negatives)
+        index, labels = pool.questions(name, questions, support, rng, hard_negatives,
+                                       taught=taught if name != concept else None)
         if len(index) == 0:
             continue
         logits = membership_logits(object_box(pool.embeddings[index]), candidate[None])[:, 0]
@@ -269,7 +315,8 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
             loss, accuracy = insert_concept(learner, table, concept, train_pool.graph, train_pool, rng,
                                             questions=config.rounds.questions,
                                             hard_negatives=config.rounds.hard_negatives,
-                                            own_full_weight=config.rounds.own_questions_full_weight)
+                                            own_full_weight=config.rounds.own_questions_full_weight,
+                                            ancestor_positives=config.rounds.ancestor_positives)
             if loss is None:
                 continue
             optimizer.zero_grad()
