@@ -109,6 +109,26 @@ def test_inventory_grid_is_seeded_inside_the_pick_area_and_spaced(name: str):
         assert max(gap_x, gap_y) >= INVENTORY_MIN_GAP_M - 1e-9
 
 
+def test_inventory_lies_lengthwise_where_it_fits_and_crosswise_only_when_it_must():
+    """Lengthwise (yaw 0) shows each object's long side to the pick camera; crosswise is used only
+    when no lengthwise grid leaves the minimum gap, or when asked for."""
+    raw = public_raw()
+    session = parse_session(raw)
+    assert {item.yaw for item in inventory_layout(session)} == {0.0}
+    assert {round(item.yaw, 6) for item in inventory_layout(session, crosswise=True)} == {round(math.pi / 2, 6)}
+    # a pick area 12 cm across holds 9 cm tiles with 2.5 cm gaps only crosswise
+    from dataclasses import replace
+
+    from hiviscont.workcell import Area
+
+    narrow = replace(DEFAULT_WORKCELL, pick_area=Area(DEFAULT_WORKCELL.pick_area.centre_xy, (0.12, 0.50)))
+    long_tiles = parse_session({**raw, "inventory": ["blue_long_rectangular_tile"] * 3})
+    items = inventory_layout(long_tiles, narrow)
+    assert {round(item.yaw, 6) for item in items} == {round(math.pi / 2, 6)}
+    with pytest.raises(ValueError, match="do not fit"):
+        inventory_layout(long_tiles, narrow, crosswise=False)
+
+
 def test_another_seed_moves_the_inventory():
     raw = public_raw()
     first = inventory_layout(parse_session(raw))

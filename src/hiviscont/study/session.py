@@ -334,12 +334,17 @@ def demonstration_spawn_poses(session: Session, workcell: Workcell = DEFAULT_WOR
 
 # -------------------------------------------------------------------------------------- inventory
 
-def inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> list[InventoryItem]:
+def inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL,
+                     crosswise: bool | None = None) -> list[InventoryItem]:
     """The inventory on a seeded grid in the pick area, at least 0.025 m apart, all inside the area.
 
-    Of all grids (columns x rows, every object turned the same way) that hold the inventory, the
-    one with the widest smallest gap is used, so that the fingers have room; the session's seed
-    chooses which cell each object gets and a small jitter inside its cell.
+    Every object is turned the same way: lengthwise (yaw 0, its long side to the pick camera, as a
+    person lays blocks out before a viewer) whenever some grid leaves the minimum gap that way,
+    else crosswise (`crosswise` forces one or the other). Seen end-on, a curve block's arch is
+    hidden and its stepped top is all that tells it from a block or a tile of its colour. Of the
+    grids (columns x rows) that hold the inventory, the one with the widest smallest gap is used,
+    so that the fingers have room; the session's seed chooses which cell each object gets and a
+    small jitter inside its cell.
     """
     sizes = [leaf_size(session.domain, leaf) for leaf in session.inventory]
     count = len(sizes)
@@ -347,7 +352,7 @@ def inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL) ->
         return []
     (cx, cy), (sx, sy) = workcell.pick_area.centre_xy, workcell.pick_area.size_xy
     usable_x, usable_y = sx - 2 * INVENTORY_BORDER_MARGIN_M, sy - 2 * INVENTORY_BORDER_MARGIN_M
-    best = None
+    grids = {}
     for yaw in (0.0, math.pi / 2):
         extents = [rotated_extent(length, width, yaw) for length, width, _ in sizes]
         max_ex, max_ey = max(e[0] for e in extents), max(e[1] for e in extents)
@@ -355,8 +360,13 @@ def inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL) ->
             rows = math.ceil(count / columns)
             pitch_x, pitch_y = usable_x / columns, usable_y / rows
             gap = min(pitch_x - max_ex, pitch_y - max_ey)
-            if best is None or gap > best[0] + 1e-12:
-                best = (gap, yaw, columns, rows, pitch_x, pitch_y, max_ex, max_ey)
+            if yaw not in grids or gap > grids[yaw][0] + 1e-12:
+                grids[yaw] = (gap, yaw, columns, rows, pitch_x, pitch_y, max_ex, max_ey)
+    lengthwise, turned = grids[0.0], grids[math.pi / 2]
+    if crosswise is None:
+        best = lengthwise if lengthwise[0] >= INVENTORY_MIN_GAP_M else turned
+    else:
+        best = turned if crosswise else lengthwise
     gap, yaw, columns, rows, pitch_x, pitch_y, max_ex, max_ey = best
     if gap < INVENTORY_MIN_GAP_M:
         raise ValueError(f"{session.id}: {count} inventory objects do not fit in the pick area "
