@@ -1,0 +1,121 @@
+"""Learner variants on one stage-1 encoder: what a change of the rounds or the learner does, alone.
+
+A five-fold `hiviscont vqa` repeats stage 1 (the encoder, most of its time) for every run, so a
+change to the insertion rounds costs the whole protocol to measure. This tool pre-trains the encoder
+of one (configuration, domain, fold) once, caches it (safetensors, under the data cache), and then
+evaluates each variant exactly as `hiviscont.concepts.evaluation.evaluate_fold` does: a learner
+trained in rounds, a fresh concept table with the training then the test concepts, and the fold's
+balanced yes/no questions. The variant without overrides reproduces the vqa run's fold.
+
+    python tools/learner_variants.py CONFIG [--domain house|zoo] [--fold K] \
+        [--variant '{"models": ["hiviscont", "falcon"]}'] \
+        [--variant '{"rounds": {"ancestor_positives": "taught"}}'] [--out FILE.json]
+
+A variant is JSON: `rounds` and `learner` override fields of the configuration's RoundsConfig and
+LearnerConfig (not those that change stage 1, such as rounds.unseen_images: give another CONFIG
+for those), `models` lists the learners (default: hiviscont). Prints a line per variant and model
+(group F1 with mean precision and recall) and the learned ARGNN margin per relation type.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import time
+from dataclasses import replace
+from pathlib import Path
+
+import numpy as np
+import torch
+from safetensors.torch import load_file, save_file
+
+from hiviscont.concepts.box import membership_logits, object_box
+from hiviscont.concepts.data import load_domain_data
+from hiviscont.concepts.encoder import VisualEncoder
+from hiviscont.concepts.evaluation import balanced_questions, concept_groups, concept_scores
+from hiviscont.concepts.graph import RELATION_TYPES
+from hiviscont.concepts.training import (EpisodePool, build_concept_table, embed, load_config, pretrain_encoder,
+                                         stage_images, train_learner)
+from hiviscont.paths import data_dir
+
+STAGE_ONE_FIELDS = ("unseen_images",)  # rounds fields that change what stage 1 sees
+
+
+def cached_encoder(config, data, fold_index: int, domain: str) -> VisualEncoder:
+    path = data_dir() / "concepts" / "encoders" / f"{domain}-{config.name}-{config.digest()}-fold{fold_index}.safetensors"
+    encoder = VisualEncoder(config.encoder)
+    if path.exists():
+        encoder.load_state_dict(load_file(str(path)))
+    else:
+        started = time.perf_counter()
+        encoder, _ = pretrain_encoder(data, data.folds[fold_index], config, progress=True)
+        print(f"stage 1: {time.perf_counter() - started:.0f} s", flush=True)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp")
+        save_file({k: v.contiguous() for k, v in encoder.state_dict().items()}, str(tmp))
+        tmp.replace(path)
+    return encoder.eval()
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
+    parser.add_argument("--domain", choices=("house", "zoo"), default="house")
+    parser.add_argument("--fold", type=int, default=0)
+    parser.add_argument("--variant", action="append", default=[], help="JSON overrides (repeatable)")
+    parser.add_argument("--out", default="")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    config = load_config(args.config)
+    data = load_domain_data(args.domain, config.encoder.image_size, config.seed, config.data_source,
+                            config.images_per_leaf, config.workcell_views)
+    fold = data.folds[args.fold]
+    encoder = cached_encoder(config, data, args.fold, args.domain)
+    train_embeddings, test_embeddings = embed(encoder, data.train.images), embed(encoder, data.test.images)
+    _, keep = stage_images(data.train.leaves, fold.train_concepts, config)
+    train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
+    support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
+    graph = data.graph
+    truth = np.array(graph.label_matrix(data.test.leaves, graph.concepts)) > 0.5
+    asked = balanced_questions(truth, np.random.default_rng([config.seed, args.fold, 29]))
+    results = []
+    for text in args.variant or ["{}"]:
+        variant = json.loads(text)
+        rounds_overrides = variant.get("rounds", {})
+        if set(rounds_overrides) & set(STAGE_ONE_FIELDS):
+            raise SystemExit(f"{sorted(set(rounds_overrides) & set(STAGE_ONE_FIELDS))} change stage 1: "
+                             "give them in another CONFIG file")
+        variant_config = replace(config, rounds=replace(config.rounds, **rounds_overrides),
+                                 learner=replace(config.learner, **variant.get("learner", {})))
+        for model in variant.get("models", ["hiviscont"]):
+            started = time.perf_counter()
+            learner, _ = train_learner(model, train_pool, fold, variant_config, progress=False)
+            table = build_concept_table(learner, support_pool, graph, fold.train_concepts, fold.test_concepts,
+                                        variant_config.seed + args.fold, variant_config.rounds.hard_inference)
+            names = [c for c in graph.concepts if c in table]
+            with torch.no_grad():
+                predicted = (membership_logits(object_box(test_embeddings), torch.stack([table[c] for c in names])) > 0).numpy()
+            groups: dict[str, list[dict[str, float]]] = {}
+            for j, concept in enumerate(names):
+                column = graph.concepts.index(concept)
+                rows = asked[column]
+                scores = concept_scores(predicted[rows, j], truth[rows, column])
+                for group in concept_groups(data, concept):
+                    groups.setdefault(group, []).append(scores)
+            summary = {group: {metric: float(np.mean([s[metric] for s in scores])) for metric in ("f1", "precision", "recall")}
+                       for group, scores in sorted(groups.items())}
+            margins = ({r: round(float(m), 4) for r, m in zip(RELATION_TYPES, torch.exp(learner.argnn_relation_log_margin.detach()).mean(dim=1))}
+                       if model == "hiviscont" else {})
+            seconds = time.perf_counter() - started
+            results.append({"variant": variant, "model": model, "groups": summary, "argnn_margins": margins,
+                            "seconds": seconds})
+            line = "  ".join(f"{g} {s['f1']:.1f} (P {s['precision']:.0f} / R {s['recall']:.0f})" for g, s in summary.items())
+            print(f"{model:9s} {text} [{seconds:.0f} s] {line}" + (f"  margins {margins}" if margins else ""), flush=True)
+    if args.out:
+        Path(args.out).write_text(json.dumps({"config": config.name, "domain": args.domain, "fold": args.fold,
+                                              "results": results}, indent=1) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
