@@ -15,7 +15,7 @@ request, its nodes chosen in order as the task node chooses them (each with the 
 come, `later`), against the session's expected objects; `build_greedy` chooses each node alone.
 Objects' footprints are their nominal sizes (perception measures them to a millimetre), used as
 the task node uses them (hiviscont.tasks.goals.node_need; --no-footprints: concepts alone).
---crosswise lays every inventory crosswise (the study lays it lengthwise where it fits).
+--crosswise lays every inventory crosswise where that fits (the study lays it lengthwise where it fits).
 Prints JSON: choice accuracy per kind, build accuracy per node and per session, per-object top-1
 leaf accuracy, and the failures.
 
@@ -100,6 +100,16 @@ def build_choices(goal, known: list[str], facts: DomainFacts, ids: list[str], sc
     return chosen
 
 
+def _layout(session, crosswise: bool | None):
+    """The study's inventory layout; with crosswise, turned crosswise wherever that fits."""
+    if crosswise:
+        try:
+            return inventory_layout(session, crosswise=True)
+        except ValueError:
+            pass  # too long to lie crosswise with the minimum gap: as the study lays it
+    return inventory_layout(session)
+
+
 def probe(memory: Path, session_paths: list[str], use_footprints: bool = True,
           crosswise: bool | None = None) -> dict:
     classifier = NodeClassifier.load(default_classifier_dir())
@@ -117,7 +127,7 @@ def probe(memory: Path, session_paths: list[str], use_footprints: bool = True,
                 crops, _ = render_crops([teach_spawn_pose(session)])
                 service.teach(session.teach.object_type, session.teach.say, crops[0])
             known = service.memory.names()
-            crops, truth = render_crops(inventory_layout(session, crosswise=crosswise))
+            crops, truth = render_crops(_layout(session, crosswise))
             names, probs = service.classify(np.stack(crops))
         ids = [str(i) for i in range(len(truth))]
         column = {n: j for j, n in enumerate(names)}
@@ -181,7 +191,7 @@ def main() -> int:
     parser.add_argument("--no-footprints", action="store_true",
                         help="choose by the concepts alone, as the task node with use_footprints:=false")
     parser.add_argument("--crosswise", action="store_true",
-                        help="lay every inventory crosswise (seen end-on by the pick camera), the hard case")
+                        help="lay every inventory crosswise where it fits (seen end-on by the pick camera), the hard case")
     args = parser.parse_args()
     torch.set_num_threads(1)
     result = probe(Path(args.memory), args.sessions, not args.no_footprints, True if args.crosswise else None)
