@@ -5,13 +5,14 @@
 # (1.3 M parameters instead of 21.3 M), crops at 48 px. The full-width ResNet-34 costs 0.30 s per
 # batch of 10 at 32 px on one core of this machine (stage 1 alone ~25 min per fold, ~2.5 h for five
 # folds); the narrow one ~0.1 s at 48 px, which keeps the five-fold protocol near the 90-minute goal.
-# 40 renders per leaf, half of them work-cell views, as in `fast` (from-scratch encoder; see fast.yaml).
+# 80 renders per leaf (fast: 40), half of them work-cell views (from-scratch encoder; see fast.yaml). Stage 1's
+# cost is its 5000 iterations, not the pool: more renders cost only their one-time rendering.
 name: paper
 seed: 0
 # rendered on first use (about a minute per domain): `auto` would fall back to the procedural
 # stand-in whenever these renders are not cached yet, and a figure of it says little
 data_source: rendered
-images_per_leaf: 40
+images_per_leaf: 80
 workcell_views: 0.5  # as in fast.yaml
 encoder: {backbone: resnet34_narrow, image_size: 48}
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
