@@ -29,13 +29,11 @@ import numpy as np
 import torch
 from safetensors.torch import load_file, save_file
 
-from hiviscont.concepts.box import membership_logits, object_box
 from hiviscont.concepts.data import load_domain_data
 from hiviscont.concepts.encoder import VisualEncoder
-from hiviscont.concepts.evaluation import balanced_questions, concept_groups, concept_scores
+from hiviscont.concepts.evaluation import concept_groups, fold_setup, score_learner
 from hiviscont.concepts.graph import RELATION_TYPES
-from hiviscont.concepts.training import (EpisodePool, build_concept_table, embed, load_config, pretrain_encoder,
-                                         stage_images, train_learner)
+from hiviscont.concepts.training import load_config, pretrain_encoder, train_learner
 from hiviscont.paths import data_dir
 
 STAGE_ONE_FIELDS = ("unseen_images",)  # rounds fields that change what stage 1 sees
@@ -71,13 +69,7 @@ def main() -> int:
                             config.images_per_leaf, config.workcell_views)
     fold = data.folds[args.fold]
     encoder = cached_encoder(config, data, args.fold, args.domain)
-    train_embeddings, test_embeddings = embed(encoder, data.train.images), embed(encoder, data.test.images)
-    _, keep = stage_images(data.train.leaves, fold.train_concepts, config)
-    train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
-    support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
-    graph = data.graph
-    truth = np.array(graph.label_matrix(data.test.leaves, graph.concepts)) > 0.5
-    asked = balanced_questions(truth, np.random.default_rng([config.seed, args.fold, 29]))
+    setup = fold_setup(data, args.fold, encoder, config)
     results = []
     for text in args.variant or ["{}"]:
         variant = json.loads(text)
@@ -89,17 +81,10 @@ def main() -> int:
                                  learner=replace(config.learner, **variant.get("learner", {})))
         for model in variant.get("models", ["hiviscont"]):
             started = time.perf_counter()
-            learner, _ = train_learner(model, train_pool, fold, variant_config, progress=False)
-            table = build_concept_table(learner, support_pool, graph, fold.train_concepts, fold.test_concepts,
-                                        variant_config.seed + args.fold, variant_config.rounds.hard_inference)
-            names = [c for c in graph.concepts if c in table]
-            with torch.no_grad():
-                predicted = (membership_logits(object_box(test_embeddings), torch.stack([table[c] for c in names])) > 0).numpy()
+            learner, _ = train_learner(model, setup.train_pool, fold, variant_config, progress=False)
+            per_concept, _ = score_learner(learner, data, setup, variant_config)
             groups: dict[str, list[dict[str, float]]] = {}
-            for j, concept in enumerate(names):
-                column = graph.concepts.index(concept)
-                rows = asked[column]
-                scores = concept_scores(predicted[rows, j], truth[rows, column])
+            for concept, scores in per_concept.items():
                 for group in concept_groups(data, concept):
                     groups.setdefault(group, []).append(scores)
             summary = {group: {metric: float(np.mean([s[metric] for s in scores])) for metric in ("f1", "precision", "recall")}

@@ -70,38 +70,64 @@ def balanced_questions(truth: np.ndarray, rng: np.random.Generator) -> list[np.n
     return asked
 
 
+@dataclass
+class FoldSetup:
+    """What a fold's evaluation shares between its models: pools from one stage-1 encoder, the test
+    embeddings, and the same questions for every model (a paired comparison)."""
+    fold_index: int
+    train_pool: EpisodePool    # the rounds' images (stage_images)
+    support_pool: EpisodePool  # every training image: the one example of each concept of the table
+    test_embeddings: torch.Tensor
+    truth: np.ndarray          # test images x data.graph.concepts
+    asked: list[np.ndarray]    # per concept, the test images asked about (balanced_questions)
+
+
+def fold_setup(data: DomainData, fold_index: int, encoder, config: TrainConfig) -> FoldSetup:
+    fold = data.folds[fold_index]
+    train_embeddings = embed(encoder, data.train.images)
+    _, keep = stage_images(data.train.leaves, fold.train_concepts, config)
+    truth = np.array(data.graph.label_matrix(data.test.leaves, data.graph.concepts)) > 0.5
+    return FoldSetup(fold_index,
+                     EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph),
+                     EpisodePool(train_embeddings, data.train.leaves, data.graph),
+                     embed(encoder, data.test.images), truth,
+                     balanced_questions(truth, np.random.default_rng([config.seed, fold_index, 29])))
+
+
+def score_learner(learner, data: DomainData, setup: FoldSetup, config: TrainConfig
+                  ) -> tuple[dict[str, dict[str, float]], dict[str, dict[str, float]]]:
+    """A fresh table (training then test concepts) from `learner`, scored per concept on the
+    balanced questions and on every test image: (balanced, exhaustive)."""
+    fold = data.folds[setup.fold_index]
+    table = build_concept_table(learner, setup.support_pool, data.graph, fold.train_concepts,
+                                fold.test_concepts, config.seed + setup.fold_index, config.rounds.hard_inference)
+    names = [c for c in data.graph.concepts if c in table]
+    with torch.no_grad():
+        boxes = torch.stack([table[c] for c in names])
+        predicted = (membership_logits(object_box(setup.test_embeddings), boxes) > 0).numpy()
+    balanced, exhaustive = {}, {}
+    for j, concept in enumerate(names):
+        column = data.graph.concepts.index(concept)
+        truth = setup.truth[:, column]
+        rows = setup.asked[column]
+        balanced[concept] = concept_scores(predicted[rows, j], truth[rows])
+        exhaustive[concept] = concept_scores(predicted[:, j], truth)
+    return balanced, exhaustive
+
+
 def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: TrainConfig,
                   progress: bool = True) -> FoldResult:
     fold = data.folds[fold_index]
     started = time.perf_counter()
     encoder, _ = pretrain_encoder(data, fold, config, progress)
     seconds = {"pretrain": time.perf_counter() - started}
-    train_embeddings = embed(encoder, data.train.images)
-    test_embeddings = embed(encoder, data.test.images)
-    _, keep = stage_images(data.train.leaves, fold.train_concepts, config)
-    train_pool = EpisodePool(train_embeddings[keep], [data.train.leaves[i] for i in keep], data.graph)
-    support_pool = EpisodePool(train_embeddings, data.train.leaves, data.graph)
-    truth_all = np.array(data.graph.label_matrix(data.test.leaves, data.graph.concepts)) > 0.5
-    # the same questions for every model of the fold (paired comparison)
-    asked = balanced_questions(truth_all, np.random.default_rng([config.seed, fold_index, 29]))
+    setup = fold_setup(data, fold_index, encoder, config)
     per_concept: dict[str, dict[str, dict[str, float]]] = {}
     exhaustive: dict[str, dict[str, dict[str, float]]] = {}
     for model in models:
         started = time.perf_counter()
-        learner, _ = train_learner(model, train_pool, fold, config, progress)
-        table = build_concept_table(learner, support_pool, data.graph, fold.train_concepts,
-                                    fold.test_concepts, config.seed + fold_index, config.rounds.hard_inference)
-        names = [c for c in data.graph.concepts if c in table]
-        with torch.no_grad():
-            boxes = torch.stack([table[c] for c in names])
-            predicted = (membership_logits(object_box(test_embeddings), boxes) > 0).numpy()
-        per_concept[model], exhaustive[model] = {}, {}
-        for j, concept in enumerate(names):
-            column = data.graph.concepts.index(concept)
-            truth = truth_all[:, column]
-            rows = asked[column]
-            per_concept[model][concept] = concept_scores(predicted[rows, j], truth[rows])
-            exhaustive[model][concept] = concept_scores(predicted[:, j], truth)
+        learner, _ = train_learner(model, setup.train_pool, fold, config, progress)
+        per_concept[model], exhaustive[model] = score_learner(learner, data, setup, config)
         seconds[model] = time.perf_counter() - started
     return FoldResult(per_concept, seconds, exhaustive)
 

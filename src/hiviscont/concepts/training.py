@@ -68,6 +68,12 @@ class RoundsConfig:
     # the encoder has fit come out too tight for images it has not (test recall below precision).
     unseen_images: float = 0.0
 
+    def __post_init__(self) -> None:
+        if self.ancestor_positives not in ("all", "taught"):
+            raise ValueError(f"rounds.ancestor_positives must be 'all' or 'taught', not {self.ancestor_positives!r}")
+        if not 0.0 <= self.unseen_images < 1.0:
+            raise ValueError(f"rounds.unseen_images must be in [0, 1), not {self.unseen_images}")
+
 
 @dataclass(frozen=True)
 class TrainConfig:
@@ -148,9 +154,7 @@ def stage_images(leaves: list[str], train_concepts: list[str], config: TrainConf
     two, at least one left for stage 1) goes to the rounds only; otherwise both use all of them."""
     train_set = set(train_concepts)
     keep = [i for i, leaf in enumerate(leaves) if leaf in train_set]
-    fraction = config.rounds.unseen_images
-    if not 0.0 <= fraction < 1.0:
-        raise ValueError(f"rounds.unseen_images must be in [0, 1), not {fraction}")
+    fraction = config.rounds.unseen_images  # in [0, 1): RoundsConfig checks it
     if fraction == 0.0:
         return keep, keep
     rng = np.random.default_rng([config.seed, 41])
