@@ -168,3 +168,52 @@ def test_unseen_images_split_each_training_leaf_between_stage_one_and_the_rounds
     assert stage_images(leaves, ["a", "b"], TrainConfig()) == (everything, everything)
     with pytest.raises(ValueError, match="unseen_images"):
         stage_images(leaves, ["a"], replace(config, rounds=RoundsConfig(unseen_images=1.0)))
+
+
+def test_recolour_changes_only_the_objects_pixels_and_reports_their_new_mean_colour():
+    import numpy as np
+
+    from hiviscont.concepts.training import recolour_batch
+
+    images = torch.rand(6, 6, 8, 8) * 0.9 + 0.05
+    images[:, :3, :, :3] = 0.0  # left three columns: background of the masked object channels
+    recoloured, mean_colour = recolour_batch(images, np.random.default_rng(3))
+    assert recoloured.shape == images.shape and mean_colour.shape == (6, 3)
+    assert torch.all(recoloured[:, :3, :, :3] == 0)  # the background stays black
+    assert torch.equal(recoloured[:, 3:, :, :3], images[:, 3:, :, :3])  # context around the object kept
+    assert torch.equal(recoloured[:, 3:, :, 3:], recoloured[:, :3, :, 3:])  # context shows the new object
+    assert not torch.allclose(recoloured[:, :3, :, 3:], images[:, :3, :, 3:])
+    assert torch.allclose(mean_colour, recoloured[:, :3, :, 3:].mean(dim=(2, 3)), atol=1e-6)
+    assert recoloured.min() >= 0 and recoloured.max() <= 1
+
+
+def test_stage_one_auxiliaries_are_validated_and_leave_older_digests_alone():
+    import pytest
+
+    from hiviscont.concepts.training import PretrainConfig, TrainConfig, load_config
+
+    assert TrainConfig().digest() != TrainConfig(pretrain=PretrainConfig(recolour=1.0)).digest()
+    # cached renders, encoders and memories are keyed by digest: options off must not change it
+    # (this is the tiny configuration's digest from before the auxiliaries existed)
+    assert load_config("tiny").digest() == "2a2d6dbbf46e"
+    with pytest.raises(ValueError, match="recolour"):
+        PretrainConfig(recolour=-1.0)
+    with pytest.raises(ValueError, match="reconstruction"):
+        PretrainConfig(reconstruction=-0.5)
+
+
+def test_stage_one_with_the_colour_auxiliary_trains_and_stays_seeded():
+    from dataclasses import replace
+
+    from hiviscont.concepts.data import load_domain_data
+    from hiviscont.concepts.training import load_config, pretrain_encoder
+
+    torch.set_num_threads(1)
+    base = replace(load_config("tiny"), data_source="synthetic")
+    config = replace(base, pretrain=replace(base.pretrain, iterations=20, recolour=5.0, reconstruction=1.0))
+    data = load_domain_data("house", config.encoder.image_size, config.seed, "synthetic")
+    first, info = pretrain_encoder(data, data.folds[0], config, progress=False)
+    second, _ = pretrain_encoder(data, data.folds[0], config, progress=False)
+    assert info["final_loss"] == info["final_loss"]  # finite, not NaN
+    for a, b in zip(first.state_dict().values(), second.state_dict().values()):
+        assert torch.equal(a, b)

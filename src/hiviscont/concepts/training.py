@@ -40,6 +40,26 @@ class PretrainConfig:
     lr: float = 1e-3
     augment: bool = False  # flips, shifts, brightness; off: in 2000 iterations it underfit (leaf F1 30 vs 63)
     weight_decay: float = 0.0
+    # Self-supervised auxiliary of stage 1: a linear decoder from the box centre reconstructs the
+    # masked object crop at reconstruction_size^2 pixels (mean squared error, this weight; 0: off).
+    # QA on the training concepts alone lets a from-scratch encoder drop what tells a concept it has
+    # never seen (a sixth colour) from one it has; the paper's ImageNet-pretrained encoder keeps such
+    # general appearance. The decoder is discarded with the stage-1 boxes.
+    reconstruction: float = 0.0
+    reconstruction_size: int = 8
+    # Self-supervised colour auxiliary (weight; 0: off): each batch is also seen recoloured (the
+    # object's pixels scaled per channel by random gains, channels permuted), and a linear head on
+    # the box centre regresses the object's mean colour. The encoder then places colours it was never
+    # asked about (a test colour) apart from those it was, as a pretrained encoder would.
+    recolour: float = 0.0
+
+    def __post_init__(self) -> None:
+        if self.reconstruction < 0:
+            raise ValueError(f"pretrain.reconstruction must be >= 0, not {self.reconstruction}")
+        if self.recolour < 0:
+            raise ValueError(f"pretrain.recolour must be >= 0, not {self.recolour}")
+        if self.reconstruction_size < 1:
+            raise ValueError(f"pretrain.reconstruction_size must be >= 1, not {self.reconstruction_size}")
 
 
 @dataclass(frozen=True)
@@ -106,6 +126,10 @@ class TrainConfig:
         for key, default in (("ancestor_positives", "all"), ("unseen_images", 0.0)):
             if described["rounds"][key] == default:
                 del described["rounds"][key]
+        if not described["pretrain"]["reconstruction"]:
+            del described["pretrain"]["reconstruction"], described["pretrain"]["reconstruction_size"]
+        if not described["pretrain"]["recolour"]:
+            del described["pretrain"]["recolour"]
         return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -147,6 +171,23 @@ def augment_batch(images: torch.Tensor, rng: np.random.Generator, max_shift: int
     return out
 
 
+def recolour_batch(images: torch.Tensor, rng: np.random.Generator) -> tuple[torch.Tensor, torch.Tensor]:
+    """Six-channel crops with the object recoloured, and the object's new mean colour (N, 3).
+
+    The object's pixels (non-zero in the masked channels; the context channels hold the same pixels
+    there) get their RGB channels permuted and scaled by gains in [0.3, 1.2], a new hue and
+    saturation for the same shape and shading."""
+    count = images.shape[0]
+    mask = (images[:, :3].amax(dim=1, keepdim=True) > 0).float()  # (N, 1, S, S)
+    permutation = torch.from_numpy(np.stack([rng.permutation(3) for _ in range(count)]))
+    gains = torch.from_numpy(rng.uniform(0.3, 1.2, size=(count, 3, 1, 1)).astype(np.float32))
+    obj = torch.stack([images[k, :3][permutation[k]] for k in range(count)])
+    obj = (obj * gains).clamp(0, 1) * mask
+    context = images[:, 3:] * (1 - mask) + obj
+    mean_colour = obj.sum(dim=(2, 3)) / mask.sum(dim=(2, 3)).clamp_min(1)
+    return torch.cat([obj, context], dim=1), mean_colour
+
+
 def stage_images(leaves: list[str], train_concepts: list[str], config: TrainConfig) -> tuple[list[int], list[int]]:
     """Indices of the training concepts' images (into `leaves`) for stage 1 and for the rounds.
 
@@ -181,7 +222,12 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     dim = config.encoder.dim
     centres = torch.nn.Parameter(torch.randn(len(concepts), dim) * 0.5)
     log_offsets = torch.nn.Parameter(torch.full((len(concepts), dim), -0.5))
-    optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets], lr=config.pretrain.lr,
+    side = config.pretrain.reconstruction_size
+    decoder = torch.nn.Linear(dim, 3 * side * side)
+    colour_head = torch.nn.Linear(dim, 3)
+    extra = list(decoder.parameters()) if config.pretrain.reconstruction else []
+    extra += list(colour_head.parameters()) if config.pretrain.recolour else []
+    optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets, *extra], lr=config.pretrain.lr,
                                  weight_decay=config.pretrain.weight_decay)
     # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
     pos_weight = ((labels.numel() - labels.sum()) / labels.sum().clamp_min(1)).clamp(max=10.0)
@@ -192,10 +238,16 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     for _ in bar:
         batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
         inputs = augment_batch(images[batch], rng) if config.pretrain.augment else images[batch]
-        objects = object_box(encoder(inputs))
+        embedded = encoder(inputs)
         boxes = stack_box(centres, torch.exp(log_offsets))
-        logits = membership_logits(objects, boxes)
+        logits = membership_logits(object_box(embedded), boxes)
         loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
+        if config.pretrain.reconstruction:
+            target = F.adaptive_avg_pool2d(inputs[:, :3], side).flatten(1)  # the masked object's channels
+            loss = loss + config.pretrain.reconstruction * F.mse_loss(decoder(embedded), target)
+        if config.pretrain.recolour:
+            recoloured, mean_colour = recolour_batch(inputs, rng)
+            loss = loss + config.pretrain.recolour * F.mse_loss(colour_head(encoder(recoloured)), mean_colour)
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
