@@ -24,7 +24,10 @@ Two Hi-Viscont choices, each a LearnerConfig switch, measured on house fold 0 wi
     about the parent's members at every step (also those of children not yet inserted), it learned
     to shrink boxes and lost recall on the final memory (affordance recall 52). Off by default:
     hull + margin with root_from_example gives colour 96.4 (89.1), affordance 86.9 (76.3), against
-    93.0 (82.6) and 58.5 (45.7) with the residual and FALCON's root boxes.
+    93.0 (82.6) and 58.5 (45.7) with the residual and FALCON's root boxes. Trained instead on
+    questions about the members of children already taught (rounds.ancestor_positives: taught, as
+    the final memory's ancestors are), it tightens the hull on house fold 0 (session 8: affordance
+    90.8 -> 92.5, precision 85 -> 91) but not on fold 1 (82.0 both): off, pending five folds.
 """
 
 from __future__ import annotations

@@ -15,13 +15,6 @@ data_source: rendered
 images_per_leaf: 80
 workcell_views: 0.5  # as in fast.yaml
 encoder: {backbone: resnet34_narrow, image_size: 48}
-# Session 8, on house folds 0 and 1 with one cached encoder each (tools/learner_variants.py):
-# - recolour: stage 1 also regresses the mean colour of recoloured copies of its crops (training.py);
-#   the encoder had never seen a test colour (fold 0: wood), so wood objects fell inside the orange and
-#   yellow boxes even of an oracle box fit on every training image (F1 ceiling about 93); with it the
-#   oracle reaches 99-100 and Hi-Viscont's colour F1 on fold 0 goes 93.3 -> 96.6, leaves 88.9 -> 91.5.
-# - the ARGNN's learned residual around the hull, trained on questions about taught children only
-#   (rounds.ancestor_positives: taught): fold 0 affordance 87.7 -> 91.6 (precision 82 -> 90).
-learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}, argnn_residual: true}
-pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001, recolour: 10.0}
-rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15, ancestor_positives: taught}
+learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
+pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
+rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
