@@ -217,3 +217,24 @@ def test_stage_one_with_the_colour_auxiliary_trains_and_stays_seeded():
     assert info["final_loss"] == info["final_loss"]  # finite, not NaN
     for a, b in zip(first.state_dict().values(), second.state_dict().values()):
         assert torch.equal(a, b)
+
+
+def test_partial_ancestor_move_goes_that_share_of_the_way_to_the_hull():
+    import pytest
+
+    parent = stack_box(torch.zeros(100), torch.full((100,), 0.1))
+    example = torch.zeros(100)
+    example[0] = 1.0  # far outside the parent in dimension 0 only
+    hull = make_learner("hiviscont", LearnerConfig(hull_margin=0.05))
+    half = make_learner("hiviscont", LearnerConfig(hull_margin=0.05, argnn_move=0.5))
+    assert not any("move" in name for name in hull.state_dict())  # older checkpoints still load
+    with torch.no_grad():
+        full_box = hull.update_ancestor(example, "has_affordance", parent)
+        half_box = half.update_ancestor(example, "has_affordance", parent)
+    full_high, half_high = full_box[0] + full_box[1], half_box[0] + half_box[1]
+    assert torch.isclose(full_high[0], torch.tensor(1.05))
+    assert torch.isclose(half_high[0], torch.tensor(0.1 + 0.5 * 0.95))
+    half_low = half_box[0] - half_box[1]
+    assert torch.all(half_low <= -0.1 + 1e-6) and torch.all(half_high >= 0.1 - 1e-6)  # never shrinks
+    with pytest.raises(ValueError, match="argnn_move"):
+        make_learner("hiviscont", LearnerConfig(argnn_move=0.0))

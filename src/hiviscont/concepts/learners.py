@@ -57,6 +57,10 @@ class LearnerConfig:
     relation_margins: dict = field(default_factory=dict)
     argnn_residual: bool = False  # Hi-Viscont: learned MLP correction of the hull (see module doc)
     root_from_example: bool = True  # Hi-Viscont: a concept without known relatives starts at its example
+    # Hi-Viscont: the share of the way from the old box to the hull that an update moves, learned per
+    # relation type and dimension from this start (1: the hull itself, no parameter). One example
+    # far from its siblings (a test leaf the encoder never saw) stretches a hull in every dimension.
+    argnn_move: float = 1.0
 
 
 def box_features(box: torch.Tensor) -> torch.Tensor:
@@ -131,6 +135,11 @@ class ConceptLearner(nn.Module):
             raise ValueError(f"relation_margins names unknown relation types {sorted(unknown)}")
         starts = torch.tensor([float(config.relation_margins.get(r, config.hull_margin)) for r in RELATION_TYPES])
         self.argnn_relation_log_margin = nn.Parameter(torch.log(starts)[:, None].repeat(1, config.dim))
+        if not 0.0 < config.argnn_move <= 1.0:
+            raise ValueError(f"argnn_move must be in (0, 1], not {config.argnn_move}")
+        if config.argnn_move < 1.0:
+            start = float(torch.logit(torch.tensor(config.argnn_move)))
+            self.argnn_move_logit = nn.Parameter(torch.full((len(RELATION_TYPES), config.dim), start))
         self.box_config = BoxConfig(dim=config.dim)
 
     @property
@@ -179,6 +188,9 @@ class ConceptLearner(nn.Module):
         low, high = box[0] - box[1], box[0] + box[1]
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)
+        if self.config.argnn_move < 1.0:
+            move = torch.sigmoid(self.argnn_move_logit[self._relation_index(relation)])
+            hull_low, hull_high = low + move * (hull_low - low), high + move * (hull_high - high)
         if not self.config.argnn_residual:
             return stack_box((hull_low + hull_high) / 2, (hull_high - hull_low) / 2)
         rel = self.relation_embedding(self._relation_index(relation))

@@ -130,6 +130,8 @@ class TrainConfig:
             del described["pretrain"]["reconstruction"], described["pretrain"]["reconstruction_size"]
         if not described["pretrain"]["recolour"]:
             del described["pretrain"]["recolour"]
+        if described["learner"]["argnn_move"] == 1.0:
+            del described["learner"]["argnn_move"]
         return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 

@@ -1,0 +1,71 @@
+"""Which leaves a non-leaf concept's box wrongly holds, before and after the test concepts arrive.
+
+For one (configuration, domain, fold) it trains the learner as `hiviscont vqa` does (stage-1 encoder
+cached as in tools/learner_variants.py), builds the concept memory twice, with the training concepts
+only and then with the test concepts inserted too, and prints for each asked concept the false
+positives per leaf over all the fold's test images ("n/m": n of the leaf's m test images inside
+the box; * marks a test leaf) and the false negatives.
+
+    python tools/ancestor_false_positives.py CONFIG [--domain house|zoo] [--fold K] \
+        [--model hiviscont|falcon] [--concepts flooring,sheltering,supporting]
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+
+import numpy as np
+import torch
+
+from learner_variants import cached_encoder
+
+from hiviscont.concepts.box import membership_logits, object_box
+from hiviscont.concepts.data import load_domain_data
+from hiviscont.concepts.evaluation import fold_setup
+from hiviscont.concepts.training import build_concept_table, load_config, train_learner
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
+    parser.add_argument("--domain", choices=("house", "zoo"), default="house")
+    parser.add_argument("--fold", type=int, default=0)
+    parser.add_argument("--model", choices=("hiviscont", "falcon"), default="hiviscont")
+    parser.add_argument("--concepts", default="", help="comma-separated (default: every non-leaf concept)")
+    args = parser.parse_args()
+    torch.set_num_threads(1)
+    config = load_config(args.config)
+    data = load_domain_data(args.domain, config.encoder.image_size, config.seed, config.data_source,
+                            config.images_per_leaf, config.workcell_views)
+    graph, fold = data.graph, data.folds[args.fold]
+    setup = fold_setup(data, args.fold, cached_encoder(config, data, args.fold, args.domain), config)
+    learner, _ = train_learner(args.model, setup.train_pool, fold, config, progress=False)
+    asked = args.concepts.split(",") if args.concepts else [c for c in graph.concepts if graph.kind(c) != "leaf"]
+    unknown = sorted(set(asked) - set(graph.concepts))
+    if unknown:
+        raise SystemExit(f"unknown concepts {unknown}")
+    test = set(fold.test_concepts)
+    objects = object_box(setup.test_embeddings)
+    for stage, test_concepts in (("training concepts only", []), ("with the test concepts", fold.test_concepts)):
+        table = build_concept_table(learner, setup.support_pool, graph, fold.train_concepts, test_concepts,
+                                    config.seed + args.fold, config.rounds.hard_inference)
+        print(f"== memory with {stage}")
+        for concept in asked:
+            if concept not in table:
+                print(f"{concept}: not in this memory")
+                continue
+            with torch.no_grad():
+                said = (membership_logits(objects, table[concept][None])[:, 0] > 0).numpy()
+            truth = setup.truth[:, graph.concepts.index(concept)]
+            negatives = collections.Counter(data.test.leaves[i] for i in np.flatnonzero(~truth))
+            wrong = collections.Counter(data.test.leaves[i] for i in np.flatnonzero(said & ~truth))
+            missed = collections.Counter(data.test.leaves[i] for i in np.flatnonzero(~said & truth))
+            mark = lambda leaf: leaf + ("*" if leaf in test else "")  # noqa: E731
+            print(f"{concept}: false positives " + ", ".join(f"{mark(l)} {n}/{negatives[l]}" for l, n in wrong.most_common()))
+            print(f"{' ' * len(concept)}  false negatives " + ", ".join(f"{mark(l)} {n}" for l, n in missed.most_common()))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
