@@ -95,6 +95,14 @@ class RoundsConfig:
             raise ValueError(f"rounds.unseen_images must be in [0, 1), not {self.unseen_images}")
 
 
+# (section of TrainConfig.to_dict() or "" for the top level, field, default) of every field added
+# after memories were first cached; TrainConfig.digest leaves each out at its default
+FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidates", 1),
+                      ("rounds", "ancestor_positives", "all"), ("rounds", "unseen_images", 0.0),
+                      ("pretrain", "reconstruction", 0.0), ("pretrain", "recolour", 0.0),
+                      ("learner", "argnn_move", 1.0))
+
+
 @dataclass(frozen=True)
 class TrainConfig:
     name: str = "fast"
@@ -118,20 +126,13 @@ class TrainConfig:
 
     def digest(self) -> str:
         described = self.to_dict()
-        # memories trained before these fields existed stay cached
-        if not described["workcell_views"]:
-            del described["workcell_views"]
-        if described["memory_support_candidates"] == 1:
-            del described["memory_support_candidates"]
-        for key, default in (("ancestor_positives", "all"), ("unseen_images", 0.0)):
-            if described["rounds"][key] == default:
-                del described["rounds"][key]
-        if not described["pretrain"]["reconstruction"]:
-            del described["pretrain"]["reconstruction"], described["pretrain"]["reconstruction_size"]
-        if not described["pretrain"]["recolour"]:
-            del described["pretrain"]["recolour"]
-        if described["learner"]["argnn_move"] == 1.0:
-            del described["learner"]["argnn_move"]
+        # memories trained before these fields existed stay cached: each is left out at its default
+        for section, key, default in FIELDS_ADDED_LATER:
+            where = described[section] if section else described
+            if where[key] == default:
+                del where[key]
+        if "reconstruction" not in described["pretrain"]:  # its size means nothing without it
+            del described["pretrain"]["reconstruction_size"]
         return hashlib.sha256(json.dumps(described, sort_keys=True).encode()).hexdigest()[:12]
 
 
@@ -183,7 +184,7 @@ def recolour_batch(images: torch.Tensor, rng: np.random.Generator) -> tuple[torc
     mask = (images[:, :3].amax(dim=1, keepdim=True) > 0).float()  # (N, 1, S, S)
     permutation = torch.from_numpy(np.stack([rng.permutation(3) for _ in range(count)]))
     gains = torch.from_numpy(rng.uniform(0.3, 1.2, size=(count, 3, 1, 1)).astype(np.float32))
-    obj = torch.stack([images[k, :3][permutation[k]] for k in range(count)])
+    obj = images[:, :3][torch.arange(count)[:, None], permutation]
     obj = (obj * gains).clamp(0, 1) * mask
     context = images[:, 3:] * (1 - mask) + obj
     mean_colour = obj.sum(dim=(2, 3)) / mask.sum(dim=(2, 3)).clamp_min(1)
@@ -225,10 +226,10 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     centres = torch.nn.Parameter(torch.randn(len(concepts), dim) * 0.5)
     log_offsets = torch.nn.Parameter(torch.full((len(concepts), dim), -0.5))
     side = config.pretrain.reconstruction_size
-    decoder = torch.nn.Linear(dim, 3 * side * side)
-    colour_head = torch.nn.Linear(dim, 3)
-    extra = list(decoder.parameters()) if config.pretrain.reconstruction else []
-    extra += list(colour_head.parameters()) if config.pretrain.recolour else []
+    # the auxiliaries' heads, discarded with the stage-1 boxes
+    decoder = torch.nn.Linear(dim, 3 * side * side) if config.pretrain.reconstruction else None
+    colour_head = torch.nn.Linear(dim, 3) if config.pretrain.recolour else None
+    extra = [p for head in (decoder, colour_head) if head is not None for p in head.parameters()]
     optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets, *extra], lr=config.pretrain.lr,
                                  weight_decay=config.pretrain.weight_decay)
     # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
@@ -244,10 +245,10 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
         boxes = stack_box(centres, torch.exp(log_offsets))
         logits = membership_logits(object_box(embedded), boxes)
         loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
-        if config.pretrain.reconstruction:
+        if decoder is not None:
             target = F.adaptive_avg_pool2d(inputs[:, :3], side).flatten(1)  # the masked object's channels
             loss = loss + config.pretrain.reconstruction * F.mse_loss(decoder(embedded), target)
-        if config.pretrain.recolour:
+        if colour_head is not None:
             recoloured, mean_colour = recolour_batch(inputs, rng)
             loss = loss + config.pretrain.recolour * F.mse_loss(colour_head(encoder(recoloured)), mean_colour)
         optimizer.zero_grad()
