@@ -29,7 +29,10 @@ def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import CameraInfo, JointState
 
-    process = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=0.0",
+    # Paced at real time so that the pick-place below lasts seconds of wall clock on any machine: the busy
+    # refusals and the ground-truth answer during motion are then checked while the arm really moves (unpaced,
+    # a fast CI machine finished the whole motion before the ground-truth call).
+    process = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=1.0",
                          "-p", "image_width:=320", "-p", "image_height:=240")
     import rclpy
 
