@@ -238,3 +238,26 @@ def test_partial_ancestor_move_goes_that_share_of_the_way_to_the_hull():
     assert torch.all(half_low <= -0.1 + 1e-6) and torch.all(half_high >= 0.1 - 1e-6)  # never shrinks
     with pytest.raises(ValueError, match="argnn_move"):
         make_learner("hiviscont", LearnerConfig(argnn_move=0.0))
+
+
+def test_object_colour_statistics_match_hand_computed_values():
+    from hiviscont.concepts.encoder import COLOUR_STATISTICS, EncoderConfig, VisualEncoder, object_colour_statistics
+
+    crop = torch.zeros(1, 6, 2, 2)
+    crop[0, :3, 0, 0] = torch.tensor([1.0, 0.0, 0.0])  # two object pixels; the other two are background
+    crop[0, :3, 1, 1] = torch.tensor([0.5, 0.5, 0.0])
+    crop[0, 3:] = 0.3  # the context channels never count
+    stats = object_colour_statistics(crop)[0]
+    assert stats.shape == (COLOUR_STATISTICS,)
+    assert torch.allclose(stats[0:3], torch.tensor([0.75, 0.25, 0.0]))  # mean RGB
+    assert torch.allclose(stats[3:6], torch.tensor([0.25, 0.25, 0.0]))  # standard deviation
+    assert torch.allclose(stats[6:9], torch.tensor([0.75, 0.25, 0.0]))  # mean chromaticity
+    histogram = stats[9:]
+    # (1, 0, 0) falls in cell (2, 0, 0) = 18, (0.5, 0.5, 0) in (1, 1, 0) = 12 of the 3x3x3 grid
+    assert torch.isclose(histogram[18], torch.tensor(0.5)) and torch.isclose(histogram[12], torch.tensor(0.5))
+    assert torch.isclose(histogram.sum(), torch.tensor(1.0))
+    assert torch.equal(object_colour_statistics(torch.zeros(1, 6, 2, 2)), torch.zeros(1, COLOUR_STATISTICS))
+    encoder = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_statistics=True))
+    assert encoder(torch.rand(2, 6, 16, 16)).shape == (2, 100)
+    plain = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16))
+    assert plain.head.in_features + COLOUR_STATISTICS == encoder.head.in_features

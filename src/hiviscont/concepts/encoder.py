@@ -33,6 +33,33 @@ class EncoderConfig:
     image_size: int = 64
     dim: int = EMBEDDING_DIM
     extra: dict = field(default_factory=dict)
+    # Colour statistics of the masked object (mean and spread of its RGB, its mean chromaticity and a
+    # coarse 3x3x3 RGB histogram) fed to the head beside the backbone's pooled features. A from-scratch
+    # backbone trained by QA on five colours keeps only what tells those five apart, and puts a sixth
+    # it never saw (a test colour) among them; an ImageNet-pretrained one, the paper's, keeps colour.
+    colour_statistics: bool = False
+
+
+HISTOGRAM_BINS = 3  # per channel: 27 RGB cells
+COLOUR_STATISTICS = 3 + 3 + 3 + HISTOGRAM_BINS ** 3
+
+
+def object_colour_statistics(images: torch.Tensor) -> torch.Tensor:
+    """(N, 6, S, S) crops -> (N, COLOUR_STATISTICS): the masked object's (channels 0-2, zero off the
+    object) mean RGB, its RGB standard deviation, mean chromaticity rgb / (r + g + b), and the share of
+    its pixels in each cell of a 3x3x3 RGB grid. A crop without object pixels gives zeros."""
+    obj = images[:, :3]
+    mask = (obj.amax(dim=1) > 0).float()  # (N, S, S)
+    count = mask.sum(dim=(1, 2)).clamp_min(1.0)[:, None]
+    mean = (obj * mask[:, None]).sum(dim=(2, 3)) / count
+    spread = (((obj - mean[:, :, None, None]) ** 2 * mask[:, None]).sum(dim=(2, 3)) / count).sqrt()
+    chroma = obj / obj.sum(dim=1, keepdim=True).clamp_min(1e-3)
+    chromaticity = (chroma * mask[:, None]).sum(dim=(2, 3)) / count
+    cell = (obj.clamp(0, 1 - 1e-6) * HISTOGRAM_BINS).long()  # (N, 3, S, S)
+    index = (cell[:, 0] * HISTOGRAM_BINS + cell[:, 1]) * HISTOGRAM_BINS + cell[:, 2]
+    histogram = torch.zeros(images.shape[0], HISTOGRAM_BINS ** 3, dtype=images.dtype, device=images.device)
+    histogram.scatter_add_(1, index.flatten(1), mask.flatten(1))
+    return torch.cat([mean, spread, chromaticity, histogram / count], dim=1)
 
 
 class VisualEncoder(nn.Module):
@@ -43,7 +70,8 @@ class VisualEncoder(nn.Module):
         spec = BACKBONES[config.backbone]
         self.config = config
         self.backbone = ResNetModel(ResNetConfig(num_channels=6, layer_type="basic", **spec))
-        self.head = nn.Linear(spec["hidden_sizes"][-1], config.dim)
+        statistics = COLOUR_STATISTICS if config.colour_statistics else 0
+        self.head = nn.Linear(spec["hidden_sizes"][-1] + statistics, config.dim)
 
     def forward(self, images: torch.Tensor) -> torch.Tensor:
         """(N, 6, S, S) -> (N, dim) box centres."""
@@ -55,6 +83,8 @@ class VisualEncoder(nn.Module):
             images = nn.functional.interpolate(images, size=(self.config.image_size,) * 2,
                                                mode="bilinear", align_corners=False, antialias=True)
         pooled = self.backbone(pixel_values=images).pooler_output.flatten(1)
+        if self.config.colour_statistics:
+            pooled = torch.cat([pooled, object_colour_statistics(images)], dim=1)
         # tanh keeps centres inside the clamp range without a dead gradient at the boundary
         return CENTRE_LIMIT * 0.5 * torch.tanh(self.head(pooled))
 
