@@ -62,6 +62,7 @@ def main() -> int:
     parser.add_argument("--fold", type=int, default=0)
     parser.add_argument("--variant", action="append", default=[], help="JSON overrides (repeatable)")
     parser.add_argument("--out", default="")
+    parser.add_argument("--per-concept", action="store_true", help="also print each non-leaf concept's P / R")
     args = parser.parse_args()
     torch.set_num_threads(1)
     config = load_config(args.config)
@@ -93,9 +94,12 @@ def main() -> int:
                        if model == "hiviscont" else {})
             seconds = time.perf_counter() - started
             results.append({"variant": variant, "model": model, "groups": summary, "argnn_margins": margins,
-                            "seconds": seconds})
+                            "seconds": seconds, "per_concept": per_concept})
             line = "  ".join(f"{g} {s['f1']:.1f} (P {s['precision']:.0f} / R {s['recall']:.0f})" for g, s in summary.items())
             print(f"{model:9s} {text} [{seconds:.0f} s] {line}" + (f"  margins {margins}" if margins else ""), flush=True)
+            if args.per_concept:
+                print("    " + "  ".join(f"{c} {s['precision']:.0f}/{s['recall']:.0f}" for c, s in per_concept.items()
+                                         if "leaf" not in concept_groups(data, c)), flush=True)
     if args.out:
         Path(args.out).write_text(json.dumps({"config": config.name, "domain": args.domain, "fold": args.fold,
                                               "results": results}, indent=1) + "\n")

@@ -257,7 +257,27 @@ def test_object_colour_statistics_match_hand_computed_values():
     assert torch.isclose(histogram[18], torch.tensor(0.5)) and torch.isclose(histogram[12], torch.tensor(0.5))
     assert torch.isclose(histogram.sum(), torch.tensor(1.0))
     assert torch.equal(object_colour_statistics(torch.zeros(1, 6, 2, 2)), torch.zeros(1, COLOUR_STATISTICS))
-    encoder = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_statistics=True))
+    encoder = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_statistics=1.0))
     assert encoder(torch.rand(2, 6, 16, 16)).shape == (2, 100)
     plain = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16))
     assert plain.head.in_features + COLOUR_STATISTICS == encoder.head.in_features
+
+
+def test_colour_dimensions_read_the_statistics_alone():
+    import pytest
+
+    from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
+
+    torch.manual_seed(0)
+    encoder = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_statistics=1.0,
+                                          colour_dims=20)).eval()
+    crops = torch.rand(2, 6, 16, 16)
+    other_context = crops.clone()
+    other_context[:, 3:] = torch.rand(2, 3, 16, 16)  # the statistics read only the masked object
+    with torch.no_grad():
+        first, second = encoder(crops), encoder(other_context)
+    assert first.shape == (2, 100)
+    assert torch.allclose(first[:, 80:], second[:, 80:])  # colour dimensions: statistics alone
+    assert not torch.allclose(first[:, :80], second[:, :80])  # the rest: the backbone, context included
+    with pytest.raises(ValueError, match="colour_dims"):
+        VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_dims=20))

@@ -37,7 +37,14 @@ class EncoderConfig:
     # coarse 3x3x3 RGB histogram) fed to the head beside the backbone's pooled features. A from-scratch
     # backbone trained by QA on five colours keeps only what tells those five apart, and puts a sixth
     # it never saw (a test colour) among them; an ImageNet-pretrained one, the paper's, keeps colour.
-    colour_statistics: bool = False
+    # The value scales the statistics (0: off): at 1 their share of the head's initial output is small
+    # next to the pooled features', and QA on five colours grows only what tells those five apart.
+    colour_statistics: float = 0.0
+    # With colour statistics: the last `colour_dims` of the box dimensions come from a linear map of the
+    # statistics alone, the others from the backbone's features alone (0: one head over both, every
+    # dimension mixing them). A colour box can then be tight in those dimensions and loose in the
+    # rest, an affordance box the other way round.
+    colour_dims: int = 0
 
 
 HISTOGRAM_BINS = 3  # per channel: 27 RGB cells
@@ -70,11 +77,19 @@ class VisualEncoder(nn.Module):
         spec = BACKBONES[config.backbone]
         self.config = config
         self.backbone = ResNetModel(ResNetConfig(num_channels=6, layer_type="basic", **spec))
-        statistics = COLOUR_STATISTICS if config.colour_statistics else 0
-        self.head = nn.Linear(spec["hidden_sizes"][-1] + statistics, config.dim)
+        if config.colour_statistics < 0:
+            raise ValueError(f"encoder.colour_statistics must be >= 0, not {config.colour_statistics}")
+        if not 0 <= config.colour_dims < config.dim or (config.colour_dims and not config.colour_statistics):
+            raise ValueError(f"encoder.colour_dims must be in [0, {config.dim}) and needs colour_statistics, "
+                             f"not {config.colour_dims}")
+        if config.colour_dims:
+            self.head = nn.Linear(spec["hidden_sizes"][-1], config.dim - config.colour_dims)
+            self.colour_head = nn.Linear(COLOUR_STATISTICS, config.colour_dims)
+        else:
+            statistics = COLOUR_STATISTICS if config.colour_statistics else 0
+            self.head = nn.Linear(spec["hidden_sizes"][-1] + statistics, config.dim)
 
-    def forward(self, images: torch.Tensor) -> torch.Tensor:
-        """(N, 6, S, S) -> (N, dim) box centres."""
+    def _resized(self, images: torch.Tensor) -> torch.Tensor:
         if images.ndim != 4 or images.shape[1] != 6:
             raise ValueError(f"encoder input must be (N, 6, S, S), got {tuple(images.shape)}")
         if images.shape[-1] != self.config.image_size or images.shape[-2] != self.config.image_size:
@@ -82,9 +97,22 @@ class VisualEncoder(nn.Module):
             # plain bilinear subsampling of a larger crop (perception cuts 64 px) aliases the stripes
             images = nn.functional.interpolate(images, size=(self.config.image_size,) * 2,
                                                mode="bilinear", align_corners=False, antialias=True)
-        pooled = self.backbone(pixel_values=images).pooler_output.flatten(1)
+        return images
+
+    def forward(self, images: torch.Tensor, backbone_images: torch.Tensor | None = None) -> torch.Tensor:
+        """(N, 6, S, S) -> (N, dim) box centres.
+
+        `backbone_images` (training only): what the backbone sees instead of `images`, which then feed
+        only the colour statistics (stage 1 shows the backbone recoloured crops, see training.py)."""
+        images = self._resized(images)
+        seen = images if backbone_images is None else self._resized(backbone_images)
+        pooled = self.backbone(pixel_values=seen).pooler_output.flatten(1)
         if self.config.colour_statistics:
-            pooled = torch.cat([pooled, object_colour_statistics(images)], dim=1)
+            statistics = self.config.colour_statistics * object_colour_statistics(images)
+            if self.config.colour_dims:
+                centre = torch.cat([self.head(pooled), self.colour_head(statistics)], dim=1)
+                return CENTRE_LIMIT * 0.5 * torch.tanh(centre)
+            pooled = torch.cat([pooled, statistics], dim=1)
         # tanh keeps centres inside the clamp range without a dead gradient at the boundary
         return CENTRE_LIMIT * 0.5 * torch.tanh(self.head(pooled))
 

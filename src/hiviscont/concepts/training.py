@@ -52,6 +52,11 @@ class PretrainConfig:
     # the box centre regresses the object's mean colour. The encoder then places colours it was never
     # asked about (a test colour) apart from those it was, as a pretrained encoder would.
     recolour: float = 0.0
+    # With encoder.colour_statistics: the backbone sees every stage-1 crop recoloured (recolour_batch)
+    # while the colour statistics come from the true crop, so colour reaches the box centre through
+    # the statistics alone and the backbone learns shape. A colour it never saw then leaves an
+    # object's shape features where its siblings' are, instead of off in every dimension.
+    recolour_backbone: bool = False
 
     def __post_init__(self) -> None:
         if self.reconstruction < 0:
@@ -100,7 +105,8 @@ class RoundsConfig:
 FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidates", 1),
                       ("rounds", "ancestor_positives", "all"), ("rounds", "unseen_images", 0.0),
                       ("pretrain", "reconstruction", 0.0), ("pretrain", "recolour", 0.0),
-                      ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", False))
+                      ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0), ("encoder", "colour_dims", 0),
+                      ("pretrain", "recolour_backbone", False))
 
 
 @dataclass(frozen=True)
@@ -216,6 +222,8 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded,
     and the share kept for the rounds, stage_images)."""
     rng = seed_everything(config.seed)
+    if config.pretrain.recolour_backbone and not config.encoder.colour_statistics:
+        raise ValueError("pretrain.recolour_backbone needs encoder.colour_statistics: nothing else would carry colour")
     graph = data.graph
     concepts = fold.train_concepts
     keep, _ = stage_images(data.train.leaves, concepts, config)
@@ -241,7 +249,7 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     for _ in bar:
         batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
         inputs = augment_batch(images[batch], rng) if config.pretrain.augment else images[batch]
-        embedded = encoder(inputs)
+        embedded = encoder(inputs, recolour_batch(inputs, rng)[0] if config.pretrain.recolour_backbone else None)
         boxes = stack_box(centres, torch.exp(log_offsets))
         logits = membership_logits(object_box(embedded), boxes)
         loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
