@@ -14,7 +14,11 @@ seed: 0
 data_source: rendered
 images_per_leaf: 80
 workcell_views: 0.5  # as in fast.yaml
-encoder: {backbone: resnet34_narrow, image_size: 48}
+# Colour statistics of the masked object (encoder.py) beside the backbone's features, scaled by 1.75:
+# a from-scratch backbone trained on five colours puts a sixth among them, an ImageNet-pretrained one
+# (the paper's) keeps colour. 1.75 was chosen on house folds 0 and 1 among 1, 1.75, 2.5 and 5
+# (src/hiviscont/concepts/results/README.md, session 9): larger weights cost objects.
+encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75}
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
