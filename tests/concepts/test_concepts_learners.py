@@ -281,3 +281,23 @@ def test_colour_dimensions_read_the_statistics_alone():
     assert not torch.allclose(first[:, :80], second[:, :80])  # the rest: the backbone, context included
     with pytest.raises(ValueError, match="colour_dims"):
         VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_dims=20))
+
+
+def test_stage_one_with_a_recoloured_backbone_needs_and_uses_the_colour_statistics():
+    from dataclasses import replace
+
+    import pytest
+
+    from hiviscont.concepts.data import load_domain_data
+    from hiviscont.concepts.training import load_config, pretrain_encoder
+
+    torch.set_num_threads(1)
+    base = replace(load_config("tiny"), data_source="synthetic")
+    data = load_domain_data("house", base.encoder.image_size, base.seed, "synthetic")
+    alone = replace(base, pretrain=replace(base.pretrain, iterations=5, recolour_backbone=True))
+    with pytest.raises(ValueError, match="colour_statistics"):
+        pretrain_encoder(data, data.folds[0], alone, progress=False)
+    config = replace(alone, encoder=replace(base.encoder, colour_statistics=1.0))
+    encoder, info = pretrain_encoder(data, data.folds[0], config, progress=False)
+    assert info["final_loss"] == info["final_loss"]
+    assert config.digest() not in (base.digest(), replace(base, encoder=config.encoder).digest())

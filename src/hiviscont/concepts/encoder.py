@@ -3,6 +3,7 @@
 Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet34_narrow` keeps its
 depth at a quarter of its width (the `paper` configuration on this 2-core machine); `resnet10_small`
 (one basic block per stage, narrow) is the choice for the demo, and `resnet10_tiny` for tests.
+`colour_statistics` adds fixed colour features of the masked object to the head's input (`paper`).
 Input: hiviscont.perception.crops.CropPair.six_channel() arrays, (6, S, S) float in [0, 1].
 """
 
