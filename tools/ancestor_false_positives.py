@@ -18,28 +18,20 @@ import collections
 import numpy as np
 import torch
 
-from learner_variants import cached_encoder
+from learner_variants import add_fold_arguments, load_fold
 
 from hiviscont.concepts.box import membership_logits, object_box
-from hiviscont.concepts.data import load_domain_data
-from hiviscont.concepts.evaluation import fold_setup
-from hiviscont.concepts.training import build_concept_table, load_config, train_learner
+from hiviscont.concepts.training import build_concept_table, train_learner
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
-    parser.add_argument("--domain", choices=("house", "zoo"), default="house")
-    parser.add_argument("--fold", type=int, default=0)
+    add_fold_arguments(parser)
     parser.add_argument("--model", choices=("hiviscont", "falcon"), default="hiviscont")
     parser.add_argument("--concepts", default="", help="comma-separated (default: every non-leaf concept)")
     args = parser.parse_args()
-    torch.set_num_threads(1)
-    config = load_config(args.config)
-    data = load_domain_data(args.domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf, config.workcell_views)
+    config, data, setup = load_fold(args)
     graph, fold = data.graph, data.folds[args.fold]
-    setup = fold_setup(data, args.fold, cached_encoder(config, data, args.fold, args.domain), config)
     learner, _ = train_learner(args.model, setup.train_pool, fold, config, progress=False)
     asked = args.concepts.split(",") if args.concepts else [c for c in graph.concepts if graph.kind(c) != "leaf"]
     unknown = sorted(set(asked) - set(graph.concepts))

@@ -29,11 +29,11 @@ import numpy as np
 import torch
 from safetensors.torch import load_file, save_file
 
-from hiviscont.concepts.data import load_domain_data
+from hiviscont.concepts.data import DomainData, load_domain_data
 from hiviscont.concepts.encoder import VisualEncoder
-from hiviscont.concepts.evaluation import concept_groups, fold_setup, score_learner
+from hiviscont.concepts.evaluation import FoldSetup, concept_groups, fold_setup, score_learner
 from hiviscont.concepts.graph import RELATION_TYPES
-from hiviscont.concepts.training import load_config, pretrain_encoder, train_learner
+from hiviscont.concepts.training import TrainConfig, load_config, pretrain_encoder, train_learner
 from hiviscont.paths import data_dir
 
 STAGE_ONE_FIELDS = ("unseen_images",)  # rounds fields that change what stage 1 sees
@@ -55,22 +55,33 @@ def cached_encoder(config, data, fold_index: int, domain: str) -> VisualEncoder:
     return encoder.eval()
 
 
-def main() -> int:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+def add_fold_arguments(parser: argparse.ArgumentParser) -> None:
+    """CONFIG, --domain and --fold: what load_fold reads."""
     parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
     parser.add_argument("--domain", choices=("house", "zoo"), default="house")
     parser.add_argument("--fold", type=int, default=0)
-    parser.add_argument("--variant", action="append", default=[], help="JSON overrides (repeatable)")
-    parser.add_argument("--out", default="")
-    parser.add_argument("--per-concept", action="store_true", help="also print each non-leaf concept's P / R")
-    args = parser.parse_args()
+
+
+def load_fold(args: argparse.Namespace) -> tuple[TrainConfig, DomainData, FoldSetup]:
+    """The configuration, the domain's data and the fold's setup on its cached stage-1 encoder (one
+    torch thread, as the five-fold runs)."""
     torch.set_num_threads(1)
     config = load_config(args.config)
     data = load_domain_data(args.domain, config.encoder.image_size, config.seed, config.data_source,
                             config.images_per_leaf, config.workcell_views)
-    fold = data.folds[args.fold]
     encoder = cached_encoder(config, data, args.fold, args.domain)
-    setup = fold_setup(data, args.fold, encoder, config)
+    return config, data, fold_setup(data, args.fold, encoder, config)
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    add_fold_arguments(parser)
+    parser.add_argument("--variant", action="append", default=[], help="JSON overrides (repeatable)")
+    parser.add_argument("--out", default="")
+    parser.add_argument("--per-concept", action="store_true", help="also print each non-leaf concept's P / R")
+    args = parser.parse_args()
+    config, data, setup = load_fold(args)
+    fold = data.folds[args.fold]
     results = []
     for text in args.variant or ["{}"]:
         variant = json.loads(text)

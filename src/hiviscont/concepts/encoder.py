@@ -39,7 +39,7 @@ class EncoderConfig:
     # backbone trained by QA on five colours keeps only what tells those five apart, and puts a sixth
     # it never saw (a test colour) among them; an ImageNet-pretrained one, the paper's, keeps colour.
     # The value scales the statistics (0: off): at 1 their share of the head's initial output is small
-    # next to the pooled features', and QA on five colours grows only what tells those five apart.
+    # next to the pooled features'.
     colour_statistics: float = 0.0
     # With colour statistics: the last `colour_dims` of the box dimensions come from a linear map of the
     # statistics alone, the others from the backbone's features alone (0: one head over both, every
@@ -108,14 +108,16 @@ class VisualEncoder(nn.Module):
         images = self._resized(images)
         seen = images if backbone_images is None else self._resized(backbone_images)
         pooled = self.backbone(pixel_values=seen).pooler_output.flatten(1)
-        if self.config.colour_statistics:
+        if not self.config.colour_statistics:
+            centre = self.head(pooled)
+        else:
             statistics = self.config.colour_statistics * object_colour_statistics(images)
             if self.config.colour_dims:
                 centre = torch.cat([self.head(pooled), self.colour_head(statistics)], dim=1)
-                return CENTRE_LIMIT * 0.5 * torch.tanh(centre)
-            pooled = torch.cat([pooled, statistics], dim=1)
+            else:
+                centre = self.head(torch.cat([pooled, statistics], dim=1))
         # tanh keeps centres inside the clamp range without a dead gradient at the boundary
-        return CENTRE_LIMIT * 0.5 * torch.tanh(self.head(pooled))
+        return CENTRE_LIMIT * 0.5 * torch.tanh(centre)
 
     def parameter_count(self) -> int:
         return sum(p.numel() for p in self.parameters())

@@ -105,8 +105,8 @@ class RoundsConfig:
 FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidates", 1),
                       ("rounds", "ancestor_positives", "all"), ("rounds", "unseen_images", 0.0),
                       ("pretrain", "reconstruction", 0.0), ("pretrain", "recolour", 0.0),
-                      ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0), ("encoder", "colour_dims", 0),
-                      ("pretrain", "recolour_backbone", False))
+                      ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0),
+                      ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False))
 
 
 @dataclass(frozen=True)
