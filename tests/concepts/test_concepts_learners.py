@@ -301,3 +301,56 @@ def test_stage_one_with_a_recoloured_backbone_needs_and_uses_the_colour_statisti
     encoder, info = pretrain_encoder(data, data.folds[0], config, progress=False)
     assert info["final_loss"] == info["final_loss"]
     assert config.digest() not in (base.digest(), replace(base, encoder=config.encoder).digest())
+
+
+def test_stage_one_ancestor_hulls_span_exactly_the_training_leaves_below_each_concept():
+    """pretrain.ancestor_hulls: a non-leaf concept's stage-1 box is the hull of the boxes of the
+    training leaves below it (through every level of is_a); leaves and childless concepts keep theirs."""
+    from hiviscont.concepts.box import corners
+    from hiviscont.concepts.graph import ConceptGraph
+    from hiviscont.concepts.training import descendant_leaf_rows, hull_boxes
+
+    graph = ConceptGraph("toy", ["animal", "cat", "dog", "bird", "stone"],
+                         {"animal": [], "bird": [("is_a", "animal")], "cat": [("is_a", "animal")],
+                          "dog": [("is_a", "animal")], "stone": []},
+                         ["cat", "dog", "stone"], {})
+    graph.relations["cat"].append(("is_a", "bird"))  # a second level: cat -> bird -> animal
+    concepts = ["animal", "cat", "dog", "stone", "bird"]
+    rows = descendant_leaf_rows(graph, concepts)
+    assert rows == {0: [1, 2], 4: [1]}
+    assert descendant_leaf_rows(graph, ["animal", "stone"]) == {}  # no training leaf below: its own box
+    boxes = stack_box(torch.tensor([[9.0, 9.0], [0.0, 1.0], [2.0, -1.0], [3.0, 3.0], [5.0, 5.0]]),
+                      torch.tensor([[0.1, 0.1], [0.5, 0.2], [0.3, 0.4], [0.2, 0.2], [0.1, 0.1]]))
+    out = hull_boxes(boxes, rows)
+    low, high = corners(out)
+    assert torch.allclose(low[0], torch.tensor([-0.5, -1.4])) and torch.allclose(high[0], torch.tensor([2.3, 1.2]))
+    assert torch.allclose(out[4], boxes[1])  # a hull of one leaf is that leaf's box
+    assert torch.equal(out[1:4], boxes[1:4])
+    centres = boxes[:, 0].clone().requires_grad_(True)
+    hull_boxes(stack_box(centres, boxes[:, 1]), rows)[0].sum().backward()
+    assert centres.grad[1].abs().sum() > 0 and centres.grad[0].abs().sum() == 0  # gradient reaches the leaves
+    points = torch.tensor([[0.0, 0.0], [1.0, -2.0], [3.0, 0.5], [0.0, 0.0], [0.0, 0.0]])
+    low, high = corners(hull_boxes(boxes, rows, points, torch.tensor([0.1, 0.2])))
+    assert torch.allclose(low[0], torch.tensor([0.9, -2.2])) and torch.allclose(high[0], torch.tensor([3.1, 0.7]))
+
+
+def test_stage_one_with_example_hulls_trains_stays_seeded_and_validates_its_mode():
+    from dataclasses import replace
+
+    import pytest
+
+    from hiviscont.concepts.data import load_domain_data
+    from hiviscont.concepts.training import PretrainConfig, load_config, pretrain_encoder
+
+    with pytest.raises(ValueError, match="ancestor_hulls"):
+        PretrainConfig(ancestor_hulls="yes")
+    torch.set_num_threads(1)
+    base = replace(load_config("tiny"), data_source="synthetic")
+    config = replace(base, pretrain=replace(base.pretrain, iterations=15, ancestor_hulls="examples"))
+    assert config.digest() != base.digest()
+    data = load_domain_data("house", config.encoder.image_size, config.seed, "synthetic")
+    first, info = pretrain_encoder(data, data.folds[0], config, progress=False)
+    second, _ = pretrain_encoder(data, data.folds[0], config, progress=False)
+    assert info["final_loss"] == info["final_loss"]
+    for a, b in zip(first.state_dict().values(), second.state_dict().values()):
+        assert torch.equal(a, b)

@@ -24,7 +24,7 @@ import torch.nn.functional as F
 import yaml
 from tqdm import tqdm
 
-from hiviscont.concepts.box import membership_logits, object_box, stack_box
+from hiviscont.concepts.box import OBJECT_OFFSET, BoxConfig, corners, membership_logits, object_box, stack_box
 from hiviscont.concepts.data import IMAGES_PER_LEAF, DomainData, Fold
 from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
 from hiviscont.concepts.graph import ConceptGraph
@@ -57,12 +57,27 @@ class PretrainConfig:
     # the statistics alone and the backbone learns shape. A colour it never saw then leaves an
     # object's shape features where its siblings' are, instead of off in every dimension.
     recolour_backbone: bool = False
+    # A non-leaf concept's stage-1 box as a hull, not a free box: "leaf_boxes", the hull of its
+    # training leaves' boxes; "examples", the hull of one recent embedding (detached) of each of its
+    # training leaves grown by a learned margin, the way the memory builds it (the ARGNN: one example
+    # per child). Why: an encoder trained to answer through free boxes can leave non-members inside
+    # such a hull (a curve block inside the hull of short blocks and tiles, all of one footprint).
+    ancestor_hulls: str = "off"
+    # Half-width of the object boxes stage 1 answers with (evaluation and the memory use
+    # box.OBJECT_OFFSET, 0.01). Wider, an object near a box's side is only partly inside it, so the
+    # encoder is trained to keep members that far inside their concepts and non-members that far
+    # out: a margin the one-shot hulls of the memory then have to spare.
+    object_offset: float = OBJECT_OFFSET
 
     def __post_init__(self) -> None:
         if self.reconstruction < 0:
             raise ValueError(f"pretrain.reconstruction must be >= 0, not {self.reconstruction}")
         if self.recolour < 0:
             raise ValueError(f"pretrain.recolour must be >= 0, not {self.recolour}")
+        if not 0.0 < self.object_offset <= 1.0:
+            raise ValueError(f"pretrain.object_offset must be in (0, 1], not {self.object_offset}")
+        if self.ancestor_hulls not in ("off", "leaf_boxes", "examples"):
+            raise ValueError(f"pretrain.ancestor_hulls must be off, leaf_boxes or examples, not {self.ancestor_hulls!r}")
         if self.reconstruction_size < 1:
             raise ValueError(f"pretrain.reconstruction_size must be >= 1, not {self.reconstruction_size}")
 
@@ -106,7 +121,9 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("rounds", "ancestor_positives", "all"), ("rounds", "unseen_images", 0.0),
                       ("pretrain", "reconstruction", 0.0), ("pretrain", "recolour", 0.0),
                       ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0),
-                      ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False))
+                      ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False),
+                      ("pretrain", "ancestor_hulls", "off"),
+                      ("pretrain", "object_offset", OBJECT_OFFSET))
 
 
 @dataclass(frozen=True)
@@ -217,6 +234,33 @@ def stage_images(leaves: list[str], train_concepts: list[str], config: TrainConf
     return [i for i in keep if i not in unseen], [i for i in keep if i in unseen]
 
 
+def descendant_leaf_rows(graph: ConceptGraph, concepts: list[str]) -> dict[int, list[int]]:
+    """Row of every non-leaf concept in `concepts` -> rows of the leaves in `concepts` below it
+    (non-leaf concepts without such a leaf are left out: they keep a box of their own)."""
+    leaf_rows = [(j, graph.ancestors(c)) for j, c in enumerate(concepts) if graph.is_leaf(c)]
+    rows = {}
+    for i, concept in enumerate(concepts):
+        if not graph.is_leaf(concept):
+            below = [j for j, ancestors in leaf_rows if concept in ancestors]
+            if below:
+                rows[i] = below
+    return rows
+
+
+def hull_boxes(boxes: torch.Tensor, hull_rows: dict[int, list[int]], points: torch.Tensor | None = None,
+               margin: torch.Tensor | None = None) -> torch.Tensor:
+    """(M, 2, D) boxes with each row of `hull_rows` replaced by the hull of the boxes of the rows it
+    lists or, with `points` (M, D) and `margin` (D,), by the hull of those rows' points grown by it."""
+    if not hull_rows:
+        return boxes
+    low, high = corners(boxes) if points is None else (points - margin, points + margin)
+    rows = list(boxes.unbind(0))
+    for row, below in hull_rows.items():
+        hull_low, hull_high = low[below].amin(dim=0), high[below].amax(dim=0)
+        rows[row] = stack_box((hull_low + hull_high) / 2, (hull_high - hull_low) / 2)
+    return torch.stack(rows)
+
+
 def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress: bool = True
                      ) -> tuple[VisualEncoder, dict]:
     """Stage 1: QA pre-training of the encoder on training concepts (test concepts' images excluded,
@@ -238,10 +282,25 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     decoder = torch.nn.Linear(dim, 3 * side * side) if config.pretrain.reconstruction else None
     colour_head = torch.nn.Linear(dim, 3) if config.pretrain.recolour else None
     extra = [p for head in (decoder, colour_head) if head is not None for p in head.parameters()]
+    hulls = config.pretrain.ancestor_hulls
+    hull_rows = descendant_leaf_rows(graph, concepts) if hulls != "off" else {}
+    bank = hull_log_margin = None
+    if hulls == "examples":
+        # one embedding per training leaf, refreshed from every batch; a first one from the untrained encoder
+        image_rows = torch.tensor([concepts.index(data.train.leaves[i]) for i in keep])
+        bank = torch.zeros(len(concepts), dim)
+        encoder.eval()
+        with torch.no_grad():
+            for row in sorted(set(image_rows.tolist())):
+                pick = int(rng.choice(np.flatnonzero(image_rows.numpy() == row)))
+                bank[row] = encoder(images[pick:pick + 1])[0]
+        hull_log_margin = torch.nn.Parameter(torch.full((dim,), float(np.log(0.1))))
+        extra.append(hull_log_margin)
     optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets, *extra], lr=config.pretrain.lr,
                                  weight_decay=config.pretrain.weight_decay)
     # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
     pos_weight = ((labels.numel() - labels.sum()) / labels.sum().clamp_min(1)).clamp(max=10.0)
+    object_config = BoxConfig(dim=dim, object_offset=config.pretrain.object_offset)
     encoder.train()
     history = []
     bar = tqdm(range(config.pretrain.iterations), desc=f"pretrain[{config.name}]", disable=not progress)
@@ -250,8 +309,9 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
         batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
         inputs = augment_batch(images[batch], rng) if config.pretrain.augment else images[batch]
         embedded = encoder(inputs, recolour_batch(inputs, rng)[0] if config.pretrain.recolour_backbone else None)
-        boxes = stack_box(centres, torch.exp(log_offsets))
-        logits = membership_logits(object_box(embedded), boxes)
+        boxes = hull_boxes(stack_box(centres, torch.exp(log_offsets)), hull_rows, bank,
+                           None if hull_log_margin is None else torch.exp(hull_log_margin))
+        logits = membership_logits(object_box(embedded, object_config), boxes)
         loss = F.binary_cross_entropy_with_logits(logits, labels[batch], pos_weight=pos_weight)
         if decoder is not None:
             target = F.adaptive_avg_pool2d(inputs[:, :3], side).flatten(1)  # the masked object's channels
@@ -262,6 +322,8 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
+        if bank is not None:
+            bank[image_rows[batch]] = embedded.detach()
         accuracy = float(((logits > 0).float() == labels[batch]).float().mean())
         history.append((loss.item(), accuracy))
         bar.set_postfix(loss=f"{loss.item():.3f}", acc=f"{accuracy:.3f}")
