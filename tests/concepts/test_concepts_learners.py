@@ -344,6 +344,8 @@ def test_stage_one_with_example_hulls_trains_stays_seeded_and_validates_its_mode
 
     with pytest.raises(ValueError, match="ancestor_hulls"):
         PretrainConfig(ancestor_hulls="yes")
+    with pytest.raises(ValueError, match="object_offset"):
+        PretrainConfig(object_offset=0.0)
     torch.set_num_threads(1)
     base = replace(load_config("tiny"), data_source="synthetic")
     config = replace(base, pretrain=replace(base.pretrain, iterations=15, ancestor_hulls="examples"))
@@ -354,3 +356,33 @@ def test_stage_one_with_example_hulls_trains_stays_seeded_and_validates_its_mode
     assert info["final_loss"] == info["final_loss"]
     for a, b in zip(first.state_dict().values(), second.state_dict().values()):
         assert torch.equal(a, b)
+
+
+def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
+    """argnn_margin_decay: a root concept's box is the hull of its examples grown by the relation's
+    margin x (4 / n)^g; each update takes the old margin off before adding the new one."""
+    from hiviscont.concepts.box import corners
+    from hiviscont.concepts.learners import examples_absorbed
+
+    relations = {"green": [], "green_block": [("has_color", "green")], "green_tile": [("has_color", "green")],
+                 "blue_block": [("has_color", "blue")]}
+    assert examples_absorbed("green", relations, {"green"}) == 1
+    assert examples_absorbed("green", relations, {"green", "green_block", "blue_block"}) == 2
+    assert examples_absorbed("green_block", relations, {"green", "green_block"}) == 0  # not a root
+
+    config = LearnerConfig(dim=2, relation_margins={"has_color": 0.1}, argnn_margin_decay=1.0)
+    learner = make_learner("hiviscont", config)
+    x0, x1, x2 = torch.tensor([0.0, 0.0]), torch.tensor([1.0, -0.5]), torch.tensor([0.5, 0.5])
+    with torch.no_grad():
+        root = learner.new_concept(x0, [])
+        assert torch.allclose(root[1], torch.full((2,), 0.15))  # the root margin (hull_margin)
+        two = learner.update_ancestor(x1, "has_color", root, absorbed=1)
+        low, high = corners(two)  # hull of x0, x1 grown by 0.1 * 4 / 2
+        assert torch.allclose(low, torch.tensor([-0.2, -0.7])) and torch.allclose(high, torch.tensor([1.2, 0.2]))
+        three = learner.update_ancestor(x2, "has_color", two, absorbed=2)
+        low, high = corners(three)  # hull of x0, x1, x2 grown by 0.1 * 4 / 3: tighter than `two` where x2 is inside
+        m = 0.1 * 4 / 3
+        assert torch.allclose(low, torch.tensor([-m, -0.5 - m])) and torch.allclose(high, torch.tensor([1 + m, 0.5 + m]))
+        plain = make_learner("hiviscont", LearnerConfig(dim=2, relation_margins={"has_color": 0.1}))
+        low, high = corners(plain.update_ancestor(x2, "has_color", two, absorbed=2))  # off: the box only grows
+        assert torch.allclose(low, torch.tensor([-0.2, -0.7])) and torch.allclose(high, torch.tensor([1.2, 0.6]))

@@ -43,6 +43,18 @@ from hiviscont.concepts.box import (EMBEDDING_DIM, MAX_OFFSET, MIN_OFFSET, log_c
 from hiviscont.concepts.graph import RELATION_TYPES
 
 MODEL_NAMES = ("hiviscont", "falcon")
+# examples at which a count-dependent ARGNN margin equals the relation's learned margin
+MARGIN_REFERENCE = 4
+
+
+def examples_absorbed(concept: str, relations: dict[str, list[tuple[str, str]]], present: set[str]) -> int:
+    """How many examples a Hi-Viscont box of `concept` is the hull of, for a concept that began at
+    its own example (it has no relations of its own): that one plus one per present concept related
+    to it. 0 for any other concept (its box came from the one-shot learner, not from examples)."""
+    if relations.get(concept):
+        return 0
+    return 1 + sum(1 for other in present if other != concept
+                   and any(target == concept for _, target in relations.get(other, [])))
 
 
 @dataclass(frozen=True)
@@ -61,6 +73,13 @@ class LearnerConfig:
     # relation type and dimension from this start (1: the hull itself, no parameter). One example
     # far from its siblings (a test leaf the encoder never saw) stretches a hull in every dimension.
     argnn_move: float = 1.0
+    # Hi-Viscont: a concept that began at its own example is a hull of examples; with this exponent
+    # g > 0 its margin after n examples is the relation's margin times (MARGIN_REFERENCE / n)^g, and an
+    # update re-derives the hull from the box (the old margin taken off) before growing it by the new
+    # one. Few examples (a roof's four curve blocks) leave much of the members' spread uncovered, many
+    # (fifteen pillars and walls) little: one margin for both is too tight for the one or too wide
+    # for the other. 0: one margin whatever the count.
+    argnn_margin_decay: float = 0.0
 
 
 def box_features(box: torch.Tensor) -> torch.Tensor:
@@ -180,12 +199,33 @@ class ConceptLearner(nn.Module):
         weights = torch.softmax(score / self.config.weight_temperature, dim=0)
         return features_to_box((weights[:, None] * box_features(boxes)).sum(dim=0))
 
-    def update_ancestor(self, example_centre: torch.Tensor, relation: str, box: torch.Tensor) -> torch.Tensor:
-        """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`."""
+    def margin_after(self, relation: str, examples: int) -> torch.Tensor:
+        """The ARGNN margin (D,) of a hull of `examples` examples along `relation` (argnn_margin_decay);
+        a hull of one, a concept's own example, has the root margin."""
+        if examples == 1 and self.config.root_from_example:
+            return torch.exp(self.argnn_log_margin)
+        margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
+        if self.config.argnn_margin_decay and examples > 0:
+            margin = margin * (MARGIN_REFERENCE / examples) ** self.config.argnn_margin_decay
+        return margin
+
+    def update_ancestor(self, example_centre: torch.Tensor, relation: str, box: torch.Tensor,
+                        absorbed: int = 0) -> torch.Tensor:
+        """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`.
+
+        `absorbed`: how many examples `box` is the hull of (examples_absorbed; 0: unknown, or a box
+        from the one-shot learner); used only with argnn_margin_decay."""
         if not self.ancestor_update:
             return box
-        margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
         low, high = box[0] - box[1], box[0] + box[1]
+        if self.config.argnn_margin_decay and absorbed > 0 and self.config.root_from_example:
+            old = self.margin_after(relation, absorbed)
+            margin = self.margin_after(relation, absorbed + 1)
+            # the hull of the examples (the old margin taken off), grown by the new margin
+            half = (box[1] - old).clamp_min(0.0) + margin
+            low, high = box[0] - half, box[0] + half
+        else:
+            margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)
         if self.config.argnn_move < 1.0:

@@ -18,6 +18,7 @@ import torch
 from hiviscont.concepts.box import membership_probabilities, object_box
 from hiviscont.concepts.executor import (ProgramExecutor, normalise_name, parse_description_relations,
                                          parse_question)
+from hiviscont.concepts.learners import examples_absorbed
 from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.training import load_model
@@ -143,9 +144,11 @@ class ConceptService:
                 box = self.learner.new_concept(example, [(r, self.memory.boxes[c]) for r, c in relations], hard=True)
                 updated = {}
                 if self.learner.ancestor_update:
+                    known_relations = {n: list(r.relations) for n, r in self.memory.records.items() if n != concept}
                     for relation, other in relations:
+                        absorbed = examples_absorbed(other, known_relations, set(known_relations))
                         updated[other] = self.learner.update_ancestor(example, relation,
-                                                                      updated.get(other, self.memory.boxes[other]))
+                                                                      updated.get(other, self.memory.boxes[other]), absorbed)
             candidate = self.memory.copy()
             kind_type = "object" if self.memory.domain == "house" else "leaf"
             candidate.records[concept] = ConceptRecord(concept, "leaf", kind_type, relations, taught_in_session=True)

@@ -28,7 +28,7 @@ from hiviscont.concepts.box import OBJECT_OFFSET, BoxConfig, corners, membership
 from hiviscont.concepts.data import IMAGES_PER_LEAF, DomainData, Fold
 from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
 from hiviscont.concepts.graph import ConceptGraph
-from hiviscont.concepts.learners import ConceptLearner, LearnerConfig, make_learner
+from hiviscont.concepts.learners import ConceptLearner, LearnerConfig, examples_absorbed, make_learner
 
 CONFIG_DIR = Path(__file__).resolve().parent / "configs"
 
@@ -123,7 +123,8 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0),
                       ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False),
                       ("pretrain", "ancestor_hulls", "off"),
-                      ("pretrain", "object_offset", OBJECT_OFFSET))
+                      ("pretrain", "object_offset", OBJECT_OFFSET),
+                      ("learner", "argnn_margin_decay", 0.0))
 
 
 @dataclass(frozen=True)
@@ -396,7 +397,8 @@ def insert_concept(learner: ConceptLearner, table: dict[str, torch.Tensor], conc
     validated = [(concept, box)]
     for rel, other in related:
         if learner.ancestor_update:
-            updated = learner.update_ancestor(example, rel, table[other])
+            updated = learner.update_ancestor(example, rel, table[other],
+                                              examples_absorbed(other, graph.relations, set(table)))
             validated.append((other, updated))
             table[other] = updated.detach()
     table[concept] = box.detach()
