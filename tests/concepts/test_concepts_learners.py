@@ -359,8 +359,10 @@ def test_stage_one_with_example_hulls_trains_stays_seeded_and_validates_its_mode
 
 
 def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
-    """argnn_margin_decay: a root concept's box is the hull of its examples grown by the relation's
+    """relation_margin_decays: a root concept's box is the hull of its examples grown by the relation's
     margin x (4 / n)^g; each update takes the old margin off before adding the new one."""
+    import pytest
+
     from hiviscont.concepts.box import corners
     from hiviscont.concepts.learners import examples_absorbed
 
@@ -370,7 +372,7 @@ def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
     assert examples_absorbed("green", relations, {"green", "green_block", "blue_block"}) == 2
     assert examples_absorbed("green_block", relations, {"green", "green_block"}) == 0  # not a root
 
-    config = LearnerConfig(dim=2, relation_margins={"has_color": 0.1}, argnn_margin_decay=1.0)
+    config = LearnerConfig(dim=2, relation_margins={"has_color": 0.1}, relation_margin_decays={"has_color": 1.0})
     learner = make_learner("hiviscont", config)
     x0, x1, x2 = torch.tensor([0.0, 0.0]), torch.tensor([1.0, -0.5]), torch.tensor([0.5, 0.5])
     with torch.no_grad():
@@ -386,3 +388,7 @@ def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
         plain = make_learner("hiviscont", LearnerConfig(dim=2, relation_margins={"has_color": 0.1}))
         low, high = corners(plain.update_ancestor(x2, "has_color", two, absorbed=2))  # off: the box only grows
         assert torch.allclose(low, torch.tensor([-0.2, -0.7])) and torch.allclose(high, torch.tensor([1.2, 0.6]))
+        low, high = corners(learner.update_ancestor(x2, "has_affordance", two, absorbed=2))  # no decay named
+        assert torch.allclose(low, corners(two)[0])
+    with pytest.raises(ValueError, match="relation_margin_decays"):
+        make_learner("hiviscont", LearnerConfig(relation_margin_decays={"has_colour": 0.5}))

@@ -73,13 +73,13 @@ class LearnerConfig:
     # relation type and dimension from this start (1: the hull itself, no parameter). One example
     # far from its siblings (a test leaf the encoder never saw) stretches a hull in every dimension.
     argnn_move: float = 1.0
-    # Hi-Viscont: a concept that began at its own example is a hull of examples; with this exponent
-    # g > 0 its margin after n examples is the relation's margin times (MARGIN_REFERENCE / n)^g, and an
-    # update re-derives the hull from the box (the old margin taken off) before growing it by the new
-    # one. Few examples (a roof's four curve blocks) leave much of the members' spread uncovered, many
-    # (fifteen pillars and walls) little: one margin for both is too tight for the one or too wide
-    # for the other. 0: one margin whatever the count.
-    argnn_margin_decay: float = 0.0
+    # Hi-Viscont: a concept that began at its own example is a hull of examples; with an exponent
+    # g > 0 for a relation type, its margin after n examples along it is the relation's margin times
+    # (MARGIN_REFERENCE / n)^g, and an update re-derives the hull from the box (the old margin taken
+    # off) before growing it by the new one. Few examples (a roof's five curve blocks) leave much of
+    # the members' spread uncovered, many (sixteen pillars and walls) little: one margin for both is
+    # too tight for the one or too wide for the other. Relation types not named: one margin.
+    relation_margin_decays: dict = field(default_factory=dict)
 
 
 def box_features(box: torch.Tensor) -> torch.Tensor:
@@ -154,6 +154,9 @@ class ConceptLearner(nn.Module):
             raise ValueError(f"relation_margins names unknown relation types {sorted(unknown)}")
         starts = torch.tensor([float(config.relation_margins.get(r, config.hull_margin)) for r in RELATION_TYPES])
         self.argnn_relation_log_margin = nn.Parameter(torch.log(starts)[:, None].repeat(1, config.dim))
+        unknown = set(config.relation_margin_decays) - set(RELATION_TYPES)
+        if unknown:
+            raise ValueError(f"relation_margin_decays names unknown relation types {sorted(unknown)}")
         if not 0.0 < config.argnn_move <= 1.0:
             raise ValueError(f"argnn_move must be in (0, 1], not {config.argnn_move}")
         if config.argnn_move < 1.0:
@@ -200,13 +203,14 @@ class ConceptLearner(nn.Module):
         return features_to_box((weights[:, None] * box_features(boxes)).sum(dim=0))
 
     def margin_after(self, relation: str, examples: int) -> torch.Tensor:
-        """The ARGNN margin (D,) of a hull of `examples` examples along `relation` (argnn_margin_decay);
+        """The ARGNN margin (D,) of a hull of `examples` examples along `relation` (relation_margin_decays);
         a hull of one, a concept's own example, has the root margin."""
         if examples == 1 and self.config.root_from_example:
             return torch.exp(self.argnn_log_margin)
         margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
-        if self.config.argnn_margin_decay and examples > 0:
-            margin = margin * (MARGIN_REFERENCE / examples) ** self.config.argnn_margin_decay
+        decay = self.config.relation_margin_decays.get(relation, 0.0)
+        if decay and examples > 0:
+            margin = margin * (MARGIN_REFERENCE / examples) ** decay
         return margin
 
     def update_ancestor(self, example_centre: torch.Tensor, relation: str, box: torch.Tensor,
@@ -214,11 +218,11 @@ class ConceptLearner(nn.Module):
         """ARGNN: the related concept's new box (2, D) after a child example arrived along `relation`.
 
         `absorbed`: how many examples `box` is the hull of (examples_absorbed; 0: unknown, or a box
-        from the one-shot learner); used only with argnn_margin_decay."""
+        from the one-shot learner); used only with relation_margin_decays."""
         if not self.ancestor_update:
             return box
         low, high = box[0] - box[1], box[0] + box[1]
-        if self.config.argnn_margin_decay and absorbed > 0 and self.config.root_from_example:
+        if self.config.relation_margin_decays.get(relation) and absorbed > 0 and self.config.root_from_example:
             old = self.margin_after(relation, absorbed)
             margin = self.margin_after(relation, absorbed + 1)
             # the hull of the examples (the old margin taken off), grown by the new margin
