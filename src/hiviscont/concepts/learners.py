@@ -14,6 +14,10 @@ a message from the example box along the same relation replaces c''s current box
 part is the hull of the old box and the example (margin learned per dimension), so a parent grows to
 cover a new child; an optional learned residual MLP (zero at initialisation) corrects it.
 
+A concept that began at its own example is a hull of examples: with `relation_margin_decays` its
+margin shrinks as the hull holds more of them (`margin_after`; `paper` decays has_affordance, where
+a roof has five examples and the pillars and walls sixteen; house five folds, affordance 87.6 -> 89.4).
+
 Two Hi-Viscont choices, each a LearnerConfig switch, measured on house fold 0 with a frozen encoder
 (balanced questions, see evaluation.py; exhaustive F1 in brackets):
   * `root_from_example`: a concept with no known relatives (a colour, an affordance, a zoo root) starts
