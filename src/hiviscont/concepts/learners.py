@@ -225,15 +225,13 @@ class ConceptLearner(nn.Module):
         from the one-shot learner); used only with relation_margin_decays."""
         if not self.ancestor_update:
             return box
-        low, high = box[0] - box[1], box[0] + box[1]
         if self.config.relation_margin_decays.get(relation) and absorbed > 0 and self.config.root_from_example:
-            old = self.margin_after(relation, absorbed)
             margin = self.margin_after(relation, absorbed + 1)
             # the hull of the examples (the old margin taken off), grown by the new margin
-            half = (box[1] - old).clamp_min(0.0) + margin
-            low, high = box[0] - half, box[0] + half
+            half = (box[1] - self.margin_after(relation, absorbed)).clamp_min(0.0) + margin
         else:
-            margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
+            margin, half = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)]), box[1]
+        low, high = box[0] - half, box[0] + half
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)
         if self.config.argnn_move < 1.0:
