@@ -263,6 +263,39 @@ def test_object_colour_statistics_match_hand_computed_values():
     assert plain.head.in_features + COLOUR_STATISTICS == encoder.head.in_features
 
 
+def test_object_shape_statistics_match_hand_computed_values():
+    import pytest
+
+    from hiviscont.concepts.encoder import SHAPE_STATISTICS, EncoderConfig, VisualEncoder, object_shape_statistics
+
+    # a uniform 2 x 4 bar in an 8 x 8 crop: no interior left after erosion, so no gradient
+    bar = torch.zeros(1, 6, 8, 8)
+    bar[0, :3, 2:6, 3:5] = 0.5
+    bar[0, 3:] = 0.9  # the context channels never count
+    stats = object_shape_statistics(bar)[0]
+    assert stats.shape == (SHAPE_STATISTICS,)
+    # fill 8/64, extent 1; coordinate variances (x: 2 values, y: 4) 0.25/64 and 1.25/64
+    expected = [8 / 64, 1.0, (0.25 / 1.25) ** 0.5, 4 * 1.5 / 64, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
+    assert torch.allclose(stats, torch.tensor(expected), atol=1e-6)
+    # a 6 x 6 square whose brightness ramps by 0.1 a row from 0.2: relative brightness (mean 0.45)
+    # rises 0.1 / 0.45 a row, linearly (no Laplacian), along y alone (coherence 1)
+    ramp = torch.zeros(1, 6, 10, 10)
+    ramp[0, :3, 2:8, 2:8] = (0.2 + 0.1 * torch.arange(6.0))[:, None]
+    stats = object_shape_statistics(ramp)[0]
+    assert torch.isclose(stats[4], torch.tensor(5.0 * 0.1 / 0.45), atol=1e-5)  # GRADIENT_SCALE x gradient
+    assert torch.isclose(stats[5], torch.tensor(0.0), atol=1e-5)
+    assert torch.isclose(stats[6], torch.tensor(1.0), atol=1e-5)
+    # rows at 0.44, 0.67, 0.89, 1.11, 1.33, 1.56 of the mean: one, one, two, one, one in the five bins
+    assert torch.allclose(stats[7:], torch.tensor([1, 1, 2, 1, 1]) / 6.0, atol=1e-6)
+    assert torch.equal(object_shape_statistics(torch.zeros(1, 6, 4, 4)), torch.zeros(1, SHAPE_STATISTICS))
+    encoder = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, shape_statistics=1.0))
+    plain = VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16))
+    assert plain.head.in_features + SHAPE_STATISTICS == encoder.head.in_features
+    assert encoder(torch.rand(2, 6, 16, 16)).shape == (2, 100)
+    with pytest.raises(ValueError, match="shape_statistics"):
+        VisualEncoder(EncoderConfig(backbone="resnet10_tiny", image_size=16, shape_statistics=-1.0))
+
+
 def test_colour_dimensions_read_the_statistics_alone():
     import pytest
 

@@ -46,6 +46,13 @@ class EncoderConfig:
     # dimension mixing them). A colour box can then be tight in those dimensions and loose in the
     # rest, an affordance box the other way round.
     colour_dims: int = 0
+    # Shape and shading statistics of the masked object (its silhouette's fill, extent and elongation;
+    # the gradient, Laplacian and orientation coherence of its brightness; a histogram of brightness
+    # relative to its mean), scaled by this value (0: off), fed to the head like the colour statistics.
+    # They are colour-invariant: a stepped curve block keeps its high Laplacian energy when its colour,
+    # or its whole shape class, was never in stage 1, where a from-scratch backbone puts it among the
+    # flat-faced blocks of its footprint.
+    shape_statistics: float = 0.0
 
 
 HISTOGRAM_BINS = 3  # per channel: 27 RGB cells
@@ -70,6 +77,69 @@ def object_colour_statistics(images: torch.Tensor) -> torch.Tensor:
     return torch.cat([mean, spread, chromaticity, histogram / count], dim=1)
 
 
+# brightness relative to the object's mean: shadowed faces, lit faces and highlights
+RELATIVE_BRIGHTNESS_EDGES = (0.6, 0.85, 1.15, 1.4)
+SHAPE_STATISTICS = 7 + len(RELATIVE_BRIGHTNESS_EDGES) + 1
+# the gradient and Laplacian of relative brightness are ~0.05-0.2 on 48 px crops: brought to the
+# others' unit range so that one weight scales them all
+GRADIENT_SCALE = 5.0
+
+
+def _eroded(mask: torch.Tensor) -> torch.Tensor:
+    """(N, S, S) 0/1 mask -> pixels whose 3x3 neighbourhood is all inside (off the silhouette's edge)."""
+    return -nn.functional.max_pool2d(-mask[:, None], 3, stride=1, padding=1)[:, 0]
+
+
+def object_shape_statistics(images: torch.Tensor) -> torch.Tensor:
+    """(N, 6, S, S) crops -> (N, SHAPE_STATISTICS), from the masked object (channels 0-2, zero off it):
+    the silhouette's share of the crop, its share of its own bounding box, the square root of the
+    ratio of its second moments (1: round or square, small: elongated), their trace (x4, in crop
+    units); on the brightness L / mean(L) inside the eroded silhouette: the mean absolute gradient
+    and Laplacian (x GRADIENT_SCALE), the coherence of the gradient's orientation (structure tensor:
+    1 for parallel stripes, 0 for none); and the share of the object's pixels in each relative
+    brightness bin. A crop without object pixels gives zeros."""
+    obj = images[:, :3]
+    mask = (obj.amax(dim=1) > 0).to(images.dtype)  # (N, S, S)
+    side = mask.shape[-1]
+    count = mask.sum(dim=(1, 2)).clamp_min(1.0)
+    brightness = obj.mean(dim=1)
+    relative = brightness / ((brightness * mask).sum(dim=(1, 2)) / count).clamp_min(1e-3)[:, None, None]
+    # central differences and the 4-neighbour Laplacian, zero on the crop's border
+    grad_x = torch.zeros_like(relative)
+    grad_y = torch.zeros_like(relative)
+    laplacian = torch.zeros_like(relative)
+    grad_x[:, :, 1:-1] = (relative[:, :, 2:] - relative[:, :, :-2]) / 2
+    grad_y[:, 1:-1] = (relative[:, 2:] - relative[:, :-2]) / 2
+    laplacian[:, 1:-1, 1:-1] = (4 * relative[:, 1:-1, 1:-1] - relative[:, 2:, 1:-1] - relative[:, :-2, 1:-1]
+                                - relative[:, 1:-1, 2:] - relative[:, 1:-1, :-2])
+    inner = _eroded(mask)  # one pixel in: the gradient sees no silhouette edge
+    inner_twice = _eroded(inner)  # two: neither does the Laplacian
+    gradient = ((grad_x.abs() + grad_y.abs()) * inner).sum(dim=(1, 2)) / inner.sum(dim=(1, 2)).clamp_min(1.0)
+    curvature = (laplacian.abs() * inner_twice).sum(dim=(1, 2)) / inner_twice.sum(dim=(1, 2)).clamp_min(1.0)
+    jxx, jyy = (grad_x ** 2 * inner).sum(dim=(1, 2)), (grad_y ** 2 * inner).sum(dim=(1, 2))
+    jxy = (grad_x * grad_y * inner).sum(dim=(1, 2))
+    coherence = ((jxx - jyy) ** 2 + 4 * jxy ** 2).sqrt() / (jxx + jyy).clamp_min(1e-6)
+    coords = torch.arange(side, dtype=images.dtype, device=images.device) / side
+    ys, xs = coords[:, None].expand(side, side), coords[None, :].expand(side, side)
+    mean_y, mean_x = (mask * ys).sum(dim=(1, 2)) / count, (mask * xs).sum(dim=(1, 2)) / count
+    dy, dx = ys - mean_y[:, None, None], xs - mean_x[:, None, None]
+    cyy, cxx = (mask * dy ** 2).sum(dim=(1, 2)) / count, (mask * dx ** 2).sum(dim=(1, 2)) / count
+    cxy = (mask * dx * dy).sum(dim=(1, 2)) / count
+    trace = cxx + cyy
+    half_gap = ((cxx - cyy) ** 2 / 4 + cxy ** 2).sqrt()
+    elongation = ((trace / 2 - half_gap).clamp_min(0.0) / (trace / 2 + half_gap).clamp_min(1e-9)).sqrt()
+    rows = (mask.amax(dim=2) > 0).to(images.dtype).sum(dim=1)
+    cols = (mask.amax(dim=1) > 0).to(images.dtype).sum(dim=1)
+    extent = count / (rows * cols).clamp_min(1.0)
+    edges = (-float("inf"), *RELATIVE_BRIGHTNESS_EDGES, float("inf"))
+    bins = [((relative >= low) & (relative < high)).to(images.dtype) * mask for low, high in zip(edges, edges[1:])]
+    histogram = torch.stack([b.sum(dim=(1, 2)) for b in bins], dim=1) / count[:, None]
+    present = (mask.sum(dim=(1, 2)) > 0).to(images.dtype)[:, None]
+    first = torch.stack([count / side ** 2, extent, elongation, 4 * trace, GRADIENT_SCALE * gradient,
+                         GRADIENT_SCALE * curvature, coherence], dim=1)
+    return torch.cat([first, histogram], dim=1) * present
+
+
 class VisualEncoder(nn.Module):
     def __init__(self, config: EncoderConfig) -> None:
         super().__init__()
@@ -83,12 +153,16 @@ class VisualEncoder(nn.Module):
         if not 0 <= config.colour_dims < config.dim or (config.colour_dims and not config.colour_statistics):
             raise ValueError(f"encoder.colour_dims must be in [0, {config.dim}) and needs colour_statistics, "
                              f"not {config.colour_dims}")
+        if config.shape_statistics < 0:
+            raise ValueError(f"encoder.shape_statistics must be >= 0, not {config.shape_statistics}")
+        # shape statistics join the backbone's features: they describe what the backbone sees
+        features = spec["hidden_sizes"][-1] + (SHAPE_STATISTICS if config.shape_statistics else 0)
         if config.colour_dims:
-            self.head = nn.Linear(spec["hidden_sizes"][-1], config.dim - config.colour_dims)
+            self.head = nn.Linear(features, config.dim - config.colour_dims)
             self.colour_head = nn.Linear(COLOUR_STATISTICS, config.colour_dims)
         else:
             statistics = COLOUR_STATISTICS if config.colour_statistics else 0
-            self.head = nn.Linear(spec["hidden_sizes"][-1] + statistics, config.dim)
+            self.head = nn.Linear(features + statistics, config.dim)
 
     def _resized(self, images: torch.Tensor) -> torch.Tensor:
         if images.ndim != 4 or images.shape[1] != 6:
@@ -108,6 +182,8 @@ class VisualEncoder(nn.Module):
         images = self._resized(images)
         seen = images if backbone_images is None else self._resized(backbone_images)
         pooled = self.backbone(pixel_values=seen).pooler_output.flatten(1)
+        if self.config.shape_statistics:
+            pooled = torch.cat([pooled, self.config.shape_statistics * object_shape_statistics(images)], dim=1)
         if not self.config.colour_statistics:
             centre = self.head(pooled)
         else:

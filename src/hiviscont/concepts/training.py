@@ -124,7 +124,7 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False),
                       ("pretrain", "ancestor_hulls", "off"),
                       ("pretrain", "object_offset", OBJECT_OFFSET),
-                      ("learner", "relation_margin_decays", {}))
+                      ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0))
 
 
 @dataclass(frozen=True)
