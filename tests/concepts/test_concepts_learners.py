@@ -200,6 +200,9 @@ def test_stage_one_auxiliaries_are_validated_and_leave_older_digests_alone():
         PretrainConfig(recolour=-1.0)
     with pytest.raises(ValueError, match="reconstruction"):
         PretrainConfig(reconstruction=-0.5)
+    assert TrainConfig().digest() != TrainConfig(evaluation_support_candidates=8).digest()
+    with pytest.raises(ValueError, match="evaluation_support_candidates"):
+        TrainConfig(evaluation_support_candidates=0)
 
 
 def test_stage_one_with_the_colour_auxiliary_trains_and_stays_seeded():

@@ -124,7 +124,8 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("encoder", "colour_dims", 0), ("pretrain", "recolour_backbone", False),
                       ("pretrain", "ancestor_hulls", "off"),
                       ("pretrain", "object_offset", OBJECT_OFFSET),
-                      ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0))
+                      ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0),
+                      ("", "evaluation_support_candidates", 1))
 
 
 @dataclass(frozen=True)
@@ -138,12 +139,22 @@ class TrainConfig:
     # fraction of the renders seen as the work cell's pick camera sees its inventory (DatasetConfig)
     workcell_views: float = 0.0
     # deployed memories (concept server, study) only: examples tried per known concept, the best
-    # kept (build_concept_table); evaluations always learn each concept from one random example
+    # kept (build_concept_table)
     memory_support_candidates: int = 1
+    # the same for the known (training) concepts of an evaluation's table (1: one random example
+    # each). The candidates are training images and are scored on the training images alone; the
+    # test concepts always keep one random example, so this chooses the prior knowledge, never
+    # what is learnt one-shot.
+    evaluation_support_candidates: int = 1
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
     rounds: RoundsConfig = field(default_factory=RoundsConfig)
+
+    def __post_init__(self) -> None:
+        for name in ("memory_support_candidates", "evaluation_support_candidates"):
+            if getattr(self, name) < 1:
+                raise ValueError(f"{name} must be >= 1, not {getattr(self, name)}")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -177,6 +188,7 @@ def config_from_dict(raw: dict) -> TrainConfig:
         images_per_leaf=int(raw.get("images_per_leaf", IMAGES_PER_LEAF)),
         workcell_views=float(raw.get("workcell_views", 0.0)),
         memory_support_candidates=int(raw.get("memory_support_candidates", 1)),
+        evaluation_support_candidates=int(raw.get("evaluation_support_candidates", 1)),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 
