@@ -478,16 +478,21 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
 @torch.no_grad()
 def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: ConceptGraph,
                         train_concepts: list[str], test_concepts: list[str], seed: int,
-                        hard: bool = True, support_candidates: int = 1) -> dict[str, torch.Tensor]:
+                        hard: bool = True, support_candidates: int = 1,
+                        candidate_rng: np.random.Generator | None = None) -> dict[str, torch.Tensor]:
     """A fresh memory: training concepts (ancestors first), then the test concepts.
 
     Each concept is learned from one example, as in the evaluation protocol. With
-    support_candidates = k > 1 (a deployed memory, not an evaluation), k random examples are
-    tried per training concept and the one whose box (after its ancestor updates) best tells the
-    pool's members from the rest is kept: a robot's prior knowledge should not hinge on one
-    unlucky view. Test concepts keep a single random example.
+    support_candidates = k > 1 (a deployed memory; an evaluation with
+    evaluation_support_candidates), k random examples are tried per training concept and the one
+    whose box (after its ancestor updates) best tells the pool's members from the rest is kept: a
+    robot's prior knowledge should not hinge on one unlucky view. Test concepts keep a single random
+    example. `candidate_rng` draws the candidates (default: the table's own generator, with which
+    cached deployed memories were made); an evaluation passes one of its own, so that the test
+    concepts' examples do not depend on the number of candidates.
     """
     rng = np.random.default_rng(seed + 2)
+    candidate_rng = rng if candidate_rng is None else candidate_rng
     table: dict[str, torch.Tensor] = {}
     objects = None  # the pool's object boxes, computed once when candidates are scored
     learner.eval()
@@ -500,7 +505,7 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
             continue
         if objects is None:
             objects = object_box(pool.embeddings)
-        supports = rng.choice(members, size=min(support_candidates, len(members)), replace=False)
+        supports = candidate_rng.choice(members, size=min(support_candidates, len(members)), replace=False)
         best, best_score = None, -1.0
         for support in supports:
             trial = dict(table)
