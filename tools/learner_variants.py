@@ -13,7 +13,7 @@ balanced yes/no questions. The variant without overrides reproduces the vqa run'
 
 A variant is JSON: `rounds` and `learner` override fields of the configuration's RoundsConfig and
 LearnerConfig (not those that change stage 1, such as rounds.unseen_images: give another CONFIG
-for those), `evaluation_support_candidates` replaces the configuration's, `models` lists the
+for those), `evaluation_support_candidates` and `support_score` replace the configuration's, `models` lists the
 learners (default: hiviscont). Prints a line per variant and model
 (group F1 with mean precision and recall) and the learned ARGNN margin per relation type.
 """
@@ -93,7 +93,8 @@ def main() -> int:
         variant_config = replace(config, rounds=replace(config.rounds, **rounds_overrides),
                                  learner=replace(config.learner, **variant.get("learner", {})),
                                  evaluation_support_candidates=int(variant.get(
-                                     "evaluation_support_candidates", config.evaluation_support_candidates)))
+                                     "evaluation_support_candidates", config.evaluation_support_candidates)),
+                                 support_score=variant.get("support_score", config.support_score))
         for model in variant.get("models", ["hiviscont"]):
             started = time.perf_counter()
             learner, _ = train_learner(model, setup.train_pool, fold, variant_config, progress=False)

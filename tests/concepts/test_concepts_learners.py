@@ -126,6 +126,37 @@ def test_best_of_k_supports_avoids_an_unrepresentative_example():
     assert chosen_score >= 0.9 > outlier_score, (chosen_score, outlier_score)
 
 
+def test_a_candidate_scored_with_its_ancestors_counts_only_their_taught_members():
+    """support_score "ancestors": a parent is scored on the members of the children taught so far
+    (the others count neither way), so a hull holding exactly those scores 1, not 0.75."""
+    import numpy as np
+    import pytest
+
+    from hiviscont.concepts.box import stack_box
+    from hiviscont.concepts.graph import ConceptGraph
+    from hiviscont.concepts.training import EpisodePool, TrainConfig, _balanced_accuracy, build_concept_table
+
+    graph = ConceptGraph("toy", ["green", "green_block", "green_tile", "blue_block"],
+                         {"green_block": [("has_color", "green")], "green_tile": [("has_color", "green")]},
+                         ["green_block", "green_tile", "blue_block"],
+                         {"green": "color", "green_block": "object", "green_tile": "object", "blue_block": "object"})
+    embeddings = torch.cat([torch.full((4, 100), 1.0), torch.full((4, 100), 0.5), torch.full((4, 100), -1.0)])
+    pool = EpisodePool(embeddings, ["green_block"] * 4 + ["green_tile"] * 4 + ["blue_block"] * 4, graph)
+    objects = object_box(pool.embeddings)
+    around_blocks = stack_box(torch.full((100,), 1.0), torch.full((100,), 0.05))
+    assert _balanced_accuracy(pool, objects, "green", around_blocks) == pytest.approx(0.75)  # tiles missed
+    assert _balanced_accuracy(pool, objects, "green", around_blocks, taught={"green", "green_block"}) == 1.0
+    torch.manual_seed(0)
+    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4)).eval()
+    table = build_concept_table(learner, pool, graph, graph.concepts, [], seed=0, support_candidates=3,
+                                candidate_rng=np.random.default_rng(1), candidate_score="ancestors")
+    assert set(table) == set(graph.concepts)
+    with pytest.raises(ValueError, match="candidate_score"):
+        build_concept_table(learner, pool, graph, graph.concepts, [], seed=0, candidate_score="parents")
+    with pytest.raises(ValueError, match="support_score"):
+        TrainConfig(support_score="parents")
+
+
 def test_taught_ancestor_questions_ask_only_about_members_of_children_already_taught():
     """ancestor_positives="taught": an updated parent's positives are members of its children in the
     memory, never of a child the round has not inserted yet; its negatives stay every non-member."""

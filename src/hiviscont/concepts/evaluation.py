@@ -102,7 +102,8 @@ def score_learner(learner, data: DomainData, setup: FoldSetup, config: TrainConf
     table = build_concept_table(learner, setup.support_pool, data.graph, fold.train_concepts,
                                 fold.test_concepts, config.seed + setup.fold_index, config.rounds.hard_inference,
                                 support_candidates=config.evaluation_support_candidates,
-                                candidate_rng=np.random.default_rng([config.seed, setup.fold_index, 31]))
+                                candidate_rng=np.random.default_rng([config.seed, setup.fold_index, 31]),
+                                candidate_score=config.support_score)
     names = [c for c in data.graph.concepts if c in table]
     with torch.no_grad():
         boxes = torch.stack([table[c] for c in names])

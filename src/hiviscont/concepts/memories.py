@@ -52,7 +52,8 @@ def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_
     for model in models:
         learner, history = train_learner(model, rounds_pool, fold, config, progress)
         table = build_concept_table(learner, pool, graph, train_concepts, [], config.seed,
-                                    support_candidates=config.memory_support_candidates)
+                                    support_candidates=config.memory_support_candidates,
+                                    candidate_score=config.support_score)
         records = {c: ConceptRecord(c, graph.kind(c), graph.concept_types[c],
                                     [r for r in graph.relations.get(c, []) if r[1] in table])
                    for c in graph.concepts if c in table}

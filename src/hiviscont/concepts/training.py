@@ -125,7 +125,7 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("pretrain", "ancestor_hulls", "off"),
                       ("pretrain", "object_offset", OBJECT_OFFSET),
                       ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0),
-                      ("", "evaluation_support_candidates", 1))
+                      ("", "evaluation_support_candidates", 1), ("", "support_score", "own"))
 
 
 @dataclass(frozen=True)
@@ -146,6 +146,9 @@ class TrainConfig:
     # test concepts always keep one random example, so this chooses the prior knowledge, never
     # what is learnt one-shot.
     evaluation_support_candidates: int = 1
+    # how a candidate is scored, for both: "own" (the concept's box alone) or "ancestors" (also every
+    # ancestor box it updated; build_concept_table)
+    support_score: str = "own"
     encoder: EncoderConfig = field(default_factory=EncoderConfig)
     learner: LearnerConfig = field(default_factory=LearnerConfig)
     pretrain: PretrainConfig = field(default_factory=PretrainConfig)
@@ -155,6 +158,8 @@ class TrainConfig:
         for name in ("memory_support_candidates", "evaluation_support_candidates"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, not {getattr(self, name)}")
+        if self.support_score not in ("own", "ancestors"):
+            raise ValueError(f"support_score must be 'own' or 'ancestors', not {self.support_score!r}")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -189,6 +194,7 @@ def config_from_dict(raw: dict) -> TrainConfig:
         workcell_views=float(raw.get("workcell_views", 0.0)),
         memory_support_candidates=int(raw.get("memory_support_candidates", 1)),
         evaluation_support_candidates=int(raw.get("evaluation_support_candidates", 1)),
+        support_score=str(raw.get("support_score", "own")),
         encoder=EncoderConfig(**raw.get("encoder", {})), learner=LearnerConfig(**raw.get("learner", {})),
         pretrain=PretrainConfig(**raw.get("pretrain", {})), rounds=RoundsConfig(**raw.get("rounds", {})))
 
@@ -479,7 +485,8 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
 def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: ConceptGraph,
                         train_concepts: list[str], test_concepts: list[str], seed: int,
                         hard: bool = True, support_candidates: int = 1,
-                        candidate_rng: np.random.Generator | None = None) -> dict[str, torch.Tensor]:
+                        candidate_rng: np.random.Generator | None = None,
+                        candidate_score: str = "own") -> dict[str, torch.Tensor]:
     """A fresh memory: training concepts (ancestors first), then the test concepts.
 
     Each concept is learned from one example, as in the evaluation protocol. With
@@ -489,8 +496,14 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
     robot's prior knowledge should not hinge on one unlucky view. Test concepts keep a single random
     example. `candidate_rng` draws the candidates (default: the table's own generator, with which
     cached deployed memories were made); an evaluation passes one of its own, so that the test
-    concepts' examples do not depend on the number of candidates.
+    concepts' examples do not depend on the number of candidates. `candidate_score`: "own" scores a
+    candidate by the concept's box alone; "ancestors" by the mean over it and every ancestor box it
+    updated, each ancestor on the members of its children taught so far against its non-members
+    (its untaught members left out: no hull holds them yet), so that the example kept is also the
+    one that stretches the parents' hulls least beyond their members.
     """
+    if candidate_score not in ("own", "ancestors"):
+        raise ValueError(f"candidate_score must be 'own' or 'ancestors', not {candidate_score!r}")
     rng = np.random.default_rng(seed + 2)
     candidate_rng = rng if candidate_rng is None else candidate_rng
     table: dict[str, torch.Tensor] = {}
@@ -511,6 +524,11 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
             trial = dict(table)
             insert_concept(learner, trial, concept, graph, pool, rng, questions=0, hard=hard, support=int(support))
             score = _balanced_accuracy(pool, objects, concept, trial[concept])
+            if candidate_score == "ancestors":
+                updated = [other for _, other in graph.relations.get(concept, []) if other in table]
+                scores = [score] + [_balanced_accuracy(pool, objects, other, trial[other], taught=set(trial))
+                                    for other in updated]
+                score = float(np.mean(scores))
             if score > best_score:
                 best, best_score = trial, score
         table = best
@@ -521,14 +539,19 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
 
 
 @torch.no_grad()
-def _balanced_accuracy(pool: EpisodePool, objects: torch.Tensor, concept: str, box: torch.Tensor) -> float:
+def _balanced_accuracy(pool: EpisodePool, objects: torch.Tensor, concept: str, box: torch.Tensor,
+                       taught: set[str] | None = None) -> float:
     """Mean of the true-positive and true-negative rates of `box` on every pool object (`objects`:
-    their boxes, object_box(pool.embeddings))."""
+    their boxes, object_box(pool.embeddings)). With `taught`, the positives are only the members
+    whose leaf is in it (the other members count neither way)."""
     positive = torch.zeros(len(pool.leaves), dtype=torch.bool)
     positive[torch.from_numpy(pool.members(concept))] = True
+    negative = ~positive
+    if taught is not None:
+        positive &= torch.tensor([leaf in taught for leaf in pool.leaves])
     said = membership_logits(objects, box[None])[:, 0] > 0
     tpr = (said & positive).sum() / positive.sum().clamp(min=1)
-    tnr = (~said & ~positive).sum() / (~positive).sum().clamp(min=1)
+    tnr = (~said & negative).sum() / negative.sum().clamp(min=1)
     return float((tpr + tnr) / 2)
 
 
