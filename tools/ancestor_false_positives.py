@@ -7,7 +7,7 @@ positives per leaf over all the fold's test images ("n/m": n of the leaf's m tes
 the box; * marks a test leaf) and the false negatives.
 
     python tools/ancestor_false_positives.py CONFIG [--domain house|zoo] [--fold K] \
-        [--model hiviscont|falcon] [--concepts flooring,sheltering,supporting]
+        [--model hiviscont|falcon] [--concepts flooring,sheltering,supporting] [--variant JSON]
 """
 
 from __future__ import annotations
@@ -18,10 +18,13 @@ import collections
 import numpy as np
 import torch
 
-from learner_variants import add_fold_arguments, load_fold
+import json
+
+from learner_variants import add_fold_arguments, load_fold, with_variant
 
 from hiviscont.concepts.box import membership_logits, object_box
-from hiviscont.concepts.training import build_concept_table, train_learner
+from hiviscont.concepts.evaluation import fold_concept_table
+from hiviscont.concepts.training import train_learner
 
 
 def main() -> int:
@@ -29,8 +32,10 @@ def main() -> int:
     add_fold_arguments(parser)
     parser.add_argument("--model", choices=("hiviscont", "falcon"), default="hiviscont")
     parser.add_argument("--concepts", default="", help="comma-separated (default: every non-leaf concept)")
+    parser.add_argument("--variant", default="{}", help="JSON overrides, as tools/learner_variants.py takes them")
     args = parser.parse_args()
     config, data, setup = load_fold(args)
+    config = with_variant(config, json.loads(args.variant))
     graph, fold = data.graph, data.folds[args.fold]
     learner, _ = train_learner(args.model, setup.train_pool, fold, config, progress=False)
     asked = args.concepts.split(",") if args.concepts else [c for c in graph.concepts if graph.kind(c) != "leaf"]
@@ -40,8 +45,7 @@ def main() -> int:
     test = set(fold.test_concepts)
     objects = object_box(setup.test_embeddings)
     for stage, test_concepts in (("training concepts only", []), ("with the test concepts", fold.test_concepts)):
-        table = build_concept_table(learner, setup.support_pool, graph, fold.train_concepts, test_concepts,
-                                    config.seed + args.fold, config.rounds.hard_inference)
+        table = fold_concept_table(learner, data, setup, config, test_concepts)
         print(f"== memory with {stage}")
         for concept in asked:
             if concept not in table:

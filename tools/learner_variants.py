@@ -56,6 +56,19 @@ def cached_encoder(config, data, fold_index: int, domain: str) -> VisualEncoder:
     return encoder.eval()
 
 
+def with_variant(config: TrainConfig, variant: dict) -> TrainConfig:
+    """`config` with a variant's overrides (see the module doc); stage-1 fields are refused."""
+    rounds_overrides = variant.get("rounds", {})
+    if set(rounds_overrides) & set(STAGE_ONE_FIELDS):
+        raise SystemExit(f"{sorted(set(rounds_overrides) & set(STAGE_ONE_FIELDS))} change stage 1: "
+                         "give them in another CONFIG file")
+    return replace(config, rounds=replace(config.rounds, **rounds_overrides),
+                   learner=replace(config.learner, **variant.get("learner", {})),
+                   evaluation_support_candidates=int(variant.get("evaluation_support_candidates",
+                                                                 config.evaluation_support_candidates)),
+                   support_score=variant.get("support_score", config.support_score))
+
+
 def add_fold_arguments(parser: argparse.ArgumentParser) -> None:
     """CONFIG, --domain and --fold: what load_fold reads."""
     parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
@@ -86,15 +99,7 @@ def main() -> int:
     results = []
     for text in args.variant or ["{}"]:
         variant = json.loads(text)
-        rounds_overrides = variant.get("rounds", {})
-        if set(rounds_overrides) & set(STAGE_ONE_FIELDS):
-            raise SystemExit(f"{sorted(set(rounds_overrides) & set(STAGE_ONE_FIELDS))} change stage 1: "
-                             "give them in another CONFIG file")
-        variant_config = replace(config, rounds=replace(config.rounds, **rounds_overrides),
-                                 learner=replace(config.learner, **variant.get("learner", {})),
-                                 evaluation_support_candidates=int(variant.get(
-                                     "evaluation_support_candidates", config.evaluation_support_candidates)),
-                                 support_score=variant.get("support_score", config.support_score))
+        variant_config = with_variant(config, variant)
         for model in variant.get("models", ["hiviscont"]):
             started = time.perf_counter()
             learner, _ = train_learner(model, setup.train_pool, fold, variant_config, progress=False)

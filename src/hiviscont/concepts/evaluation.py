@@ -94,16 +94,25 @@ def fold_setup(data: DomainData, fold_index: int, encoder, config: TrainConfig) 
                      balanced_questions(truth, np.random.default_rng([config.seed, fold_index, 29])))
 
 
+def fold_concept_table(learner, data: DomainData, setup: FoldSetup, config: TrainConfig,
+                       test_concepts: list[str] | None = None) -> dict[str, torch.Tensor]:
+    """The fold's fresh table from `learner`: its training concepts, then `test_concepts` (default:
+    the fold's), each from one example of the support pool (known concepts: the best of
+    config.evaluation_support_candidates)."""
+    fold = data.folds[setup.fold_index]
+    return build_concept_table(learner, setup.support_pool, data.graph, fold.train_concepts,
+                               fold.test_concepts if test_concepts is None else test_concepts,
+                               config.seed + setup.fold_index, config.rounds.hard_inference,
+                               support_candidates=config.evaluation_support_candidates,
+                               candidate_rng=np.random.default_rng([config.seed, setup.fold_index, 31]),
+                               candidate_score=config.support_score)
+
+
 def score_learner(learner, data: DomainData, setup: FoldSetup, config: TrainConfig
                   ) -> tuple[dict[str, dict[str, float]], dict[str, dict[str, float]]]:
     """A fresh table (training then test concepts) from `learner`, scored per concept on the
     balanced questions and on every test image: (balanced, exhaustive)."""
-    fold = data.folds[setup.fold_index]
-    table = build_concept_table(learner, setup.support_pool, data.graph, fold.train_concepts,
-                                fold.test_concepts, config.seed + setup.fold_index, config.rounds.hard_inference,
-                                support_candidates=config.evaluation_support_candidates,
-                                candidate_rng=np.random.default_rng([config.seed, setup.fold_index, 31]),
-                                candidate_score=config.support_score)
+    table = fold_concept_table(learner, data, setup, config)
     names = [c for c in data.graph.concepts if c in table]
     with torch.no_grad():
         boxes = torch.stack([table[c] for c in names])
