@@ -14,11 +14,10 @@ from __future__ import annotations
 
 import argparse
 import collections
+import json
 
 import numpy as np
 import torch
-
-import json
 
 from learner_variants import add_fold_arguments, load_fold, with_variant
 
