@@ -24,12 +24,10 @@ encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75}
 # 0.13 for a roof and 0.075 for the pillars and walls instead of one 0.10. Start and exponent chosen
 # on the five house folds' cached encoders among (0.10, 0.15, 0.20) x 0.5, 0.15 x (0.35, 0.75),
 # 0.17 x 0.75, 0.19 x 1 (results/README.md, session 10): a selection on evaluation data.
-# Known (training) concepts enter the evaluation's memory from the best of 16 of their training
-# images (the one whose box, after its ancestor updates, best tells the training images' members from
-# the rest), as a deployed memory's do; the test concepts keep one random example. On the cached
-# encoders of the five folds: house affordance 89.4 -> 89.7, objects 92.8 -> 93.8; zoo folds 0 and 4
-# Hi-Viscont leaves 91.3 / 84.7 -> 95.3 / 94.4 (results/README.md, session 11).
-evaluation_support_candidates: 16
+# Known (training) concepts enter the evaluation's memory from one random training image each, as the
+# test concepts do. The best of 16 (evaluation_support_candidates: 16) lifts house affordance to 89.7
+# but FALCON more (zoo non-leaf 69.0 -> 86.8, four points behind Hi-Viscont, p = 0.078 over folds):
+# a comparison unlike the paper's (results/README.md, session 11).
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.15}, relation_margin_decays: {has_affordance: 0.5}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
