@@ -208,7 +208,8 @@ class ConceptLearner(nn.Module):
 
     def margin_after(self, relation: str, examples: int) -> torch.Tensor:
         """The ARGNN margin (D,) of a hull of `examples` examples along `relation` (relation_margin_decays);
-        a hull of one, a concept's own example, has the root margin."""
+        a hull of one, a concept's own example, has the root margin; 0 (count unknown): the relation's
+        learned margin."""
         if examples == 1 and self.config.root_from_example:
             return torch.exp(self.argnn_log_margin)
         margin = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)])
@@ -230,7 +231,7 @@ class ConceptLearner(nn.Module):
             # the hull of the examples (the old margin taken off), grown by the new margin
             half = (box[1] - self.margin_after(relation, absorbed)).clamp_min(0.0) + margin
         else:
-            margin, half = torch.exp(self.argnn_relation_log_margin[self._relation_index(relation)]), box[1]
+            margin, half = self.margin_after(relation, 0), box[1]
         low, high = box[0] - half, box[0] + half
         hull_low = torch.minimum(low, example_centre - margin)
         hull_high = torch.maximum(high, example_centre + margin)

@@ -31,6 +31,8 @@ from hiviscont.concepts.graph import ConceptGraph
 from hiviscont.concepts.learners import ConceptLearner, LearnerConfig, examples_absorbed, make_learner
 
 CONFIG_DIR = Path(__file__).resolve().parent / "configs"
+# how build_concept_table scores a candidate example of a known concept
+SUPPORT_SCORES = ("own", "ancestors")
 
 
 @dataclass(frozen=True)
@@ -158,8 +160,8 @@ class TrainConfig:
         for name in ("memory_support_candidates", "evaluation_support_candidates"):
             if getattr(self, name) < 1:
                 raise ValueError(f"{name} must be >= 1, not {getattr(self, name)}")
-        if self.support_score not in ("own", "ancestors"):
-            raise ValueError(f"support_score must be 'own' or 'ancestors', not {self.support_score!r}")
+        if self.support_score not in SUPPORT_SCORES:
+            raise ValueError(f"support_score must be one of {SUPPORT_SCORES}, not {self.support_score!r}")
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -502,8 +504,8 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
     (its untaught members left out: no hull holds them yet), so that the example kept is also the
     one that stretches the parents' hulls least beyond their members.
     """
-    if candidate_score not in ("own", "ancestors"):
-        raise ValueError(f"candidate_score must be 'own' or 'ancestors', not {candidate_score!r}")
+    if candidate_score not in SUPPORT_SCORES:
+        raise ValueError(f"candidate_score must be one of {SUPPORT_SCORES}, not {candidate_score!r}")
     rng = np.random.default_rng(seed + 2)
     candidate_rng = rng if candidate_rng is None else candidate_rng
     table: dict[str, torch.Tensor] = {}
@@ -519,14 +521,16 @@ def build_concept_table(learner: ConceptLearner, pool: EpisodePool, graph: Conce
         if objects is None:
             objects = object_box(pool.embeddings)
         supports = candidate_rng.choice(members, size=min(support_candidates, len(members)), replace=False)
+        # the ancestors a candidate updates, and the concepts taught once it is in: the same for every candidate
+        updated = [other for _, other in graph.relations.get(concept, []) if other in table]
+        taught = set(table) | {concept}
         best, best_score = None, -1.0
         for support in supports:
             trial = dict(table)
             insert_concept(learner, trial, concept, graph, pool, rng, questions=0, hard=hard, support=int(support))
             score = _balanced_accuracy(pool, objects, concept, trial[concept])
             if candidate_score == "ancestors":
-                updated = [other for _, other in graph.relations.get(concept, []) if other in table]
-                scores = [score] + [_balanced_accuracy(pool, objects, other, trial[other], taught=set(trial))
+                scores = [score] + [_balanced_accuracy(pool, objects, other, trial[other], taught=taught)
                                     for other in updated]
                 score = float(np.mean(scores))
             if score > best_score:
