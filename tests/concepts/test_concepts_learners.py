@@ -425,6 +425,52 @@ def test_stage_one_with_example_hulls_trains_stays_seeded_and_validates_its_mode
         assert torch.equal(a, b)
 
 
+def test_moving_average_of_weights_and_batch_norm_statistics_matches_hand_computed_values():
+    from hiviscont.concepts.training import update_moving_average
+
+    model = torch.nn.Sequential(torch.nn.Linear(2, 1), torch.nn.BatchNorm1d(1))
+    average = torch.nn.Sequential(torch.nn.Linear(2, 1), torch.nn.BatchNorm1d(1))
+    with torch.no_grad():
+        average[0].weight.copy_(torch.tensor([[1.0, -1.0]]))
+        model[0].weight.copy_(torch.tensor([[3.0, 1.0]]))
+        average[1].running_mean.fill_(0.0)
+        model[1].running_mean.fill_(2.0)
+        model[1].num_batches_tracked.fill_(7)
+    update_moving_average(average, model, 0.75)
+    # 0.75 * old + 0.25 * new
+    assert torch.allclose(average[0].weight, torch.tensor([[1.5, -0.5]]))
+    assert torch.allclose(average[1].running_mean, torch.tensor([0.5]))
+    assert int(average[1].num_batches_tracked) == 7  # counters are copied, not averaged
+
+
+def test_stage_one_moving_average_and_cosine_schedule_train_stay_seeded_and_are_validated():
+    from dataclasses import replace
+
+    import pytest
+
+    from hiviscont.concepts.data import load_domain_data
+    from hiviscont.concepts.training import PretrainConfig, load_config, pretrain_encoder
+
+    with pytest.raises(ValueError, match="ema"):
+        PretrainConfig(ema=1.0)
+    with pytest.raises(ValueError, match="lr_schedule"):
+        PretrainConfig(lr_schedule="step")
+    torch.set_num_threads(1)
+    base = replace(load_config("tiny"), data_source="synthetic")
+    plain = replace(base, pretrain=replace(base.pretrain, iterations=12))
+    config = replace(plain, pretrain=replace(plain.pretrain, ema=0.9, lr_schedule="cosine"))
+    assert len({base.digest(), plain.digest(), config.digest()}) == 3
+    data = load_domain_data("house", config.encoder.image_size, config.seed, "synthetic")
+    last, _ = pretrain_encoder(data, data.folds[0], plain, progress=False)
+    first, info = pretrain_encoder(data, data.folds[0], config, progress=False)
+    second, _ = pretrain_encoder(data, data.folds[0], config, progress=False)
+    assert info["final_loss"] == info["final_loss"]
+    for a, b in zip(first.state_dict().values(), second.state_dict().values()):
+        assert torch.equal(a, b)
+    # the average is not the last iterate
+    assert not all(torch.equal(a, b) for a, b in zip(first.parameters(), last.parameters()))
+
+
 def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
     """relation_margin_decays: a root concept's box is the hull of its examples grown by the relation's
     margin x (4 / n)^g; each update takes the old margin off before adding the new one."""

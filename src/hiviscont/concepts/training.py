@@ -12,6 +12,7 @@ Finally (build_concept_table) the training concepts and then the test concepts a
 
 from __future__ import annotations
 
+import copy
 import hashlib
 import json
 import time
@@ -70,8 +71,19 @@ class PretrainConfig:
     # encoder is trained to keep members that far inside their concepts and non-members that far
     # out: a margin the one-shot hulls of the memory then have to spare.
     object_offset: float = OBJECT_OFFSET
+    # Stage 1 returns an exponential moving average of the encoder's weights (and BatchNorm
+    # statistics) with this decay per iteration (0: off, the last iterate). Why: encoders of the same
+    # protocol on different folds, or 5000 against 10000 iterations, differ by 5-20 affordance points;
+    # an average over the last ~1/(1 - ema) iterations is a flatter, less seed-bound solution.
+    ema: float = 0.0
+    # "constant" (the paper's Adam at lr) or "cosine": lr decays to zero over the iterations.
+    lr_schedule: str = "constant"
 
     def __post_init__(self) -> None:
+        if not 0.0 <= self.ema < 1.0:
+            raise ValueError(f"pretrain.ema must be in [0, 1), not {self.ema}")
+        if self.lr_schedule not in ("constant", "cosine"):
+            raise ValueError(f"pretrain.lr_schedule must be constant or cosine, not {self.lr_schedule!r}")
         if self.reconstruction < 0:
             raise ValueError(f"pretrain.reconstruction must be >= 0, not {self.reconstruction}")
         if self.recolour < 0:
@@ -127,7 +139,8 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("pretrain", "ancestor_hulls", "off"),
                       ("pretrain", "object_offset", OBJECT_OFFSET),
                       ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0),
-                      ("", "evaluation_support_candidates", 1), ("", "support_score", "own"))
+                      ("", "evaluation_support_candidates", 1), ("", "support_score", "own"),
+                      ("pretrain", "ema", 0.0), ("pretrain", "lr_schedule", "constant"))
 
 
 @dataclass(frozen=True)
@@ -319,6 +332,9 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
         extra.append(hull_log_margin)
     optimizer = torch.optim.Adam([*encoder.parameters(), centres, log_offsets, *extra], lr=config.pretrain.lr,
                                  weight_decay=config.pretrain.weight_decay)
+    schedule = (torch.optim.lr_scheduler.CosineAnnealingLR(optimizer, T_max=max(config.pretrain.iterations, 1))
+                if config.pretrain.lr_schedule == "cosine" else None)
+    average = copy.deepcopy(encoder) if config.pretrain.ema else None
     # positives are rare (a leaf is 1 of ~30 concepts): weight them so the boxes do not collapse
     pos_weight = ((labels.numel() - labels.sum()) / labels.sum().clamp_min(1)).clamp(max=10.0)
     object_config = BoxConfig(dim=dim, object_offset=config.pretrain.object_offset)
@@ -343,16 +359,35 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
         optimizer.zero_grad()
         loss.backward()
         optimizer.step()
+        if schedule is not None:
+            schedule.step()
+        if average is not None:
+            update_moving_average(average, encoder, config.pretrain.ema)
         if bank is not None:
             bank[image_rows[batch]] = embedded.detach()
         accuracy = float(((logits > 0).float() == labels[batch]).float().mean())
         history.append((loss.item(), accuracy))
         bar.set_postfix(loss=f"{loss.item():.3f}", acc=f"{accuracy:.3f}")
+    if average is not None:
+        encoder = average
     encoder.eval()
     tail = history[-20:] if history else [(float("nan"), float("nan"))]
     return encoder, {"seconds": time.perf_counter() - started,
                      "final_loss": float(np.mean([h[0] for h in tail])),
                      "final_accuracy": float(np.mean([h[1] for h in tail]))}
+
+
+@torch.no_grad()
+def update_moving_average(average: torch.nn.Module, model: torch.nn.Module, decay: float) -> None:
+    """average <- decay * average + (1 - decay) * model, for every parameter and floating-point
+    buffer (BatchNorm's running statistics); integer buffers (batch counters) are copied."""
+    for kept, current in zip(average.parameters(), model.parameters()):
+        kept.lerp_(current, 1.0 - decay)
+    for kept, current in zip(average.buffers(), model.buffers()):
+        if kept.dtype.is_floating_point:
+            kept.lerp_(current, 1.0 - decay)
+        else:
+            kept.copy_(current)
 
 
 @torch.no_grad()
