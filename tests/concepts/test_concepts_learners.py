@@ -443,7 +443,7 @@ def test_moving_average_of_weights_and_batch_norm_statistics_matches_hand_comput
     assert int(average[1].num_batches_tracked) == 7  # counters are copied, not averaged
 
 
-def test_stage_one_moving_average_and_cosine_schedule_train_stay_seeded_and_are_validated():
+def test_stage_one_moving_average_cosine_schedule_and_mirrored_views_train_stay_seeded():
     from dataclasses import replace
 
     import pytest
@@ -458,7 +458,7 @@ def test_stage_one_moving_average_and_cosine_schedule_train_stay_seeded_and_are_
     torch.set_num_threads(1)
     base = replace(load_config("tiny"), data_source="synthetic")
     plain = replace(base, pretrain=replace(base.pretrain, iterations=12))
-    config = replace(plain, pretrain=replace(plain.pretrain, ema=0.9, lr_schedule="cosine"))
+    config = replace(plain, pretrain=replace(plain.pretrain, ema=0.9, lr_schedule="cosine", mirror=True))
     assert len({base.digest(), plain.digest(), config.digest()}) == 3
     data = load_domain_data("house", config.encoder.image_size, config.seed, "synthetic")
     last, _ = pretrain_encoder(data, data.folds[0], plain, progress=False)
@@ -469,6 +469,31 @@ def test_stage_one_moving_average_and_cosine_schedule_train_stay_seeded_and_are_
         assert torch.equal(a, b)
     # the average is not the last iterate
     assert not all(torch.equal(a, b) for a, b in zip(first.parameters(), last.parameters()))
+
+
+def test_mirror_average_is_the_mean_over_the_crop_and_its_mirror_image_outside_training():
+    from dataclasses import replace
+
+    from hiviscont.concepts.encoder import EncoderConfig, VisualEncoder
+
+    torch.manual_seed(0)
+    plain_config = EncoderConfig(backbone="resnet10_tiny", image_size=16, colour_statistics=1.0)
+    plain = VisualEncoder(plain_config).eval()
+    mirrored = VisualEncoder(replace(plain_config, mirror_average=True))
+    mirrored.load_state_dict(plain.state_dict())
+    mirrored.eval()
+    images = torch.rand(3, 6, 16, 16)
+    with torch.no_grad():
+        expected = 0.5 * (plain(images) + plain(torch.flip(images, dims=[3])))
+        assert torch.allclose(mirrored(images), expected, atol=1e-6)
+        assert not torch.allclose(mirrored(images), plain(images), atol=1e-4)
+        # a crop that is its own mirror image keeps its centre
+        symmetric = torch.cat([images[..., :8], torch.flip(images[..., :8], dims=[3])], dim=3)
+        assert torch.allclose(mirrored(symmetric), plain(symmetric), atol=1e-6)
+    # training sees each crop as it is (BatchNorm in train mode: compare on one batch, same state)
+    plain.train()
+    mirrored.train()
+    assert torch.allclose(mirrored(images), plain(images), atol=1e-6)
 
 
 def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():

@@ -53,6 +53,11 @@ class EncoderConfig:
     # or its whole shape class, was never in stage 1, where a from-scratch backbone puts it among the
     # flat-faced blocks of its footprint.
     shape_statistics: float = 0.0
+    # Outside training, an object's box centre is the mean of the centres of its crop pair and of
+    # their mirror image (0: the crop alone). A mirrored view is a view of the same object from the
+    # mirrored side; averaging the two takes out what of the centre depends on which side the
+    # camera was on, which is noise to a one-shot box learnt from that one view.
+    mirror_average: bool = False
 
 
 HISTOGRAM_BINS = 3  # per channel: 27 RGB cells
@@ -175,10 +180,18 @@ class VisualEncoder(nn.Module):
         return images
 
     def forward(self, images: torch.Tensor, backbone_images: torch.Tensor | None = None) -> torch.Tensor:
-        """(N, 6, S, S) -> (N, dim) box centres.
+        """(N, 6, S, S) -> (N, dim) box centres (in eval mode with mirror_average, the mean over the
+        crops and their mirror images).
 
         `backbone_images` (training only): what the backbone sees instead of `images`, which then feed
         only the colour statistics (stage 1 shows the backbone recoloured crops, see training.py)."""
+        centres = self._centres(images, backbone_images)
+        if self.config.mirror_average and not self.training:
+            mirrored = None if backbone_images is None else torch.flip(backbone_images, dims=[3])
+            centres = 0.5 * (centres + self._centres(torch.flip(images, dims=[3]), mirrored))
+        return centres
+
+    def _centres(self, images: torch.Tensor, backbone_images: torch.Tensor | None) -> torch.Tensor:
         images = self._resized(images)
         seen = images if backbone_images is None else self._resized(backbone_images)
         pooled = self.backbone(pixel_values=seen).pooler_output.flatten(1)

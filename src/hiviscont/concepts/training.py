@@ -78,6 +78,10 @@ class PretrainConfig:
     ema: float = 0.0
     # "constant" (the paper's Adam at lr) or "cosine": lr decays to zero over the iterations.
     lr_schedule: str = "constant"
+    # Half of each batch seen mirrored (left-right): the view of the same object from the mirrored
+    # side, the one label-preserving change of a crop here (shifts and brightness cost colour, see
+    # `augment`); it trains the views that encoder.mirror_average averages over.
+    mirror: bool = False
 
     def __post_init__(self) -> None:
         if not 0.0 <= self.ema < 1.0:
@@ -140,7 +144,8 @@ FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidat
                       ("pretrain", "object_offset", OBJECT_OFFSET),
                       ("learner", "relation_margin_decays", {}), ("encoder", "shape_statistics", 0.0),
                       ("", "evaluation_support_candidates", 1), ("", "support_score", "own"),
-                      ("pretrain", "ema", 0.0), ("pretrain", "lr_schedule", "constant"))
+                      ("pretrain", "ema", 0.0), ("pretrain", "lr_schedule", "constant"),
+                      ("encoder", "mirror_average", False), ("pretrain", "mirror", False))
 
 
 @dataclass(frozen=True)
@@ -345,6 +350,9 @@ def pretrain_encoder(data: DomainData, fold: Fold, config: TrainConfig, progress
     for _ in bar:
         batch = torch.from_numpy(rng.choice(len(keep), size=config.pretrain.batch_size, replace=False))
         inputs = augment_batch(images[batch], rng) if config.pretrain.augment else images[batch]
+        if config.pretrain.mirror:
+            flipped = torch.from_numpy(rng.random(len(batch)) < 0.5)
+            inputs = torch.where(flipped[:, None, None, None], torch.flip(inputs, dims=[3]), inputs)
         embedded = encoder(inputs, recolour_batch(inputs, rng)[0] if config.pretrain.recolour_backbone else None)
         boxes = hull_boxes(stack_box(centres, torch.exp(log_offsets)), hull_rows, bank,
                            None if hull_log_margin is None else torch.exp(hull_log_margin))
