@@ -18,7 +18,11 @@ workcell_views: 0.5  # as in fast.yaml
 # a from-scratch backbone trained on five colours puts a sixth among them, an ImageNet-pretrained one
 # (the paper's) keeps colour. 1.75 was chosen on house folds 0 and 1 among 1, 1.75, 2.5 and 5
 # (src/hiviscont/concepts/results/README.md, session 9): larger weights cost objects.
-encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75}
+# Mirror views (session 12): stage 1 sees half of each batch mirrored left-right, and outside
+# training an object's box centre is the mean over its crop pair and their mirror image. A mirrored
+# crop is the view from the mirrored side; the average takes out what depends on which side the
+# camera was on, which the one-shot box of a test concept would otherwise inherit from its one view.
+encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75, mirror_average: true}
 # An affordance is a hull of 5 (sheltering) to 16 (supporting) examples: its ARGNN margin after n of
 # them is 0.15 x (4 / n)^0.5 (learned from there per dimension; learners.py relation_margin_decays),
 # 0.13 for a roof and 0.075 for the pillars and walls instead of one 0.10. Start and exponent chosen
@@ -29,5 +33,5 @@ encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75}
 # but FALCON more (zoo non-leaf 69.0 -> 86.8, four points behind Hi-Viscont, p = 0.078 over folds):
 # a comparison unlike the paper's (results/README.md, session 11).
 learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.15}, relation_margin_decays: {has_affordance: 0.5}}
-pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
+pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001, mirror: true}
 rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
