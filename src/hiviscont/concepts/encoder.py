@@ -22,6 +22,8 @@ BACKBONES: dict[str, dict] = {
     # ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width: 1.3 M parameters; the
     # `paper` configuration's trade-off on a 2-core CPU (full width: 0.30 s per batch of 10 at 32 px)
     "resnet34_narrow": {"depths": [3, 4, 6, 3], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
+    # at half width: 5.3 M parameters, about four times the narrow one's cost per batch
+    "resnet34_half": {"depths": [3, 4, 6, 3], "hidden_sizes": [32, 64, 128, 256], "embedding_size": 32},
     "resnet18": {"depths": [2, 2, 2, 2], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
     "resnet10_small": {"depths": [1, 1, 1, 1], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
     "resnet10_tiny": {"depths": [1, 1, 1, 1], "hidden_sizes": [8, 16, 32, 64], "embedding_size": 8},
