@@ -22,7 +22,7 @@ BACKBONES: dict[str, dict] = {
     # ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width: 1.3 M parameters; the
     # `paper` configuration's trade-off on a 2-core CPU (full width: 0.30 s per batch of 10 at 32 px)
     "resnet34_narrow": {"depths": [3, 4, 6, 3], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
-    # at half width: 5.3 M parameters, about four times the narrow one's cost per batch
+    # at half width: 5.4 M parameters, about 2.5 times the narrow one's time per batch on one core
     "resnet34_half": {"depths": [3, 4, 6, 3], "hidden_sizes": [32, 64, 128, 256], "embedding_size": 32},
     "resnet18": {"depths": [2, 2, 2, 2], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
     "resnet10_small": {"depths": [1, 1, 1, 1], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
@@ -56,7 +56,7 @@ class EncoderConfig:
     # flat-faced blocks of its footprint.
     shape_statistics: float = 0.0
     # Outside training, an object's box centre is the mean of the centres of its crop pair and of
-    # their mirror image (0: the crop alone). A mirrored view is a view of the same object from the
+    # their mirror image (false: the crop alone). A mirrored view is a view of the same object from the
     # mirrored side; averaging the two takes out what of the centre depends on which side the
     # camera was on, which is noise to a one-shot box learnt from that one view.
     mirror_average: bool = False
