@@ -1,10 +1,12 @@
 # The paper's protocol (appendix "Training Configurations"): ResNet-34, Adam lr 1e-4, batch 10,
 # 5000 pre-training iterations; 100 insertion rounds, lr 1e-3 decayed by 0.1 every 25 rounds;
 # 15 + 15 validation questions per concept.
-# Trade-off, stated openly: ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width
-# (1.3 M parameters instead of 21.3 M), crops at 48 px. The full-width ResNet-34 costs 0.30 s per
-# batch of 10 at 32 px on one core of this machine (stage 1 alone ~25 min per fold, ~2.5 h for five
-# folds); the narrow one ~0.1 s at 48 px, which keeps the five-fold protocol near the 90-minute goal.
+# Trade-off, stated openly: ResNet-34's depth (3-4-6-3 basic blocks) at half its width
+# (resnet34_half: 5.4 M parameters instead of 21.3 M), crops at 48 px. The full-width ResNet-34
+# costs 0.30 s per batch of 10 at 32 px on one core of this machine (stage 1 alone ~25 min per fold,
+# ~2.5 h for five folds); the half-width one 0.09 s at 48 px (five folds in 46-49 min per domain,
+# two domains side by side); the quarter-width one (resnet34_narrow, sessions 7-12: 24 min) 0.04 s
+# and 1.7 points less house affordance (results/README.md, session 12).
 # 80 renders per leaf (fast: 40), half of them work-cell views (from-scratch encoder; see fast.yaml). Stage 1's
 # cost is its 5000 iterations, not the pool: more renders cost only their one-time rendering.
 name: paper
@@ -22,7 +24,7 @@ workcell_views: 0.5  # as in fast.yaml
 # training an object's box centre is the mean over its crop pair and their mirror image. A mirrored
 # crop is the view from the mirrored side; the average takes out what depends on which side the
 # camera was on, which the one-shot box of a test concept would otherwise inherit from its one view.
-encoder: {backbone: resnet34_narrow, image_size: 48, colour_statistics: 1.75, mirror_average: true}
+encoder: {backbone: resnet34_half, image_size: 48, colour_statistics: 1.75, mirror_average: true}
 # An affordance is a hull of 5 (sheltering) to 16 (supporting) examples: its ARGNN margin after n of
 # them is 0.15 x (4 / n)^0.5 (learned from there per dimension; learners.py relation_margin_decays),
 # 0.13 for a roof and 0.075 for the pillars and walls instead of one 0.10. Start and exponent chosen
