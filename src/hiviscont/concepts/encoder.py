@@ -1,7 +1,8 @@
 """Visual encoder: a ResNet over the six-channel crop pair, then a linear map to the box centre.
 
-Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet34_narrow` keeps its
-depth at a quarter of its width (the `paper` configuration on this 2-core machine); `resnet10_small`
+Trained from scratch (no downloads). `resnet34` is the paper's backbone; `resnet34_half` keeps its
+depth at half its width (the `paper` configuration on this 2-core machine), `resnet34_narrow` at a
+quarter (`paper` until session 12); `resnet10_small`
 (one basic block per stage, narrow) is the choice for the demo, and `resnet10_tiny` for tests.
 `colour_statistics` adds fixed colour features of the masked object to the head's input (`paper`).
 Input: hiviscont.perception.crops.CropPair.six_channel() arrays, (6, S, S) float in [0, 1].
@@ -19,10 +20,11 @@ from hiviscont.concepts.box import CENTRE_LIMIT, EMBEDDING_DIM
 
 BACKBONES: dict[str, dict] = {
     "resnet34": {"depths": [3, 4, 6, 3], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
-    # ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width: 1.3 M parameters; the
-    # `paper` configuration's trade-off on a 2-core CPU (full width: 0.30 s per batch of 10 at 32 px)
+    # ResNet-34's depth (3-4-6-3 basic blocks) at a quarter of its width: 1.3 M parameters (full
+    # width: 0.30 s per batch of 10 at 32 px on one core of a 2-core CPU)
     "resnet34_narrow": {"depths": [3, 4, 6, 3], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
-    # at half width: 5.4 M parameters, about 2.5 times the narrow one's time per batch on one core
+    # at half width: 5.4 M parameters, about 2.5 times the narrow one's time per batch on one core;
+    # the `paper` configuration's trade-off
     "resnet34_half": {"depths": [3, 4, 6, 3], "hidden_sizes": [32, 64, 128, 256], "embedding_size": 32},
     "resnet18": {"depths": [2, 2, 2, 2], "hidden_sizes": [64, 128, 256, 512], "embedding_size": 64},
     "resnet10_small": {"depths": [1, 1, 1, 1], "hidden_sizes": [16, 32, 64, 128], "embedding_size": 16},
