@@ -24,7 +24,7 @@ while [ $# -gt 0 ]; do
     *) echo "run_nodes.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
-case "$MODEL" in hiviscont|falcon) ;; *) echo "run_nodes.sh: --model must be hiviscont or falcon" >&2; exit 2 ;; esac
+case "$MODEL" in hiviscont|falcon|hull) ;; *) echo "run_nodes.sh: --model must be hiviscont, falcon or hull" >&2; exit 2 ;; esac
 if [ -z "$MEMORY" ]; then
   MEMORY="$HIVISCONT_DATA/memories/study-house-$MODEL"
 fi

@@ -110,8 +110,8 @@ def main() -> int:
                     groups.setdefault(group, []).append(scores)
             summary = {group: {metric: float(np.mean([s[metric] for s in scores])) for metric in ("f1", "precision", "recall")}
                        for group, scores in sorted(groups.items())}
-            margins = ({r: round(float(m), 4) for r, m in zip(RELATION_TYPES, torch.exp(learner.argnn_relation_log_margin.detach()).mean(dim=1))}
-                       if model == "hiviscont" else {})
+            margins = ({r: round(float(m), 4) for r, m in zip(RELATION_TYPES, torch.exp(learner.relation_log_margin.detach()).mean(dim=1))}
+                       if model == "hull" else {})
             seconds = time.perf_counter() - started
             results.append({"variant": variant, "model": model, "groups": summary, "argnn_margins": margins,
                             "seconds": seconds, "per_concept": per_concept})

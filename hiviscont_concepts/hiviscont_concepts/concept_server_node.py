@@ -1,6 +1,6 @@
 """concept_server: one FALCON or Hi-Viscont concept memory behind /concepts/* services.
 
-Parameters: model (hiviscont | falcon), memory_path (a memory directory; empty: the study memory of
+Parameters: model (hiviscont | falcon | hull), memory_path (a memory directory; empty: the study memory of
 the house domain, trained with the `fast` configuration and cached), segment_timeout_s.
 Services: /concepts/teach, /concepts/classify, /concepts/query, /concepts/list. Teaching from the
 object in view calls /perception/segment asynchronously (MultiThreadedExecutor + reentrant group).
@@ -21,6 +21,7 @@ from rclpy.node import Node
 from hiviscont_msgs.msg import ConceptInfo, ConceptScores
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, QueryConcepts, SegmentView, TeachConcept
 
+from hiviscont.concepts.learners import MODEL_NAMES
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.service import (ConceptService, QueryError, TeachError, crops_to_six_channel,
                                         select_single_object)
@@ -57,8 +58,8 @@ class ConceptServerNode(Node):
         self.declare_parameter("segment_timeout_s", 10.0)
         model = self.get_parameter("model").value
         memory_path = self.get_parameter("memory_path").value
-        if model not in ("hiviscont", "falcon"):
-            raise ValueError(f"parameter model must be hiviscont or falcon, got {model!r}")
+        if model not in MODEL_NAMES:
+            raise ValueError(f"parameter model must be one of {', '.join(MODEL_NAMES)}, got {model!r}")
         if not memory_path:
             from hiviscont.concepts.memories import train_study_memories
             self.get_logger().info("no memory_path: using the cached house study memory (training it if needed)")

@@ -1,14 +1,31 @@
-"""FALCON and Hi-Viscont learners: shapes, and the ancestor update containing the child's example."""
+"""FALCON, Hi-Viscont and hull learners: FALCON's particle choice, the ARGNN's gradient, the hull rule."""
+
+import json
+from pathlib import Path
 
 import torch
+import torch.nn.functional as F
 
-from hiviscont.concepts.box import membership_probabilities, object_box, stack_box
+from hiviscont.concepts.box import membership_logits, membership_probabilities, object_box, stack_box
 from hiviscont.concepts.learners import LearnerConfig, make_learner
 
+SNAPSHOT = Path(__file__).parent / "data" / "hull_rule_snapshot.json"
+TINY_DIGEST = "aa6e56ca10ba"
 
-def test_ancestor_update_moves_parent_box_to_contain_the_new_childs_example():
+
+def falcon_entailment_log(x: torch.Tensor, y: torch.Tensor, temperature: float = 0.2) -> torch.Tensor:
+    """FALCON-Release's Measure.entailment as log probability, boxes as (..., 2D) centre | offset."""
+    dim = x.shape[-1] // 2
+    xc, xo, yc, yo = x[..., :dim], x[..., dim:], y[..., :dim], y[..., dim:]
+    maxima, minima = torch.minimum(xc + xo, yc + yo), torch.maximum(xc - xo, yc - yo)
+    inter = F.softplus((maxima - minima) / 2, beta=1 / temperature)
+    volume = F.softplus(xo, beta=1 / temperature)
+    return torch.log(inter / volume).sum(-1)
+
+
+def test_hull_update_moves_parent_box_to_contain_the_new_childs_example():
     torch.manual_seed(0)
-    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4))
+    learner = make_learner("hull", LearnerConfig(particles=4))
     parent = stack_box(torch.zeros(100), torch.full((100,), 0.5))  # the known concept "green"
     example = torch.zeros(100)
     example[:10] = 2.0  # the new child's object lies outside the parent box in ten dimensions
@@ -17,51 +34,129 @@ def test_ancestor_update_moves_parent_box_to_contain_the_new_childs_example():
     after = float(membership_probabilities(object_box(example[None]), updated.detach()[None])[0, 0])
     assert before < 1e-6
     assert after > 0.99
-    # the parent still covers what it covered: old members stay members
-    old_member = object_box(torch.full((1, 100), 0.3))
+    old_member = object_box(torch.full((1, 100), 0.3))  # old members stay members
     assert float(membership_probabilities(old_member, updated[None])[0, 0]) > 0.99
-    # the update is differentiable: ARGNN parameters receive gradient from a validation question
     loss = -torch.log(membership_probabilities(object_box(example[None]), updated[None])[0, 0] + 1e-9)
     loss.backward()
-    assert learner.argnn_relation_log_margin.grad is not None
+    assert learner.relation_log_margin.grad is not None
+
+
+def test_hull_rule_reproduces_the_boxes_of_the_rule_as_it_was_first_published_here():
+    """Seeded inputs and boxes recorded from the hull rule before it was renamed `hull`: the root box,
+    three count-dependent affordance updates and three plain colour updates."""
+    snapshot = json.loads(SNAPSHOT.read_text())
+    examples = [torch.tensor(e) for e in snapshot["examples"]]
+    learner = make_learner("hull", LearnerConfig(dim=6, relation_margins={"has_affordance": 0.15},
+                                                 relation_margin_decays={"has_affordance": 0.5}))
+    with torch.no_grad():
+        root = learner.new_concept(examples[0], [])
+        assert torch.allclose(root, torch.tensor(snapshot["root"]), atol=1e-6)
+        box = root
+        for k, example in enumerate(examples[1:], start=1):
+            box = learner.update_ancestor(example, "has_affordance", box, absorbed=k)
+            assert torch.allclose(box, torch.tensor(snapshot[f"aff{k}"]), atol=1e-6)
+        box = root
+        for example in examples[1:]:
+            box = learner.update_ancestor(example, "has_color", box)
+        assert torch.allclose(box, torch.tensor(snapshot["colour"]), atol=1e-6)
+
+
+def test_falcon_and_hiviscont_start_a_root_concept_by_falcons_method():
+    torch.manual_seed(0)
+    example = torch.randn(100) * 0.5
+    for model in ("falcon", "hiviscont"):
+        box = make_learner(model, LearnerConfig(particles=16)).new_concept(example, [])
+        assert box.shape == (2, 100) and float(box[1].min()) > 0
+        assert not torch.allclose(box[1], torch.full((100,), 0.15))
+    hull = make_learner("hull", LearnerConfig(hull_margin=0.1)).new_concept(example, [])
+    assert torch.allclose(hull[0], example) and torch.allclose(hull[1], torch.full((100,), 0.1))
 
 
 def test_falcon_never_changes_related_concepts():
-    learner = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=4))
+    learner = make_learner("falcon", LearnerConfig(particles=4))
     parent = stack_box(torch.zeros(100), torch.full((100,), 0.5))
     assert torch.equal(learner.update_ancestor(torch.full((100,), 2.0), "has_color", parent), parent)
 
 
-def test_new_concept_box_is_valid_and_near_its_example():
+def test_falcons_prior_is_a_three_way_dirichlet_per_dimension():
     torch.manual_seed(0)
-    learner = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=6))
-    example = torch.randn(100) * 0.5
-    related = [("has_color", stack_box(torch.zeros(100), torch.ones(100)))]
-    soft = learner.new_concept(example, related)
-    hard = learner.new_concept(example, related, hard=True)
-    for box in (soft, hard):
-        assert box.shape == (2, 100)
-        assert float(box[1].min()) > 0
-    # the example GNN pulls the box centre towards the example
-    assert float((hard[0] - example).abs().mean()) < float(example.abs().mean())
+    learner = make_learner("falcon")
+    assert learner.config.particles == 128
+    boxes = learner.prior.sample(4000)  # (K, 2, D)
+    # centre 0.5 (b - a), offset 0.5 c with (a, b, c) ~ Dir(21.85, 21.86, 3.96)
+    total = 21.85 + 21.86 + 3.96
+    assert abs(float(boxes[:, 1].mean()) - 0.5 * 3.96 / total) < 2e-3
+    assert abs(float(boxes[:, 0].mean()) - 0.5 * (21.86 - 21.85) / total) < 2e-3
+    assert float(boxes[:, 0].std()) > 0.01
+    assert not torch.allclose(boxes[0, 1, :5], boxes[0, 1, 5:10])  # each dimension drawn apart
 
 
-def test_hiviscont_starts_a_concept_without_known_relatives_at_its_example():
-    """A root concept (a colour before any of its blocks is known) is its example box grown by the
-    ARGNN margin, so later children's updates make it the hull of what was seen; FALCON guesses."""
+def test_falcon_keeps_the_particle_falcons_rule_picks():
+    """The chosen box is the particle with the highest entailment of the particle by the example
+    under FALCON's own formula (not the one that best contains the example)."""
+    related = [("has_color", stack_box(torch.zeros(100), torch.full((100,), 0.5))),
+               ("has_affordance", stack_box(torch.ones(100), torch.full((100,), 0.2)))]
+    for seed in range(5):
+        torch.manual_seed(seed)
+        learner = make_learner("falcon", LearnerConfig(particles=32))
+        example = torch.randn(100) * 0.5
+        with torch.no_grad():
+            torch.manual_seed(100 + seed)
+            boxes = learner.particles(example, related)
+            flat = torch.cat([boxes[:, 0], boxes[:, 1]], dim=-1)
+            ex = torch.cat([example, torch.full((100,), 1e-4)])
+            log_p = falcon_entailment_log(flat, ex[None].expand_as(flat)).clamp(max=-1e-6)
+            expected = boxes[int(torch.argmax(log_p))]
+            torch.manual_seed(100 + seed)
+            chosen = learner.new_concept(example, related)
+        assert torch.equal(chosen, expected)
+        containment = membership_logits(object_box(example[None]), boxes)[0]
+        assert log_p.shape == containment.shape
+
+
+def test_falcon_gnn_aggregates_typed_messages_by_their_maximum():
+    from hiviscont.concepts.learners import BoxGNNLayer
+
     torch.manual_seed(0)
-    example = torch.randn(100) * 0.5
-    hiviscont = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4, hull_margin=0.1))
-    root = hiviscont.new_concept(example, [])
-    assert torch.allclose(root[0], example) and torch.allclose(root[1], torch.full((100,), 0.1))
-    child = example.clone()
-    child[:5] += 1.0
-    grown = hiviscont.update_ancestor(child, "has_color", root).detach()
-    lows, highs = grown[0] - grown[1], grown[0] + grown[1]
-    assert torch.allclose(lows, torch.minimum(example, child) - 0.1, atol=1e-5)
-    assert torch.allclose(highs, torch.maximum(example, child) + 0.1, atol=1e-5)
-    falcon = make_learner("falcon", LearnerConfig(dim=100, hidden=32, particles=4, hull_margin=0.1))
-    assert not torch.allclose(falcon.new_concept(example, [], hard=True)[1], torch.full((100,), 0.1))
+    layer = BoxGNNLayer(mid=20, out=10, edge_types=3)
+    target = stack_box(torch.randn(2, 4), torch.rand(2, 4))  # (P, 2, D)
+    sources = stack_box(torch.randn(2, 3, 4), torch.rand(2, 3, 4))  # (P, E, 2, D)
+    edges = torch.tensor([0, 2, 1])
+    to = target.transpose(-1, -2)
+    by_hand = []
+    for e in range(3):
+        pair = torch.cat([sources[:, e].transpose(-1, -2), to], dim=-1)
+        by_hand.append(layer.message(pair).view(2, 4, 3, 10)[:, :, int(edges[e])])
+    aggregated = torch.stack(by_hand).max(dim=0).values
+    gate, value = layer.updater(torch.cat([to, aggregated], dim=-1)).chunk(2, dim=-1)
+    expected = (to + torch.sigmoid(gate) * value).transpose(-1, -2)
+    assert torch.allclose(layer(target, sources, edges), expected, atol=1e-6)
+    assert not torch.allclose(layer(target, sources, torch.tensor([1, 2, 0])), expected)
+
+
+def test_argnn_learns_from_a_validation_question_on_the_ancestor():
+    """One training step on "is the new child's example a <parent>?" (yes) moves the ARGNN's
+    update of the parent toward containing the example."""
+    torch.manual_seed(0)
+    learner = make_learner("hiviscont", LearnerConfig(particles=8))
+    parent = stack_box(torch.zeros(100), torch.full((100,), 0.3))
+    example = torch.zeros(100)
+    example[:20] = 0.6  # outside the parent in twenty dimensions
+    optimizer = torch.optim.Adam(learner.argnn.parameters(), lr=1e-2)
+
+    def question_logit() -> torch.Tensor:
+        updated = learner.update_ancestor(example, "has_color", parent)
+        return membership_logits(object_box(example[None]), updated[None])[0, 0]
+
+    before = question_logit()
+    loss = F.binary_cross_entropy_with_logits(before, torch.tensor(1.0))
+    loss.backward()
+    assert all(p.grad is not None and float(p.grad.abs().sum()) > 0 for p in learner.argnn.parameters())
+    optimizer.step()
+    with torch.no_grad():
+        assert float(question_logit()) > float(before)
+    assert not torch.equal(learner.update_ancestor(example, "has_affordance", parent),
+                           learner.update_ancestor(example, "has_color", parent))  # typed by relation
 
 
 def _two_colour_pool():
@@ -86,7 +181,7 @@ def test_hiviscont_episode_keeps_the_new_concepts_questions_at_full_weight():
     from hiviscont.concepts.training import insert_concept
 
     graph, pool = _two_colour_pool()
-    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4))
+    learner = make_learner("hiviscont", LearnerConfig(particles=4))
     losses = {}
     for full in (False, True):
         torch.manual_seed(0)
@@ -114,7 +209,7 @@ def test_best_of_k_supports_avoids_an_unrepresentative_example():
     blue = torch.randn(6, 100, generator=generator) * 0.01 - 1.0
     pool = EpisodePool(torch.cat([green, blue]), ["green_block"] * 6 + ["blue_block"] * 6, graph)
     torch.manual_seed(0)
-    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4)).eval()
+    learner = make_learner("hull", LearnerConfig(particles=4)).eval()
     with torch.no_grad():
         outlier_table: dict = {}
         insert_concept(learner, outlier_table, "green_block", graph, pool, np.random.default_rng(0), support=0, hard=True)
@@ -147,7 +242,7 @@ def test_a_candidate_scored_with_its_ancestors_counts_only_their_taught_members(
     assert _balanced_accuracy(pool, objects, "green", around_blocks) == pytest.approx(0.75)  # tiles missed
     assert _balanced_accuracy(pool, objects, "green", around_blocks, taught={"green", "green_block"}) == 1.0
     torch.manual_seed(0)
-    learner = make_learner("hiviscont", LearnerConfig(dim=100, hidden=32, particles=4)).eval()
+    learner = make_learner("hull", LearnerConfig(particles=4)).eval()
     table = build_concept_table(learner, pool, graph, graph.concepts, [], seed=0, support_candidates=3,
                                 candidate_rng=np.random.default_rng(1), candidate_score="ancestors")
     assert set(table) == set(graph.concepts)
@@ -225,8 +320,8 @@ def test_stage_one_auxiliaries_are_validated_and_leave_older_digests_alone():
 
     assert TrainConfig().digest() != TrainConfig(pretrain=PretrainConfig(recolour=1.0)).digest()
     # cached renders, encoders and memories are keyed by digest: options off must not change it
-    # (this is the tiny configuration's digest from before the auxiliaries existed)
-    assert load_config("tiny").digest() == "2a2d6dbbf46e"
+    # (the tiny configuration's digest since the learners are FALCON's as published)
+    assert load_config("tiny").digest() == TINY_DIGEST
     with pytest.raises(ValueError, match="recolour"):
         PretrainConfig(recolour=-1.0)
     with pytest.raises(ValueError, match="reconstruction"):
@@ -259,8 +354,8 @@ def test_partial_ancestor_move_goes_that_share_of_the_way_to_the_hull():
     parent = stack_box(torch.zeros(100), torch.full((100,), 0.1))
     example = torch.zeros(100)
     example[0] = 1.0  # far outside the parent in dimension 0 only
-    hull = make_learner("hiviscont", LearnerConfig(hull_margin=0.05))
-    half = make_learner("hiviscont", LearnerConfig(hull_margin=0.05, argnn_move=0.5))
+    hull = make_learner("hull", LearnerConfig(hull_margin=0.05))
+    half = make_learner("hull", LearnerConfig(hull_margin=0.05, argnn_move=0.5))
     assert not any("move" in name for name in hull.state_dict())  # older checkpoints still load
     with torch.no_grad():
         full_box = hull.update_ancestor(example, "has_affordance", parent)
@@ -271,7 +366,7 @@ def test_partial_ancestor_move_goes_that_share_of_the_way_to_the_hull():
     half_low = half_box[0] - half_box[1]
     assert torch.all(half_low <= -0.1 + 1e-6) and torch.all(half_high >= 0.1 - 1e-6)  # never shrinks
     with pytest.raises(ValueError, match="argnn_move"):
-        make_learner("hiviscont", LearnerConfig(argnn_move=0.0))
+        make_learner("hull", LearnerConfig(argnn_move=0.0))
 
 
 def test_object_colour_statistics_match_hand_computed_values():
@@ -511,7 +606,7 @@ def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
     assert examples_absorbed("green_block", relations, {"green", "green_block"}) == 0  # not a root
 
     config = LearnerConfig(dim=2, relation_margins={"has_color": 0.1}, relation_margin_decays={"has_color": 1.0})
-    learner = make_learner("hiviscont", config)
+    learner = make_learner("hull", config)
     x0, x1, x2 = torch.tensor([0.0, 0.0]), torch.tensor([1.0, -0.5]), torch.tensor([0.5, 0.5])
     with torch.no_grad():
         root = learner.new_concept(x0, [])
@@ -523,10 +618,10 @@ def test_count_dependent_ancestor_margin_rederives_the_hull_of_the_examples():
         low, high = corners(three)  # hull of x0, x1, x2 grown by 0.1 * 4 / 3: tighter than `two` where x2 is inside
         m = 0.1 * 4 / 3
         assert torch.allclose(low, torch.tensor([-m, -0.5 - m])) and torch.allclose(high, torch.tensor([1 + m, 0.5 + m]))
-        plain = make_learner("hiviscont", LearnerConfig(dim=2, relation_margins={"has_color": 0.1}))
+        plain = make_learner("hull", LearnerConfig(dim=2, relation_margins={"has_color": 0.1}))
         low, high = corners(plain.update_ancestor(x2, "has_color", two, absorbed=2))  # off: the box only grows
         assert torch.allclose(low, torch.tensor([-0.2, -0.7])) and torch.allclose(high, torch.tensor([1.2, 0.6]))
         low, high = corners(learner.update_ancestor(x2, "has_affordance", two, absorbed=2))  # no decay named
         assert torch.allclose(low, corners(two)[0])
     with pytest.raises(ValueError, match="relation_margin_decays"):
-        make_learner("hiviscont", LearnerConfig(relation_margin_decays={"has_colour": 0.5}))
+        make_learner("hull", LearnerConfig(relation_margin_decays={"has_colour": 0.5}))

@@ -49,12 +49,16 @@ def test_memory_save_load_round_trip(tmp_path):
     assert json.loads((tmp_path / "memory.json").read_text())["version"] == 4
 
 
-def test_trained_memory_is_loadable_by_either_model(tiny_memories):
+def test_trained_memory_is_loadable_as_its_model_or_as_falcon_never_with_untrained_parts(tiny_memories):
+    import pytest
+
     for trained_as in ("hiviscont", "falcon"):
-        for model in ("hiviscont", "falcon"):
+        for model in {trained_as, "falcon"}:
             service = ConceptService(tiny_memories[trained_as], model)
             assert service.model == model
             assert len(service.memory.records) == 38  # 40 house concepts minus the two held out
+    with pytest.raises(ValueError, match="lacks the hiviscont learner's weights"):
+        ConceptService(tiny_memories["falcon"], "hiviscont")  # FALCON was never trained with an ARGNN
 
 
 def test_classify_gives_probabilities_for_every_concept(tiny_memories, crops):

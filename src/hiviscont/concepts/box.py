@@ -1,9 +1,10 @@
 """FALCON box embeddings: concepts are axis-aligned boxes, objects are near-point boxes.
 
 A box is stored as (centre, offset) with offset >= 0; it spans [centre - offset, centre + offset].
-The soft volume of a side of length L is T * softplus(L / T) (T = 0.2, as FALCON), so disjoint boxes
-still have a gradient. P(object is concept) = Vol(object ∩ concept) / Vol(object), computed in log
-space; the classifier logit is log p - log(1 - p).
+The measure is FALCON's (models/nn/measure.py of FALCON-Release): per dimension, the soft volume of
+a half-width h is T * log(1 + exp(h / T)) with T = 0.2 (MODEL.TEMPERATURE), so disjoint boxes still
+have a gradient. P(object is concept) = Vol(object ∩ concept) / Vol(object), FALCON's entailment of
+the concept by the object, computed in log space; the classifier logit is log p - log(1 - p).
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ import torch.nn.functional as F
 
 EMBEDDING_DIM = 100
 TEMPERATURE = 0.2
-# An object box is a point blurred by this half-width: "near-point" keeps Vol(object) > 0.
-OBJECT_OFFSET = 0.01
+# An object box is a point with this half-width (FALCON: EPS); its soft volume stays > 0.
+OBJECT_OFFSET = 1e-4
 # Clamps that keep boxes valid and finite: centres in [-CENTRE_LIMIT, CENTRE_LIMIT],
 # offsets in [MIN_OFFSET, MAX_OFFSET].
 CENTRE_LIMIT = 4.0
@@ -49,8 +50,8 @@ def object_box(centre: torch.Tensor, config: BoxConfig = BoxConfig()) -> torch.T
 
 
 def log_soft_volume(low: torch.Tensor, high: torch.Tensor, temperature: float = TEMPERATURE) -> torch.Tensor:
-    """sum_d log(T * softplus((high_d - low_d) / T)) over the last dimension."""
-    side = temperature * F.softplus((high - low) / temperature)
+    """sum_d log(T * softplus(h_d / T)) over the last dimension, h_d = (high_d - low_d) / 2."""
+    side = temperature * F.softplus((high - low) / (2 * temperature))
     return torch.log(side.clamp_min(1e-30)).sum(dim=-1)
 
 

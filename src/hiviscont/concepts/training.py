@@ -67,7 +67,7 @@ class PretrainConfig:
     # such a hull (a curve block inside the hull of short blocks and tiles, all of one footprint).
     ancestor_hulls: str = "off"
     # Half-width of the object boxes stage 1 answers with (evaluation and the memory use
-    # box.OBJECT_OFFSET, 0.01). Wider, an object near a box's side is only partly inside it, so the
+    # box.OBJECT_OFFSET). Wider, an object near a box's side is only partly inside it, so the
     # encoder is trained to keep members that far inside their concepts and non-members that far
     # out: a margin the one-shot hulls of the memory then have to spare.
     object_offset: float = OBJECT_OFFSET
@@ -108,7 +108,7 @@ class RoundsConfig:
     decay: float = 0.1
     questions: int = 15  # positives and negatives per validated concept
     hard_negatives: bool = False  # half the negatives share a related concept with the positive
-    hard_inference: bool = True  # the best particle (FALCON) rather than the weighted mixture
+    hard_inference: bool = True  # FALCON's "max" reduction (the best particle), in training too; False: "mean"
     # Hi-Viscont's episode loss: the new concept's own questions at full weight plus the mean over
     # its updated ancestors', rather than one mean over all of them. The mean halved (or thirded)
     # the weight of the questions that train the shared one-shot learner against FALCON's, whose
@@ -507,7 +507,7 @@ def train_learner(model: str, train_pool: EpisodePool, fold: Fold, config: Train
         losses, accuracies = [], []
         for concept in order:
             loss, accuracy = insert_concept(learner, table, concept, train_pool.graph, train_pool, rng,
-                                            questions=config.rounds.questions,
+                                            questions=config.rounds.questions, hard=config.rounds.hard_inference,
                                             hard_negatives=config.rounds.hard_negatives,
                                             own_full_weight=config.rounds.own_questions_full_weight,
                                             ancestor_positives=config.rounds.ancestor_positives)
@@ -632,7 +632,7 @@ def save_model(directory: Path, encoder: VisualEncoder, learner: ConceptLearner,
 
 
 def load_model(directory: Path, model: str | None = None) -> tuple[VisualEncoder, ConceptLearner, TrainConfig]:
-    """Load a checkpoint as `model` (hiviscont or falcon; default: the learner that trained it)."""
+    """Load a checkpoint as `model` (learners.MODEL_NAMES; default: the learner that trained it)."""
     from safetensors.torch import load_file
 
     directory = Path(directory)
@@ -641,8 +641,16 @@ def load_model(directory: Path, model: str | None = None) -> tuple[VisualEncoder
     state = load_file(str(directory / manifest["weights"]))
     encoder = VisualEncoder(config.encoder)
     encoder.load_state_dict({k[len("encoder."):]: v for k, v in state.items() if k.startswith("encoder.")})
-    learner = make_learner(model or manifest["trained_as"], config.learner)
-    learner.load_state_dict({k[len("learner."):]: v for k, v in state.items() if k.startswith("learner.")})
+    model = model or manifest["trained_as"]
+    learner = make_learner(model, config.learner)
+    weights = {k[len("learner."):]: v for k, v in state.items() if k.startswith("learner.")}
+    missing = sorted(set(learner.state_dict()) - set(weights))
+    if missing:  # e.g. a FALCON checkpoint has no ARGNN: it cannot serve as Hi-Viscont
+        raise ValueError(f"checkpoint {directory} was trained as {manifest['trained_as']} and lacks the "
+                         f"{model} learner's weights {missing[:3]}{' ...' if len(missing) > 3 else ''}; "
+                         f"train a {model} memory")
+    # a learner with more parts (Hi-Viscont's ARGNN, hull margins) serves as FALCON with its shared parts
+    learner.load_state_dict({k: v for k, v in weights.items() if k in learner.state_dict()})
     encoder.eval()
     learner.eval()
     return encoder, learner, config

@@ -24,9 +24,11 @@ NODE_CLASSIFIER_COMMAND = "train-node-classifier"
 
 def _models(text: str) -> list[str]:
     models = [name.strip() for name in text.split(",") if name.strip()]
-    unknown = [name for name in models if name not in ("hiviscont", "falcon")]
+    from hiviscont.concepts.learners import MODEL_NAMES
+
+    unknown = [name for name in models if name not in MODEL_NAMES]
     if unknown:
-        raise argparse.ArgumentTypeError(f"unknown model(s) {', '.join(unknown)} (hiviscont, falcon)")
+        raise argparse.ArgumentTypeError(f"unknown model(s) {', '.join(unknown)} ({', '.join(MODEL_NAMES)})")
     return models
 
 
@@ -218,7 +220,7 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--sessions", nargs="+", default=None,
                        help="session files or folders (default: sim_assets/study, the public sessions)")
     study.add_argument("--models", type=_models, default=_models(DEFAULT_MODELS),
-                       help="comma-separated: hiviscont,falcon")
+                       help="comma-separated: hiviscont,falcon,hull")
     study.add_argument("--out", default="out/study", help="output folder for study.json, the table and figures")
     study.add_argument("--timeout", type=float, default=150.0, help="seconds a build may take (default 150)")
     study.add_argument("--ready-timeout", type=float, default=120.0,

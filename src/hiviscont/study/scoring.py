@@ -275,7 +275,7 @@ def compare_models(records_by_model: dict[str, list[SessionRecord]]) -> list[dic
     return tests
 
 
-MODEL_TITLES = {"hiviscont": "Hi-Viscont", "falcon": "FALCON"}
+MODEL_TITLES = {"hiviscont": "Hi-Viscont", "falcon": "FALCON", "hull": "hull (ours)"}
 
 
 def _percent(mean: float | None, std: float | None) -> str:

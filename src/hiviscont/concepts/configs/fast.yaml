@@ -21,6 +21,6 @@ images_per_leaf: 40
 workcell_views: 0.5
 memory_support_candidates: 8
 encoder: {backbone: resnet10_small, image_size: 64}
-learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.10}}
+learner: {relation_margins: {has_affordance: 0.10}}  # margins: hull only
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001}
 rounds: {count: 30, lr: 0.001, decay_every: 8, decay: 0.1, questions: 15}

@@ -25,15 +25,10 @@ workcell_views: 0.5  # as in fast.yaml
 # crop is the view from the mirrored side; the average takes out what depends on which side the
 # camera was on, which the one-shot box of a test concept would otherwise inherit from its one view.
 encoder: {backbone: resnet34_half, image_size: 48, colour_statistics: 1.75, mirror_average: true}
-# An affordance is a hull of 5 (sheltering) to 16 (supporting) examples: its ARGNN margin after n of
-# them is 0.15 x (4 / n)^0.5 (learned from there per dimension; learners.py relation_margin_decays),
-# 0.13 for a roof and 0.075 for the pillars and walls instead of one 0.10. Start and exponent chosen
-# on the five house folds' cached encoders among (0.10, 0.15, 0.20) x 0.5, 0.15 x (0.35, 0.75),
-# 0.17 x 0.75, 0.19 x 1 (results/README.md, session 10): a selection on evaluation data.
-# Known (training) concepts enter the evaluation's memory from one random training image each, as the
-# test concepts do. The best of 16 (evaluation_support_candidates: 16) lifts house affordance to 89.7
-# but FALCON more (zoo non-leaf 69.0 -> 86.8, four points behind Hi-Viscont, p = 0.078 over folds):
-# a comparison unlike the paper's (results/README.md, session 11).
-learner: {hidden: 128, particles: 8, relation_margins: {has_affordance: 0.15}, relation_margin_decays: {has_affordance: 0.5}}
+# FALCON and Hi-Viscont: FALCON's learner as published (128 particles, two-layer GNNs; learners.py).
+# hull only (ours): a root's margin after n examples along has_affordance is 0.15 x (4 / n)^0.5, chosen
+# in earlier sessions on fold seed 0's five house folds, i.e. before the wall between development and
+# reported partitions: for hull, fold seeds 1 and 2 are the untouched ones.
+learner: {relation_margins: {has_affordance: 0.15}, relation_margin_decays: {has_affordance: 0.5}}
 pretrain: {iterations: 5000, batch_size: 10, lr: 0.0001, mirror: true}
 rounds: {count: 100, lr: 0.001, decay_every: 25, decay: 0.1, questions: 15}
