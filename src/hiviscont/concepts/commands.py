@@ -1,4 +1,5 @@
-"""`hiviscont vqa`: the paper's VQA evaluation of FALCON and Hi-Viscont."""
+"""`hiviscont vqa`: the paper's VQA evaluation of the concept learners; `hiviscont report`: the
+results report (docs/results/) from stored vqa.json runs."""
 
 from __future__ import annotations
 
@@ -11,6 +12,7 @@ from hiviscont.concepts.learners import MODEL_NAMES
 def _run_vqa(args: argparse.Namespace) -> int:
     import torch
 
+    from hiviscont.concepts.data import fold_seed_kind
     from hiviscont.concepts.evaluation import run_vqa
     from hiviscont.concepts.training import load_config
 
@@ -21,26 +23,59 @@ def _run_vqa(args: argparse.Namespace) -> int:
     if unknown:
         print(f"vqa: unknown model(s) {unknown}; expected {MODEL_NAMES}")
         return 2
+    if args.workers < 1:
+        print("vqa: --workers must be >= 1")
+        return 2
     config = load_config(args.config)
     if args.data_source:
         from dataclasses import replace
         config = replace(config, data_source=args.data_source)
-    summary = run_vqa(args.domain, models, args.folds, config, Path(args.out), progress=not args.quiet)
+    kind = fold_seed_kind(args.fold_seed)
+    print(f"vqa: fold seed {args.fold_seed} ({kind} partition), training seed {config.seed}")
+    summary = run_vqa(args.domain, models, args.folds, config, Path(args.out), progress=not args.quiet,
+                      fold_seed=args.fold_seed, workers=args.workers, ray_address=args.ray, threads=args.threads)
     print((Path(args.out) / "vqa_tables.md").read_text())
-    print(f"vqa: {args.domain}, {args.folds} fold(s), config {config.name}, data {summary['data_source']}, "
+    provenance = summary["provenance"]
+    print(f"vqa: {args.domain}, {args.folds} fold(s), config {config.name} (digest {provenance['config_digest']}), "
+          f"data {summary['data_source']}, fold seed {args.fold_seed} ({kind}), {provenance['runner']}, "
           f"{summary['seconds']:.1f} s; wrote {Path(args.out) / 'vqa.json'}")
+    return 0
+
+
+def _run_report(args: argparse.Namespace) -> int:
+    from hiviscont.concepts.report import write_report
+
+    written = write_report(Path(args.results), Path(args.out))
+    print(f"report: {len(written['runs'])} run(s) from {args.results}; wrote {written['index']}")
     return 0
 
 
 def register(subparsers: argparse._SubParsersAction) -> None:
     vqa = subparsers.add_parser("vqa", help="VQA evaluation of concept learners (F1 by concept group)")
     vqa.add_argument("--domain", choices=("house", "zoo"), default="house")
-    vqa.add_argument("--models", default="hiviscont,falcon", help="comma-separated: hiviscont,falcon")
+    vqa.add_argument("--models", default="hiviscont,falcon", help=f"comma-separated, of {','.join(MODEL_NAMES)}")
     vqa.add_argument("--folds", type=int, default=5)
+    vqa.add_argument("--fold-seed", type=int, default=0,
+                     help="seed of the concept partition (the training seed is the config's): 0-2 reported, "
+                          ">= 100 development")
     vqa.add_argument("--config", default="fast", help="paper | fast | tiny | path to a YAML file")
     vqa.add_argument("--data-source", default=None, choices=("auto", "rendered", "synthetic"),
                      help="override the configuration's image source")
-    vqa.add_argument("--threads", type=int, default=0, help="torch threads (0: torch default)")
+    vqa.add_argument("--threads", type=int, default=0,
+                     help="torch threads, in every worker too (0: torch default; give it for results identical "
+                          "across runners)")
+    vqa.add_argument("--workers", type=int, default=1,
+                     help="folds in this many local processes (1: in-process); with --ray local, the CPUs of the "
+                          "local Ray instance")
+    vqa.add_argument("--ray", default=None, metavar="ADDRESS",
+                     help="one Ray task per fold on the cluster at ADDRESS (its nodes need this checkout and "
+                          "environment); 'local' starts a local instance")
     vqa.add_argument("--out", default="out/vqa")
     vqa.add_argument("--quiet", action="store_true", help="no progress bars")
     vqa.set_defaults(handler=_run_vqa)
+
+    report = subparsers.add_parser("report", help="regenerate docs/results/ from stored vqa.json runs")
+    report.add_argument("--results", default="docs/results",
+                        help="directory searched (recursively) for vqa.json files")
+    report.add_argument("--out", default="docs/results", help="where README.md and the PNGs go")
+    report.set_defaults(handler=_run_report)

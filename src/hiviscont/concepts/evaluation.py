@@ -13,11 +13,18 @@ test image (a leaf is then 1 yes per ~30 no, so precision dominates), is kept be
 Per-concept precision/recall/F1 are averaged within groups (all, leaf, non_leaf and the domain's
 concept types); mean and std over folds; paired t-tests between the models per group over
 (fold, concept) pairs and over per-fold group means.
+
+Folds are independent jobs (`fold_job`: loads its data, returns a plain dict): run in-process, in
+local worker processes (`workers`) or as Ray tasks (`ray_address`), with identical results for the
+same seeds and torch thread count. `fold_seed` chooses the concept partition, config.seed the
+training; every vqa.json records its `provenance` (commit, config digest, both seeds, threads, wall
+time). Stored runs and the report built from them: docs/results/ (`hiviscont report`).
 """
 
 from __future__ import annotations
 
 import json
+import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,7 +34,7 @@ import torch
 from scipy import stats
 
 from hiviscont.concepts.box import membership_logits, object_box
-from hiviscont.concepts.data import DomainData, load_domain_data
+from hiviscont.concepts.data import DomainData, fold_seed_kind, load_domain_data
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed,
                                          pretrain_encoder, stage_images, train_learner)
 
@@ -144,6 +151,102 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
     return FoldResult(per_concept, seconds, exhaustive)
 
 
+def load_fold_data(domain: str, config: TrainConfig, fold_seed: int = 0) -> DomainData:
+    """The domain's images (config.seed, config.data_source) and the concept folds of `fold_seed`."""
+    return load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
+                            config.images_per_leaf, config.workcell_views, fold_seed=fold_seed)
+
+
+def fold_record(result: FoldResult, data: DomainData, fold_index: int) -> dict:
+    """A fold's result as a plain dict (what a job returns and vqa.json stores per fold)."""
+    return {"fold": fold_index, "per_concept": result.per_concept, "exhaustive": result.exhaustive,
+            "seconds": result.seconds, "test_concepts": list(data.folds[fold_index].test_concepts),
+            "threads": torch.get_num_threads()}
+
+
+def fold_job(domain: str, fold_index: int, models: list[str], config: TrainConfig, fold_seed: int = 0,
+             threads: int = 0, progress: bool = False) -> dict:
+    """One fold as an independent job (a worker process or a Ray task): sets the torch threads (0:
+    leave the process's default), loads the data itself (the renders are cached on disk), trains
+    and scores every model, and returns fold_record's plain dict."""
+    if threads:
+        torch.set_num_threads(threads)
+    data = load_fold_data(domain, config, fold_seed)
+    return fold_record(evaluate_fold(data, fold_index, models, config, progress), data, fold_index)
+
+
+def _fold_bar(total: int, progress: bool):
+    from tqdm import tqdm
+    return tqdm(total=total, desc="folds", unit="fold", disable=not progress)
+
+
+def run_folds(domain: str, models: list[str], folds: int, config: TrainConfig, fold_seed: int = 0,
+              data: DomainData | None = None, workers: int = 1, ray_address: str | None = None,
+              threads: int = 0, progress: bool = True) -> list[dict]:
+    """Folds 0..folds-1 as fold_job results, in fold order. workers = 1 and no ray_address:
+    in-process on `data` (today's behaviour); workers > 1: that many local processes ("spawn");
+    ray_address: one Ray task per fold on the cluster at that address ("local": a local instance;
+    an already initialised Ray is used as it is)."""
+    jobs = [(domain, k, list(models), config, fold_seed, threads) for k in range(folds)]
+    results: list[dict | None] = [None] * folds
+    if ray_address:
+        import ray
+        started_here = not ray.is_initialized()
+        if started_here:
+            if ray_address == "local":  # a local instance with `workers` CPUs (default: all)
+                ray.init(num_cpus=workers if workers > 1 else None, include_dashboard=False,
+                         log_to_driver=progress)
+            else:
+                ray.init(address=ray_address, log_to_driver=progress)
+        try:
+            remote = ray.remote(num_cpus=max(threads, 1))(fold_job)
+            pending = {remote.remote(*job): job[1] for job in jobs}
+            with _fold_bar(folds, progress) as bar:
+                while pending:
+                    done, _ = ray.wait(list(pending), num_returns=1)
+                    for ref in done:
+                        results[pending.pop(ref)] = ray.get(ref)
+                        bar.update(1)
+        finally:
+            if started_here:
+                ray.shutdown()
+    elif workers > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor, as_completed
+        with ProcessPoolExecutor(max_workers=min(workers, folds),
+                                 mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = {pool.submit(fold_job, *job): job[1] for job in jobs}
+            with _fold_bar(folds, progress) as bar:
+                for future in as_completed(futures):
+                    results[futures[future]] = future.result()
+                    bar.update(1)
+    else:
+        if threads:
+            torch.set_num_threads(threads)
+        data = data if data is not None else load_fold_data(domain, config, fold_seed)
+        with _fold_bar(folds, progress) as bar:
+            for k in range(folds):
+                results[k] = fold_record(evaluate_fold(data, k, models, config, progress), data, k)
+                bar.update(1)
+    return results  # type: ignore[return-value]
+
+
+def source_commit() -> str:
+    """`git rev-parse HEAD` of the source tree, "-dirty" appended when `git status --porcelain`
+    lists anything; "unknown" when git or the repository is unavailable."""
+    where = Path(__file__).resolve().parent
+    try:
+        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True, text=True,
+                                timeout=30, check=True).stdout.strip()
+        status = subprocess.run(["git", "status", "--porcelain"], cwd=where, capture_output=True, text=True,
+                                timeout=60, check=True).stdout
+    except (OSError, subprocess.SubprocessError):
+        return "unknown"
+    if not commit:
+        return "unknown"
+    return commit + ("-dirty" if status.strip() else "")
+
+
 def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> dict:
     """Group means, std and t-tests of the balanced questions, and the same under `exhaustive`."""
     result = summarise_scores(data, [fold.per_concept for fold in folds], models)
@@ -252,20 +355,32 @@ def bar_chart(summary: dict, path: Path, domain: str) -> None:
 
 
 def run_vqa(domain: str, models: list[str], folds: int, config: TrainConfig, out_dir: Path,
-            progress: bool = True) -> dict:
+            progress: bool = True, fold_seed: int = 0, workers: int = 1, ray_address: str | None = None,
+            threads: int = 0) -> dict:
+    """Folds 0..folds-1 of the partition `fold_seed`, each model trained with config.seed; writes
+    out_dir/vqa.json (with `provenance`), vqa_tables.md and vqa_f1.png. workers / ray_address /
+    threads: run_folds."""
     started = time.perf_counter()
-    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf, config.workcell_views)
+    commit = source_commit()  # before the run: the code it ran
+    data = load_fold_data(domain, config, fold_seed)
     if folds < 1 or folds > len(data.folds):
         raise ValueError(f"folds must be 1..{len(data.folds)}")
-    results = [evaluate_fold(data, k, models, config, progress) for k in range(folds)]
+    records = run_folds(domain, models, folds, config, fold_seed, data, workers, ray_address, threads, progress)
+    results = [FoldResult(r["per_concept"], r["seconds"], r["exhaustive"]) for r in records]
     summary = summarise(data, results, models)
+    thread_counts = [r["threads"] for r in records]
+    runner = f"ray:{ray_address}" if ray_address else (f"processes:{workers}" if workers > 1 else "in-process")
     summary.update({"domain": domain, "config": config.to_dict(), "data_source": data.source,
                     "folds": folds, "seconds": time.perf_counter() - started,
-                    "fold_seconds": [r.seconds for r in results],
-                    "per_concept": [r.per_concept for r in results],
-                    "per_concept_exhaustive": [r.exhaustive for r in results],
-                    "test_concepts": [data.folds[k].test_concepts for k in range(folds)]})
+                    "fold_seconds": [r["seconds"] for r in records],
+                    "per_concept": [r["per_concept"] for r in records],
+                    "per_concept_exhaustive": [r["exhaustive"] for r in records],
+                    "test_concepts": [r["test_concepts"] for r in records],
+                    "concept_groups": {c: concept_groups(data, c) for c in data.graph.concepts}})
+    summary["provenance"] = {"commit": commit, "config_digest": config.digest(), "fold_seed": fold_seed,
+                             "fold_seed_kind": fold_seed_kind(fold_seed), "training_seed": config.seed,
+                             "threads": thread_counts[0] if len(set(thread_counts)) == 1 else thread_counts,
+                             "runner": runner, "wall_s": time.perf_counter() - started}
     out_dir.mkdir(parents=True, exist_ok=True)
     tmp = out_dir / "vqa.json.tmp"
     tmp.write_text(json.dumps(summary, indent=2) + "\n")
