@@ -176,9 +176,11 @@ class ConceptLearner(nn.Module):
     def model_name(self) -> str:
         return self.MODEL
 
-    def particles(self, example_centre: torch.Tensor, related: list[tuple[str, torch.Tensor]]) -> torch.Tensor:
-        """The K candidate boxes (K, 2, D) after the relation and example GNNs."""
-        particles = self.prior.sample(self.config.particles).to(example_centre.dtype)
+    def particles(self, example_centre: torch.Tensor, related: list[tuple[str, torch.Tensor]],
+                  drawn: torch.Tensor | None = None) -> torch.Tensor:
+        """The candidate boxes (K, 2, D) after the relation and example GNNs, from `drawn` prior
+        samples (default: K fresh ones). Each particle is updated on its own."""
+        particles = (self.prior.sample(self.config.particles) if drawn is None else drawn).to(example_centre.dtype)
         count = particles.shape[0]
         if related:
             sources = torch.stack([box for _, box in related])[None].expand(count, -1, -1, -1)
@@ -196,10 +198,16 @@ class ConceptLearner(nn.Module):
                     hard: bool = True) -> torch.Tensor:
         """Box (2, D) of a novel concept from one example (D,) and its related known boxes: the best
         particle (hard, FALCON's "max" reduction) or their score-weighted mean ("mean")."""
-        boxes = self.particles(example_centre, related)
-        score = self.particle_scores(boxes, example_centre)
+        drawn = self.prior.sample(self.config.particles)
         if hard:
-            return boxes[int(torch.argmax(score))]
+            # the gradient reaches only the best particle: choose without a graph, then redo that one
+            training = torch.is_grad_enabled()
+            with torch.no_grad():
+                boxes = self.particles(example_centre, related, drawn)
+                best = int(torch.argmax(self.particle_scores(boxes, example_centre)))
+            return self.particles(example_centre, related, drawn[best:best + 1])[0] if training else boxes[best]
+        boxes = self.particles(example_centre, related, drawn)
+        score = self.particle_scores(boxes, example_centre)
         weights = torch.softmax(score, dim=0)
         mean = (weights[:, None, None] * boxes).sum(dim=0)
         return stack_box(mean[0], mean[1])
