@@ -27,6 +27,11 @@ def test_vqa_writes_groups_t_tests_tables_and_chart(tmp_path):
     tables = (tmp_path / "vqa_tables.md").read_text()
     assert "| hiviscont |" in tables and "Exhaustive variant" in tables
     assert summary["data_source"] == "synthetic"
+    provenance = data["provenance"]
+    assert {"commit", "config_digest", "fold_seed", "training_seed", "threads", "wall_s"} <= set(provenance)
+    assert provenance["fold_seed"] == 0 and provenance["config_digest"] == config.digest()
+    assert provenance["runner"] == "in-process" and provenance["threads"] == 1
+    assert data["test_concepts"][0] and set(data["concept_groups"]) == set(data["per_concept"][0]["hiviscont"])
 
 
 def test_balanced_questions_ask_every_positive_and_as_many_negatives():
