@@ -23,13 +23,14 @@ from learner_variants import add_fold_arguments, load_fold, with_variant
 
 from hiviscont.concepts.box import membership_logits, object_box
 from hiviscont.concepts.evaluation import fold_concept_table
+from hiviscont.concepts.learners import MODEL_NAMES
 from hiviscont.concepts.training import train_learner
 
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     add_fold_arguments(parser)
-    parser.add_argument("--model", choices=("hiviscont", "falcon"), default="hiviscont")
+    parser.add_argument("--model", choices=MODEL_NAMES, default="hull")
     parser.add_argument("--concepts", default="", help="comma-separated (default: every non-leaf concept)")
     parser.add_argument("--variant", default="{}", help="JSON overrides, as tools/learner_variants.py takes them")
     args = parser.parse_args()

@@ -40,8 +40,9 @@ from hiviscont.paths import data_dir
 STAGE_ONE_FIELDS = ("unseen_images",)  # rounds fields that change what stage 1 sees
 
 
-def cached_encoder(config, data, fold_index: int, domain: str) -> VisualEncoder:
-    path = data_dir() / "concepts" / "encoders" / f"{domain}-{config.name}-{config.digest()}-fold{fold_index}.safetensors"
+def cached_encoder(config, data, fold_index: int, domain: str, fold_seed: int) -> VisualEncoder:
+    name = f"{domain}-{config.name}-{config.digest()}-seed{fold_seed}-fold{fold_index}.safetensors"
+    path = data_dir() / "concepts" / "encoders" / name
     encoder = VisualEncoder(config.encoder)
     if path.exists():
         encoder.load_state_dict(load_file(str(path)))
@@ -70,10 +71,12 @@ def with_variant(config: TrainConfig, variant: dict) -> TrainConfig:
 
 
 def add_fold_arguments(parser: argparse.ArgumentParser) -> None:
-    """CONFIG, --domain and --fold: what load_fold reads."""
+    """CONFIG, --domain, --fold and --fold-seed: what load_fold reads."""
     parser.add_argument("config", help="paper | fast | tiny | path to a YAML file")
     parser.add_argument("--domain", choices=("house", "zoo"), default="house")
     parser.add_argument("--fold", type=int, default=0)
+    parser.add_argument("--fold-seed", type=int, default=100,
+                        help="concept partition; variants are chosen on development ones (>= 100)")
 
 
 def load_fold(args: argparse.Namespace) -> tuple[TrainConfig, DomainData, FoldSetup]:
@@ -81,9 +84,11 @@ def load_fold(args: argparse.Namespace) -> tuple[TrainConfig, DomainData, FoldSe
     torch thread, as the five-fold runs)."""
     torch.set_num_threads(1)
     config = load_config(args.config)
+    if args.fold_seed < 100:
+        print(f"warning: fold seed {args.fold_seed} is a reported partition; choose nothing on it", flush=True)
     data = load_domain_data(args.domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf, config.workcell_views)
-    encoder = cached_encoder(config, data, args.fold, args.domain)
+                            config.images_per_leaf, config.workcell_views, fold_seed=args.fold_seed)
+    encoder = cached_encoder(config, data, args.fold, args.domain, args.fold_seed)
     return config, data, fold_setup(data, args.fold, encoder, config)
 
 
