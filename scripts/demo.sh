@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: set up, train what is missing (fast configuration), start the whole ROS 2 graph
-# and replay study session pub-01 for Hi-Viscont and for FALCON on identical input.
+# and replay study session pub-01 on identical input for the deployed model (hull, ours), the
+# paper's Hi-Viscont and its baseline FALCON.
 #
 #   ./scripts/demo.sh [SESSION.yaml] [--config fast|paper] [--out DIR]
 set -euo pipefail
@@ -34,7 +35,7 @@ if [ ! -f "$HIVISCONT_DATA/node_classifier/config.json" ] && [ -f sim_assets/mod
   cp -r sim_assets/models/node_classifier "$HIVISCONT_DATA/node_classifier"
   echo "node classifier: from sim_assets/models/node_classifier"
 fi
-for model in hiviscont falcon; do
+for model in hull hiviscont falcon; do
   shipped="sim_assets/models/memories/study-house-$model"
   if [ ! -f "$HIVISCONT_DATA/memories/study-house-$model/memory.json" ] && [ -f "$shipped/memory.json" ]; then
     cp -r "$shipped" "$HIVISCONT_DATA/memories/study-house-$model"
@@ -43,10 +44,10 @@ for model in hiviscont falcon; do
 done
 
 phase "train what is still missing (fast configuration; cached after the first run)"
-hiviscont train --domain house --split study --models hiviscont,falcon --config "$CONFIG"
+hiviscont train --domain house --split study --models hull,hiviscont,falcon --config "$CONFIG"
 
-phase "replay $(basename "$SESSION") through the graph (sim_robot, perception, concept_server, task_node), both models"
-hiviscont study --sessions "$SESSION" --models hiviscont,falcon --out "$OUT"
+phase "replay $(basename "$SESSION") through the graph (sim_robot, perception, concept_server, task_node), three models"
+hiviscont study --sessions "$SESSION" --models hull,hiviscont,falcon --out "$OUT"
 
 phase "results"
 python - "$OUT" <<'PY'

@@ -2,7 +2,7 @@
 # Start the whole Hi-Viscont graph, every node in its own process with `ros2 run`.
 # Ctrl-C (or SIGTERM) stops them all.
 #
-#   ./scripts/run_nodes.sh [--model hiviscont|falcon] [--memory PATH] [--real-time-factor X] [--no-sim]
+#   ./scripts/run_nodes.sh [--model hull|hiviscont|falcon] [--memory PATH] [--real-time-factor X] [--no-sim]
 #
 # --memory defaults to the study-split memory that `hiviscont train` writes for the model.
 set -euo pipefail
@@ -10,7 +10,7 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
 . "$ROOT/scripts/env.sh"
 
-MODEL=hiviscont
+MODEL=hull  # learners.DEPLOYED_MODEL
 MEMORY=""
 RTF=1.0
 WITH_SIM=1

@@ -21,7 +21,7 @@ from rclpy.node import Node
 from hiviscont_msgs.msg import ConceptInfo, ConceptScores
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, QueryConcepts, SegmentView, TeachConcept
 
-from hiviscont.concepts.learners import MODEL_NAMES
+from hiviscont.concepts.learners import DEPLOYED_MODEL, MODEL_NAMES
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.service import (ConceptService, QueryError, TeachError, crops_to_six_channel,
                                         select_single_object)
@@ -53,7 +53,7 @@ class SegmentFailed(RuntimeError):
 class ConceptServerNode(Node):
     def __init__(self) -> None:
         super().__init__("concept_server")
-        self.declare_parameter("model", "hiviscont")
+        self.declare_parameter("model", DEPLOYED_MODEL)
         self.declare_parameter("memory_path", "")
         self.declare_parameter("segment_timeout_s", 10.0)
         model = self.get_parameter("model").value

@@ -45,6 +45,9 @@ from hiviscont.concepts.box import EMBEDDING_DIM, BoxConfig, log_containment, ob
 from hiviscont.concepts.graph import RELATION_TYPES
 
 MODEL_NAMES = ("hiviscont", "falcon", "hull")
+# the model the concept server, run_nodes.sh and the demo use unless told otherwise: the best on the
+# development partitions (fold seed 100, `fast`, house: non-leaf F1 hull 95.1, hiviscont 82.1, falcon 53.0)
+DEPLOYED_MODEL = "hull"
 # examples at which a count-dependent hull margin equals the relation's learned margin
 MARGIN_REFERENCE = 4
 

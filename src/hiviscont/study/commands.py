@@ -13,7 +13,8 @@ from pathlib import Path
 
 from hiviscont.paths import sim_assets_dir
 
-DEFAULT_MODELS = "hiviscont,falcon"
+# the deployed model against the paper's baseline; `--models hiviscont,falcon,hull` for all three
+DEFAULT_MODELS = "hull,falcon"
 
 # Where the trainers of other areas are looked for (first one present wins). The concepts area
 # trains a model's study-split memory; the language area trains the scene-graph node classifier.
