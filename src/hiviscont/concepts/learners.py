@@ -46,7 +46,8 @@ from hiviscont.concepts.graph import RELATION_TYPES
 
 MODEL_NAMES = ("hiviscont", "falcon", "hull")
 # the model the concept server, run_nodes.sh and the demo use unless told otherwise: the best on the
-# development partitions (fold seed 100, `fast`, house: non-leaf F1 hull 95.1, hiviscont 82.1, falcon 53.0)
+# development partitions (fold seed 100, `fast`, five folds; non-leaf F1 hull / hiviscont / falcon:
+# house 95.1 / 82.1 / 53.0, zoo 88.5 / 73.4 / 46.5; leaves within 1.5 of each other)
 DEPLOYED_MODEL = "hull"
 # examples at which a count-dependent hull margin equals the relation's learned margin
 MARGIN_REFERENCE = 4
