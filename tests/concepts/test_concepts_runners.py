@@ -80,7 +80,8 @@ def test_two_worker_processes_give_identical_results(in_process, tmp_path):
 def test_ray_tasks_give_identical_results(in_process, tmp_path):
     ray = pytest.importorskip("ray")
     summary, _ = in_process
-    ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    # a new local instance, never one another process on this machine started
+    ray.init(address="local", num_cpus=2, include_dashboard=False, log_to_driver=False)
     try:
         remote = run_vqa("house", list(MODEL_NAMES), FOLDS, tiny(), tmp_path, progress=False,
                          ray_address="local", threads=1)

@@ -194,7 +194,7 @@ def run_folds(domain: str, models: list[str], folds: int, config: TrainConfig, f
         started_here = not ray.is_initialized()
         if started_here:
             if ray_address == "local":  # a local instance with `workers` CPUs (default: all)
-                ray.init(num_cpus=workers if workers > 1 else None, include_dashboard=False,
+                ray.init(address="local", num_cpus=workers if workers > 1 else None, include_dashboard=False,
                          log_to_driver=progress)
             else:
                 ray.init(address=ray_address, log_to_driver=progress)
