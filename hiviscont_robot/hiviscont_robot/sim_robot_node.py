@@ -2,16 +2,24 @@
 
 Publishes /joint_states and, per camera C, /C/image_raw (rgb8), /C/depth (32FC1 metres),
 /C/camera_info and /C/pose (optical frame in "base", transient local). Serves /robot/pick_place,
-/robot/home, /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth and
-/sim/camera_pose. Images are rendered only while someone subscribes to them.
+/robot/home, /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth,
+/sim/camera_pose and /sim/truth_reads (who read simulator truth, and how often). Images are
+rendered at camera_rate_hz while someone subscribes to them, also while the arm moves; a frame
+holds the simulation's lock only while its scene is copied.
+
+Pick-and-place plans from the request's perceived object and the robot's own sensors: finger
+opening and joint states for the grasp, /perception/segment to look again after a failed grasp,
+the cameras' depth for the placement check. It reads no object state from the simulator; only
+the /sim/* services do.
 
 A pick-and-place runs in its own executor thread (reentrant callback group) while the other
-services keep answering; the simulation's lock serialises physics, rendering and reads.
+services keep answering.
 """
 
 from __future__ import annotations
 
 import array
+import json
 import math
 import threading
 import time
@@ -31,10 +39,9 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_srvs.srv import Trigger
 
-from hiviscont.domains.blocks import is_block
 from hiviscont.robot.controller import ArmController, RealTimePacer
-from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill, SkillConfig,
-                                        nearest_object_perceiver)
+from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, PickPlaceRequest, PickPlaceSkill
+from hiviscont.robot.sensing import depth_occupancy, simulated_cameras
 from hiviscont.robot.simulation import (GRIPPER_OPEN, CameraIntrinsics, ObjectPose, SimConfig, Simulation,
                                         SimulationError, SpawnRequest, quat_to_yaw)
 from hiviscont.robot.world import WorldConfig
@@ -55,6 +62,12 @@ def pose_msg_from_object(pose: ObjectPose) -> Pose:
     w, x, y, z = pose.quat_wxyz
     return Pose(position=Point(x=float(pose.position[0]), y=float(pose.position[1]), z=float(pose.position[2])),
                 orientation=Quaternion(x=float(x), y=float(y), z=float(z), w=float(w)))
+
+
+def pose_msg_from_estimate(estimate: ObjectEstimate) -> Pose:
+    x, y, z = estimate.position
+    return Pose(position=Point(x=float(x), y=float(y), z=float(z)),
+                orientation=Quaternion(z=math.sin(estimate.yaw / 2), w=math.cos(estimate.yaw / 2)))
 
 
 def camera_info_msg(intrinsics: CameraIntrinsics, frame_id: str, stamp) -> CameraInfo:
@@ -93,30 +106,21 @@ class SimRobotNode(Node):
         self.declare_parameter("real_time_factor", 1.0)
         self.declare_parameter("image_width", 640)
         self.declare_parameter("image_height", 480)
-        self.declare_parameter("camera_rate_hz", 5.0)
-        # Rendering costs far more than physics on a CPU: by default cameras are not rendered while
-        # the arm moves (views are taken at rest), unless re-perception asks for a view.
-        self.declare_parameter("render_during_motion", False)
+        self.declare_parameter("camera_rate_hz", 10.0)
+        # Off: no frames while the arm moves (for slow machines); views are then taken at rest.
+        self.declare_parameter("render_during_motion", True)
         self.declare_parameter("joint_state_rate_hz", 50.0)
         self.declare_parameter("default_max_attempts", DEFAULT_ATTEMPTS)
-        # Where a failed grasp looks for the object again: "simulation" (the simulator's own
-        # perception: ground truth seen by the camera) or "perception" (/perception/segment).
-        self.declare_parameter("reperceive_source", "simulation")
         self.declare_parameter("perception_timeout_s", 10.0)
         width = int(self.get_parameter("image_width").value)
         height = int(self.get_parameter("image_height").value)
         self.sim = Simulation(SimConfig(world=WorldConfig(image_width=width, image_height=height)))
         self.pacer = RealTimePacer(float(self.get_parameter("real_time_factor").value))
         self.controller = ArmController(self.sim, pacer=self.pacer)
-        source = str(self.get_parameter("reperceive_source").value)
-        if source not in ("simulation", "perception"):
-            self.get_logger().warn(f"reperceive_source {source!r} unknown: using 'simulation'")
-            source = "simulation"
         self._segment_client = self.create_client(SegmentView, "/perception/segment",
                                                   callback_group=ReentrantCallbackGroup())
-        perceive = self._perceive_in_view() if source == "simulation" else self._perceive_with_service
-        self.skill = PickPlaceSkill(self.sim, self.controller, perceive=perceive,
-                                    config=SkillConfig(clear_view_before_perceive=source == "perception"))
+        self.skill = PickPlaceSkill(self.sim, self.controller, perceive=self._perceive_with_service,
+                                    occupancy=depth_occupancy(simulated_cameras(self.sim), self.sim.camera_names))
         self._motion = threading.Lock()  # held while the arm moves (pick-place, home)
         self._camera_for_perception = "pick_camera"
         self._view_requested = threading.Event()
@@ -149,11 +153,14 @@ class SimRobotNode(Node):
                           callback_group=cameras)
         self.create_service(PickPlace, "/robot/pick_place", self._on_pick_place, callback_group=motion)
         self.create_service(Trigger, "/robot/home", self._on_home, callback_group=motion)
-        self.create_service(ResetSimulation, "/sim/reset", self._on_reset, callback_group=services)
-        self.create_service(SpawnObjects, "/sim/spawn_objects", self._on_spawn, callback_group=services)
-        self.create_service(RemoveObjects, "/sim/remove_objects", self._on_remove, callback_group=services)
-        self.create_service(GetGroundTruth, "/sim/ground_truth", self._on_ground_truth, callback_group=services)
-        self.create_service(GetCameraPose, "/sim/camera_pose", self._on_camera_pose, callback_group=services)
+        harness = self._sim_service
+        self.create_service(ResetSimulation, "/sim/reset", harness(self._on_reset), callback_group=services)
+        self.create_service(SpawnObjects, "/sim/spawn_objects", harness(self._on_spawn), callback_group=services)
+        self.create_service(RemoveObjects, "/sim/remove_objects", harness(self._on_remove), callback_group=services)
+        self.create_service(GetGroundTruth, "/sim/ground_truth", harness(self._on_ground_truth),
+                            callback_group=services)
+        self.create_service(GetCameraPose, "/sim/camera_pose", harness(self._on_camera_pose), callback_group=services)
+        self.create_service(Trigger, "/sim/truth_reads", self._on_truth_reads, callback_group=services)
         self.get_logger().info(f"sim_robot ready: cameras {', '.join(self.cameras)}, "
                                f"real_time_factor {self.pacer.real_time_factor:g}")
 
@@ -205,15 +212,16 @@ class SimRobotNode(Node):
         if moving and not self._view_requested.is_set() and not self.get_parameter("render_during_motion").value:
             return
         with self.sim.lock:
-            state = np.concatenate([self.sim.data.qpos, [len(self.sim.object_names())]])
-            unchanged = (self._rendered_state is not None and state.shape == self._rendered_state.shape
-                         and float(np.abs(state - self._rendered_state).max()) < 1e-5)
-            if not unchanged:
-                self._cached_frames = {}
-            for camera in wanted:
-                if camera not in self._cached_frames:
-                    self._cached_frames[camera] = self.sim.render_rgbd(camera)
-            self._rendered_state = state
+            state = np.concatenate([self.sim.data.qpos, [self.sim.model_version]])
+        unchanged = (self._rendered_state is not None and state.shape == self._rendered_state.shape
+                     and float(np.abs(state - self._rendered_state).max()) < 1e-5)
+        if not unchanged:
+            self._cached_frames = {}
+        for camera in wanted:
+            if camera not in self._cached_frames:
+                # render_rgbd holds the simulation's lock only while it copies the scene
+                self._cached_frames[camera] = self.sim.render_rgbd(camera)
+        self._rendered_state = state
         for camera, (wants_image, wants_depth) in wanted.items():
             rgb, depth = self._cached_frames[camera]
             frame = f"{camera}_optical_frame"
@@ -240,50 +248,33 @@ class SimRobotNode(Node):
         return message
 
     # ---------------------------------------------------------------- perception for retries
-    def _perceive_in_view(self):
-        """Simulated perception: the nearest object whose centre the chosen camera sees."""
-        nearest = nearest_object_perceiver(self.sim)
-
-        def perceive(estimate: ObjectEstimate) -> ObjectEstimate | None:
-            found = nearest(estimate)
-            if found is None:
-                return None
-            camera = self._camera_for_perception
-            if camera in self.sim.camera_names:
-                intrinsics = self.sim.camera_intrinsics(camera)
-                to_camera = np.linalg.inv(self.sim.camera_pose(camera))
-                point = to_camera[:3, :3] @ np.asarray(found.position) + to_camera[:3, 3]
-                if point[2] <= 0:
-                    return None
-                u = intrinsics.fx * point[0] / point[2] + intrinsics.cx
-                v = intrinsics.fy * point[1] / point[2] + intrinsics.cy
-                if not (0 <= u < intrinsics.width and 0 <= v < intrinsics.height):
-                    return None
-            return found
-
-        return perceive
-
     def _perceive_with_service(self, estimate: ObjectEstimate) -> ObjectEstimate | None:
-        """Re-perceive through /perception/segment: the detection nearest the old estimate."""
-        if not self._segment_client.wait_for_service(timeout_sec=2.0):
-            self.get_logger().warn("/perception/segment unavailable: falling back to the simulator's perception")
-            return self._perceive_in_view()(estimate)
-        # Ask the camera timer for a view taken now, after the arm moved out of the way.
-        frames_before = self._frames_rendered
+        """Look again through /perception/segment, at a view taken after the arm stopped: the
+        detection nearest the old estimate. Raises PerceptionUnavailable when perception cannot answer."""
+        timeout = float(self.get_parameter("perception_timeout_s").value)
+        if not self._segment_client.wait_for_service(timeout_sec=min(2.0, timeout)):
+            raise PerceptionUnavailable("/perception/segment is not available")
         self._view_requested.set()
-        deadline = time.monotonic() + 5.0
-        while self._frames_rendered == frames_before and time.monotonic() < deadline:
-            time.sleep(0.02)
-        time.sleep(0.2)  # the perception node receives the new frames
-        future = self._segment_client.call_async(SegmentView.Request(camera=self._camera_for_perception))
-        deadline = time.monotonic() + float(self.get_parameter("perception_timeout_s").value)
-        while not future.done() and time.monotonic() < deadline:
-            time.sleep(0.02)
-        if not future.done() or future.result() is None or not future.result().success:
-            self.get_logger().warn("perception did not answer: falling back to the simulator's perception")
-            return self._perceive_in_view()(estimate)
+        fresh_after = self.get_clock().now()
+        deadline = time.monotonic() + timeout
+        while True:
+            future = self._segment_client.call_async(SegmentView.Request(camera=self._camera_for_perception))
+            while not future.done() and time.monotonic() < deadline:
+                time.sleep(0.02)
+            response = future.result() if future.done() else None
+            if response is None:
+                raise PerceptionUnavailable(f"/perception/segment gave no answer within {timeout:.0f} s")
+            if not response.success:
+                raise PerceptionUnavailable(f"segmentation failed: {response.message}")
+            if rclpy.time.Time.from_msg(response.header.stamp) >= fresh_after:
+                break
+            if time.monotonic() >= deadline:
+                raise PerceptionUnavailable(f"no view of {self._camera_for_perception} newer than the last "
+                                            f"motion within {timeout:.0f} s")
+            self._view_requested.set()
+            time.sleep(0.05)
         best, best_distance = None, 0.08
-        for detection in future.result().detections:
+        for detection in response.detections:
             c = detection.centroid
             distance = math.dist((c.x, c.y), estimate.position[:2])
             if distance < best_distance:
@@ -303,9 +294,17 @@ class SimRobotNode(Node):
     def _on_pick_place(self, request: PickPlace.Request, response: PickPlace.Response) -> PickPlace.Response:
         response.attempts = 0
         pick, place = request.pick_pose.position, request.place_position
-        if not finite(pick.x, pick.y, pick.z, request.pick_yaw, place.x, place.y, place.z, request.place_yaw):
+        footprint = request.pick_footprint
+        if not finite(pick.x, pick.y, pick.z, request.pick_yaw, place.x, place.y, place.z, request.place_yaw,
+                      footprint.length, footprint.width, footprint.height):
             response.success, response.failure_reason = False, "invalid"
-            response.message = "pick_pose, pick_yaw, place_position and place_yaw must be finite numbers"
+            response.message = ("pick_pose, pick_yaw, pick_footprint, place_position and place_yaw must be "
+                                "finite numbers")
+            return response
+        if not all(0.0 < v <= 0.5 for v in (footprint.length, footprint.width, footprint.height)):
+            response.success, response.failure_reason = False, "invalid"
+            response.message = ("pick_footprint needs the perceived object's length, width and height "
+                                "(each > 0 and <= 0.5 m), e.g. a Detection's footprint")
             return response
         for label, point in (("pick", pick), ("place", place)):
             if not self._within_table(point.x, point.y) or not WORKSPACE_Z[0] <= point.z <= WORKSPACE_Z[1]:
@@ -326,12 +325,12 @@ class SimRobotNode(Node):
             self._camera_for_perception = camera
             attempts = int(request.max_attempts) or int(self.get_parameter("default_max_attempts").value)
             attempts = min(attempts, MAX_ATTEMPTS)
-            size, object_type = self._object_near((pick.x, pick.y, pick.z))
+            size = (float(footprint.length), float(footprint.width), float(footprint.height))
             estimate = ObjectEstimate((pick.x, pick.y, pick.z), float(request.pick_yaw), size)
             self.pacer.start(self.sim.time)
             result = self.skill.run(PickPlaceRequest(estimate, (place.x, place.y, place.z),
                                                      float(request.place_yaw), attempts,
-                                                     yaw_symmetric=object_type is None or is_block(object_type)))
+                                                     yaw_symmetric=not request.keep_heading))
         except Exception as error:  # noqa: BLE001 - the node must keep serving
             self.get_logger().error(f"pick_place failed: {error!r}")
             response.success, response.failure_reason = False, "invalid"
@@ -344,20 +343,9 @@ class SimRobotNode(Node):
         response.failure_reason = result.failure_reason
         response.attempts = int(result.attempts)
         if result.placed_pose is not None:
-            response.placed_pose = pose_msg_from_object(result.placed_pose)
+            response.placed_pose = pose_msg_from_estimate(result.placed_pose)
         self.get_logger().info(f"pick_place: {result.message} ({result.failure_reason or 'ok'})")
         return response
-
-    def _object_near(self, position) -> tuple[tuple[float, float, float] | None, str | None]:
-        """Size and type of the object the simulated perception sees at the pick position."""
-        best, best_distance = None, 0.03
-        for pose in self.sim.ground_truth():
-            distance = math.dist(pose.position[:2], position[:2])
-            if distance < best_distance:
-                best, best_distance = pose, distance
-        if best is None:
-            return None, None
-        return self.sim.object_size(best.name), best.object_type
 
     def _on_home(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         if not self._motion.acquire(blocking=False):
@@ -423,6 +411,21 @@ class SimRobotNode(Node):
             return response
         response.success, response.removed = True, list(removed)
         response.message = f"removed {len(removed)} object(s)"
+        return response
+
+    def _sim_service(self, handler):
+        """A /sim/* handler: its reads of simulator truth are the harness's, counted apart."""
+
+        def scoped(request, response):
+            with self.sim.truth_scope("sim_services"):
+                return handler(request, response)
+
+        return scoped
+
+    def _on_truth_reads(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        """How often simulator truth was read, by whom: JSON {"sim_services": n, "unscoped": m}."""
+        response.success = True
+        response.message = json.dumps(dict(sorted(self.sim.truth_reads.items())))
         return response
 
     def _on_ground_truth(self, request: GetGroundTruth.Request, response: GetGroundTruth.Response):

@@ -58,6 +58,7 @@ class TaskNode(Node):
         self.declare_parameter("service_timeout_s", 30.0)
         self.declare_parameter("pick_place_timeout_s", 180.0)
         self.declare_parameter("max_attempts", 3)
+        self.declare_parameter("placed_view_tries", 3)  # fresh task-camera views to find a placed object in
         # Least joint probability for an object to qualify for a node. The fast-config memories
         # rank objects well but give true matches as little as 0.2 on pick-camera crops (measured on
         # pub-01), so 0.1: below it the robot says nothing qualifies rather than guess.
@@ -330,21 +331,25 @@ class TaskNode(Node):
             with self.lock:
                 self.mode = "idle"
 
-    def perceive_placed(self, target_task: tuple[float, float], result) -> tuple[float, float]:
+    def perceive_placed(self, target_task: tuple[float, float]) -> tuple[float, float] | None:
         """Where the placed object really is (task frame): the task camera's detection nearest the
-        target, else the robot's report, else the target. Later nodes are placed relative to it."""
-        try:
-            seen = [self.task_detection(d).position_task(self.workcell) for d in self.segment("task_camera")]
-        except ServiceCallError as error:
-            self.get_logger().info(f"could not re-perceive the task area: {error}")
-            seen = []
-        near = [p for p in seen if math.dist(p, target_task) < 0.03]
-        if near:
-            return min(near, key=lambda p: math.dist(p, target_task))
-        placed = result.placed_pose.position
-        if placed.x or placed.y:
-            return self.workcell.base_to_task(placed.x, placed.y)
-        return target_task
+        target, looked for in up to three fresh views; None when none shows it. Later nodes are
+        placed relative to it."""
+        tries = int(self.get_parameter("placed_view_tries").value)
+        for attempt in range(tries):
+            self.views_valid_after = self.get_clock().now()
+            try:
+                seen = [self.task_detection(d).position_task(self.workcell) for d in self.segment("task_camera")]
+            except ServiceCallError as error:
+                self.get_logger().info(f"could not re-perceive the task area: {error}")
+                seen = []
+            near = [p for p in seen if math.dist(p, target_task) < 0.03]
+            if near:
+                return min(near, key=lambda p: math.dist(p, target_task))
+            if attempt < tries - 1:
+                self.get_logger().info("the placed object is not in view yet; looking again")
+                time.sleep(0.3)
+        return None
 
     def check_cancel(self) -> None:
         if self.cancel_event.is_set():
@@ -433,6 +438,7 @@ class TaskNode(Node):
                 pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
                 pick_pose.orientation.z = math.sin(detection.footprint.yaw / 2)
                 request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(detection.footprint.yaw),
+                                            pick_footprint=detection.footprint, keep_heading=False,
                                             place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
                                             place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
                 try:
@@ -453,7 +459,14 @@ class TaskNode(Node):
                     if result.failure_reason in ("unreachable", "invalid", "placement_blocked"):
                         break
                     continue
-                placed_task[node.index] = self.perceive_placed(target_task, result)
+                seen_at = self.perceive_placed(target_task)
+                if seen_at is None:
+                    self.status("failed", f"node {node.index}: the robot reports the object placed, but the task "
+                                f"camera does not see it within 3 cm of ({target_task[0]:.3f}, {target_task[1]:.3f}) "
+                                "in the task frame; the robot has stopped", node.index, count, node.concepts,
+                                choice.detection_id, attempts)
+                    return
+                placed_task[node.index] = seen_at
                 placed_footprints[node.index] = place_fp
                 used.add(choice.detection_id)
                 self.status("building", f"node {node.index} placed", node.index, count, node.concepts,

@@ -24,7 +24,7 @@ def call(node, client, request, timeout=60.0):
 
 def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_executor):
     from geometry_msgs.msg import Point, Pose, PoseStamped
-    from hiviscont_msgs.msg import ObjectState
+    from hiviscont_msgs.msg import Footprint, ObjectState
     from hiviscont_msgs.srv import GetCameraPose, GetGroundTruth, PickPlace, RemoveObjects, SpawnObjects
     from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
     from sensor_msgs.msg import CameraInfo, JointState
@@ -87,8 +87,14 @@ def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_
     bad_pick.pick_pose.position = Point(x=math.nan, y=0.0, z=0.015)
     answer = call(node, pick_place, bad_pick)
     assert not answer.success and answer.failure_reason == "invalid"
+    sizeless = PickPlace.Request()
+    sizeless.pick_pose.position = Point(x=0.46, y=-0.22, z=0.015)
+    sizeless.place_position = Point(x=0.42, y=0.20, z=0.015)
+    answer = call(node, pick_place, sizeless)
+    assert not answer.success and answer.failure_reason == "invalid" and "pick_footprint" in answer.message
     far = PickPlace.Request()
     far.pick_pose.position = Point(x=0.46, y=-0.22, z=0.015)
+    far.pick_footprint = Footprint(length=0.03, width=0.03, height=0.03, yaw=0.3)
     far.place_position = Point(x=5.0, y=0.0, z=0.015)
     answer = call(node, pick_place, far)
     assert not answer.success and answer.failure_reason == "unreachable" and "workspace" in answer.message
@@ -96,6 +102,7 @@ def test_node_answers_bad_inputs_and_keeps_serving(start_node, ros_context, ros_
     good = PickPlace.Request()
     good.pick_pose.position = Point(x=0.46, y=-0.22, z=0.015)
     good.pick_yaw = 0.3
+    good.pick_footprint = Footprint(length=0.03, width=0.03, height=0.03, yaw=0.3)  # as perception reports it
     good.place_position = Point(x=0.42, y=0.20, z=0.015)
     good.place_yaw = math.pi / 2
     first = pick_place.call_async(good)

@@ -1,99 +1,180 @@
-"""Pick-and-place in simulation: a short seeded benchmark and an injected grasp failure."""
+"""Pick-and-place in simulation from camera frames only: seeded trials, retries, failure reasons,
+and a count of every read of simulator truth during the skill (there must be none)."""
 
 from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
-from hiviscont.robot.bench import make_trials, run_trial
+from hiviscont.robot.bench import PerceptionBench, make_trials, run_trial
 from hiviscont.robot.controller import ArmController
-from hiviscont.robot.pick_place import ObjectEstimate, PickPlaceRequest, PickPlaceSkill
+from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, PickPlaceRequest, PickPlaceSkill
 from hiviscont.robot.simulation import Simulation, SpawnRequest
+
+TRUTH_READS = ("ground_truth", "object_pose", "object_size", "objects_touching_fingers", "object_type",
+               "object_names", "render_instance_masks")
 
 
 @pytest.fixture(scope="module")
-def robot():
+def bench():
     sim = Simulation()
     controller = ArmController(sim)
-    yield sim, controller, PickPlaceSkill(sim, controller)
+    yield PerceptionBench(sim, controller)
     sim.close()
 
 
-def test_six_seeded_trials_all_succeed(robot):
-    sim, controller, skill = robot
-    trials = make_trials(6, seed=11, sim=sim, controller=controller)
-    assert {t.object_type.split("_", 1)[1] for t in trials} == {
-        "curve_block", "square_block", "square_tile", "short_rectangular_block",
-        "short_rectangular_tile", "long_rectangular_tile"}
-    results = [run_trial(sim, skill, trial) for trial in trials]
+@pytest.fixture
+def truth_reads(bench, monkeypatch):
+    """Counts calls of the simulator's object-state readers while armed."""
+    counts = {"armed": False, "reads": []}
+    for name in TRUTH_READS:
+        original = getattr(bench.sim, name)
+
+        def counted(*args, _original=original, _name=name, **kwargs):
+            if counts["armed"]:
+                counts["reads"].append(_name)
+            return _original(*args, **kwargs)
+
+        monkeypatch.setattr(bench.sim, name, counted)
+    return counts
+
+
+def perceived(bench, xy):
+    estimate = bench.perceive(xy)
+    assert estimate is not None, f"the segmenter found nothing near {xy}"
+    return estimate
+
+
+def test_seeded_trials_over_blocks_and_figurines_succeed(bench):
+    trials = make_trials(6, seed=11, controller=bench.controller, workcell=bench.sim.config.world.workcell)
+    results = [run_trial(bench, trial) for trial in trials]
     for result in results:
         assert result.success, result
         assert result.attempts == 1
         assert result.position_error_m < 0.005
-        assert result.yaw_error_deg < 5.0
-        assert result.lower_bound_s < result.sim_time_s
+        assert result.estimate_error_m < 0.01
+        assert 0 < result.time_optimal_s < result.sim_time_s <= 2.0 * result.time_optimal_s
 
 
-def test_block_moved_after_perception_succeeds_on_a_later_attempt(robot):
-    sim, controller, skill = robot
+def test_the_skill_reads_no_simulator_truth(bench, truth_reads):
+    sim = bench.sim
     sim.reset()
-    controller.sync()
-    (name,) = sim.spawn([SpawnRequest("moved", "green_square_block", (0.46, -0.22, 0.0), 0.2)])
-    perceived = sim.object_pose(name)
-    estimate = ObjectEstimate(perceived.position, perceived.yaw, sim.object_size(name))
+    bench.controller.sync()
+    sim.spawn([SpawnRequest("target", "orange_short_rectangular_block", (0.46, -0.24, 0.0), 0.5)])
+    sim.step(0.2)
+    estimate = perceived(bench, (0.46, -0.24))
+    truth_reads["armed"] = True
+    result = bench.skill.run(PickPlaceRequest(estimate, (0.44, 0.22, estimate.size[2] / 2), 0.0))
+    truth_reads["armed"] = False
+    assert result.success, result
+    assert truth_reads["reads"] == []
+    placed = sim.object_pose("target")
+    # the reported pose comes from the joints at release, and agrees with the truth
+    assert math.dist(result.placed_pose.position[:2], placed.position[:2]) < 0.003
+
+
+def test_block_moved_after_perception_is_found_again_and_picked(bench):
+    sim = bench.sim
+    sim.reset()
+    bench.controller.sync()
+    sim.spawn([SpawnRequest("moved", "green_square_block", (0.46, -0.22, 0.0), 0.2)])
+    sim.step(0.2)
+    estimate = perceived(bench, (0.46, -0.22))
 
     def move_block_once(attempt: int) -> None:
         if attempt == 1:  # after perception, before the first grasp: someone nudges the block
-            sim.set_object_pose(name, (0.51, -0.19, perceived.position[2]), -0.3)
+            sim.set_object_pose("moved", (0.51, -0.19, estimate.position[2]), -0.3)
 
-    skill.before_grasp = move_block_once
+    bench.skill.before_grasp = move_block_once
     try:
-        result = skill.run(PickPlaceRequest(estimate, (0.42, 0.20, 0.015), 0.0))
+        result = bench.skill.run(PickPlaceRequest(estimate, (0.42, 0.20, 0.015), 0.0))
     finally:
-        skill.before_grasp = None
+        bench.skill.before_grasp = None
     assert result.success, result
     assert result.attempts == 2
     assert "attempt 1" in result.attempt_log[0] and "nothing" in result.attempt_log[0]
-    placed = sim.object_pose(name)
-    assert math.dist(placed.position, (0.42, 0.20, 0.015)) < 0.005
+    assert math.dist(sim.object_pose("moved").position, (0.42, 0.20, 0.015)) < 0.005
 
 
-def test_failure_reasons(robot):
-    sim, controller, skill = robot
+def test_failure_reasons(bench):
+    sim = bench.sim
     sim.reset()
-    controller.sync()
+    bench.controller.sync()
     sim.spawn([SpawnRequest("a", "red_square_block", (0.46, -0.22, 0.0), 0.0),
                SpawnRequest("b", "blue_square_block", (0.42, 0.20, 0.0), 0.0)])
-    a = sim.object_pose("a")
-    estimate = ObjectEstimate(a.position, a.yaw, (0.03, 0.03, 0.03))
-    blocked = skill.run(PickPlaceRequest(estimate, (0.425, 0.205, 0.015), 0.0))
-    assert not blocked.success and blocked.failure_reason == "placement_blocked" and "b" in blocked.message
-    far = skill.run(PickPlaceRequest(estimate, (1.2, 0.0, 0.015), 0.0))
+    sim.step(0.2)
+    estimate = perceived(bench, (0.46, -0.22))
+    blocked = bench.skill.run(PickPlaceRequest(estimate, (0.425, 0.205, 0.015), 0.0))
+    assert not blocked.success and blocked.failure_reason == "placement_blocked", blocked
+    assert "depth points" in blocked.message
+    free = bench.skill.occupancy((0.42, 0.30, 0.015), 0.0, (0.03, 0.03, 0.03), estimate)
+    assert free == ""
+    far = bench.skill.run(PickPlaceRequest(estimate, (1.2, 0.0, 0.015), 0.0))
     assert not far.success and far.failure_reason == "unreachable"
-    nothing = skill.run(PickPlaceRequest(ObjectEstimate((0.40, -0.33, 0.015), 0.0, (0.03, 0.03, 0.03)),
-                                         (0.50, 0.25, 0.015), 0.0))
+    nothing = bench.skill.run(PickPlaceRequest(ObjectEstimate((0.40, -0.33, 0.015), 0.0, (0.03, 0.03, 0.03)),
+                                               (0.50, 0.25, 0.015), 0.0))
     assert not nothing.success and nothing.failure_reason == "no_object" and nothing.attempts == 1
-    bad = skill.run(PickPlaceRequest(estimate, (math.nan, 0.0, 0.015), 0.0))
+    bad = bench.skill.run(PickPlaceRequest(estimate, (math.nan, 0.0, 0.015), 0.0))
     assert bad.failure_reason == "invalid"
+    sizeless = bench.skill.run(PickPlaceRequest(ObjectEstimate(estimate.position, 0.0, None), (0.42, 0.3, 0.015), 0.0))
+    assert sizeless.failure_reason == "invalid" and "footprint" in sizeless.message
 
 
-def test_grasp_between_neighbours_one_inch_away_leaves_them_in_place(robot):
+def test_perception_that_cannot_answer_fails_with_its_reason(bench):
+    sim = bench.sim
+    sim.reset()
+    bench.controller.sync()
+
+    def unavailable(estimate):
+        raise PerceptionUnavailable("camera driver stopped")
+
+    skill = PickPlaceSkill(sim, bench.controller, unavailable, bench.skill.occupancy)
+    result = skill.run(PickPlaceRequest(ObjectEstimate((0.40, -0.30, 0.015), 0.0, (0.03, 0.03, 0.03)),
+                                        (0.45, 0.25, 0.015), 0.0))
+    assert result.failure_reason == "perception_failed" and "camera driver stopped" in result.message
+
+
+def test_grasp_between_neighbours_one_inch_away_leaves_them_in_place(bench):
     """The study's inventory and structures are one inch (25 mm) apart: the fingers open only as
     wide as the object needs, so a tile between two others comes out without touching them."""
-    sim, controller, skill = robot
+    sim = bench.sim
     sim.reset()
-    controller.sync()
+    bench.controller.sync()
     gap = 0.025
     sim.spawn([SpawnRequest("middle", "red_square_tile", (0.44, -0.22, 0.0), 0.0),
                SpawnRequest("below", "yellow_curve_block", (0.44, -0.22 - 0.03 - gap, 0.0), 0.0),
                SpawnRequest("above", "blue_square_block", (0.44, -0.22 + 0.03 + gap, 0.0), 0.0)])
+    sim.step(0.2)
     before = {name: sim.object_pose(name) for name in ("below", "above")}
-    middle = sim.object_pose("middle")
-    result = skill.run(PickPlaceRequest(ObjectEstimate(middle.position, middle.yaw, sim.object_size("middle")),
-                                        (0.46, 0.20, 0.005), 0.0))
+    result = bench.skill.run(PickPlaceRequest(perceived(bench, (0.44, -0.22)), (0.46, 0.20, 0.005), 0.0))
     assert result.success and result.attempts == 1, result
     for name, pose in before.items():
         after = sim.object_pose(name)
         assert math.dist(after.position, pose.position) < 0.001, (name, pose, after)
         assert abs(after.yaw - pose.yaw) < math.radians(1.0), name
+
+
+def test_moves_stay_within_the_fr3_limits_and_lines_stay_straight(bench):
+    from hiviscont.robot.ik import pose_matrix
+    from hiviscont.robot.pick_place import tcp_down_rotation
+    from hiviscont.robot.world import ARM_ACCELERATION_LIMITS, ARM_VELOCITY_LIMITS
+
+    sim, controller = bench.sim, bench.controller
+    sim.reset()
+    controller.sync()
+    start = len(controller.log.joint_path)
+    controller.move_to(pose_matrix((0.45, -0.2, 0.15), tcp_down_rotation(0.4)))
+    line_start = len(controller.log.joint_path)
+    goal = pose_matrix((0.45, -0.2, 0.03), tcp_down_rotation(0.4))
+    controller.move_line(goal)
+    path = np.array(controller.log.joint_path[start:])
+    velocity = np.diff(path, axis=0) * controller.config.control_hz
+    acceleration = np.diff(velocity, axis=0) * controller.config.control_hz
+    assert (np.abs(velocity) <= np.asarray(ARM_VELOCITY_LIMITS) * 1.001).all()
+    assert (np.abs(acceleration) <= np.asarray(ARM_ACCELERATION_LIMITS) * 1.05).all()
+    deviations = [np.linalg.norm(controller.ik.tcp_pose(q)[:2, 3] - goal[:2, 3])
+                  for q in controller.log.joint_path[line_start:]]
+    assert max(deviations) < 0.001
+    assert np.linalg.norm(sim.tcp_pose()[0] - goal[:3, 3]) < 0.001

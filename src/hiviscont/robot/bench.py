@@ -1,29 +1,38 @@
-"""Robot benchmark: seeded pick-and-place trials, IK timing and simulation speed.
+"""Robot benchmark: seeded, perception-driven pick-and-place trials, IK timing and simulation speed.
 
 `hiviscont bench robot --out DIR` writes DIR/robot.json (and DIR/robot_errors.png).
-Each trial: reset, spawn one block of a shape (cycling through the six, random colour) at a random
-pose in the pick area, pick it with its ground-truth pose (perception is benchmarked elsewhere),
-place it at a random task-area pose with yaw 0 or 90 degrees. Errors: distance between the placed
-block's centre and the target, and yaw difference modulo 180 degrees (blocks are symmetric).
+Each trial: reset, spawn one object (cycling through every house block and zoo figurine in a
+seeded order) at a random pose in the pick area, segment the pick camera's rendered frame with
+the project's segmenter and pick what it found (its centroid and footprint; the simulator is not
+asked), place it at a random task-area pose. The skill's own hooks see only camera frames. After
+the trial the simulator's ground truth scores it: distance between the placed object's centre
+and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square footprints.
 """
 
 from __future__ import annotations
 
 import math
+import threading
 import time
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
 
-from hiviscont.domains.blocks import block_geometry, house_leaves, house_shapes
+from hiviscont.domains.blocks import house_leaves
+from hiviscont.domains.figurines import figurine_leaves
+from hiviscont.perception.segmenter import make_segmenter
 from hiviscont.robot.controller import ArmController
 from hiviscont.robot.ik import pose_matrix
-from hiviscont.robot.pick_place import (ObjectEstimate, PickPlaceRequest, PickPlaceSkill,
-                                        tcp_down_rotation, wrap_angle)
-from hiviscont.robot.simulation import Simulation, SpawnRequest
+from hiviscont.robot.pick_place import (PickPlaceRequest, PickPlaceSkill, is_square, tcp_down_rotation,
+                                        wrap_angle)
+from hiviscont.robot.sensing import (depth_occupancy, estimate_from_footprint, segmenter_perceiver,
+                                     simulated_cameras)
+from hiviscont.robot.simulation import Simulation, SpawnRequest, object_size
 
 AREA_MARGIN = 0.05
+SUCCESS_POSITION_M = 0.01
+SUCCESS_YAW_DEG = 10.0
 
 
 @dataclass(frozen=True)
@@ -41,32 +50,35 @@ class TrialResult:
     trial: Trial
     success: bool
     failure_reason: str
+    message: str
     attempts: int
     position_error_m: float
     yaw_error_deg: float
+    estimate_error_m: float  # perceived centre vs the true one, before the pick
     sim_time_s: float
     wall_time_s: float
-    lower_bound_s: float
+    time_optimal_s: float
 
 
-def make_trials(count: int, seed: int, sim: Simulation, controller: ArmController) -> list[Trial]:
+def bench_object_types() -> list[str]:
+    return [*house_leaves(), *figurine_leaves()]
+
+
+def make_trials(count: int, seed: int, controller: ArmController, workcell) -> list[Trial]:
     rng = np.random.default_rng(seed)
-    wc = sim.config.world.workcell
-    shapes = house_shapes()
-    leaves = house_leaves()
+    types = bench_object_types()
+    order = [types[i] for i in rng.permutation(len(types))]
     trials = []
     while len(trials) < count:
-        shape = shapes[len(trials) % len(shapes)]
-        colours = [leaf for leaf in leaves if leaf.endswith("_" + shape)]
-        object_type = colours[int(rng.integers(len(colours)))]
-        pick_xy = _sample_in(rng, wc.pick_area)
-        place_xy = _sample_in(rng, wc.task_area)
+        object_type = order[len(trials) % len(order)]
+        pick_xy = _sample_in(rng, workcell.pick_area)
+        place_xy = _sample_in(rng, workcell.task_area)
         pick_yaw = float(rng.uniform(-math.pi, math.pi))
         place_yaw = float(rng.choice([0.0, math.pi / 2]))
         # Reachable: the grasp pose has an IK solution (checked, not assumed).
-        height = block_geometry(object_type).size_xyz[2]
+        height = object_size(object_type)[2]
         grasp = pose_matrix((*pick_xy, max(height - 0.01, 0.011)), tcp_down_rotation(pick_yaw))
-        _, ok = controller.ik.solve(grasp, np.asarray(sim.config.home_q))
+        _, ok = controller.ik.solve(grasp, np.asarray(controller.sim.config.home_q))
         if ok:
             trials.append(Trial(len(trials), object_type, pick_xy, pick_yaw, place_xy, place_yaw))
     return trials
@@ -78,56 +90,92 @@ def _sample_in(rng, area) -> tuple[float, float]:
             float(cy + rng.uniform(-1, 1) * (sy / 2 - AREA_MARGIN)))
 
 
-def run_trial(sim: Simulation, skill: PickPlaceSkill, trial: Trial) -> TrialResult:
+class PerceptionBench:
+    """The skill wired to camera frames only, as the sim_robot node wires it."""
+
+    def __init__(self, sim: Simulation, controller: ArmController, camera: str = "pick_camera"):
+        self.sim, self.controller, self.camera = sim, controller, camera
+        self.frames = simulated_cameras(sim)
+        self.segmenter = make_segmenter("table")
+        self.skill = PickPlaceSkill(sim, controller, segmenter_perceiver(self.frames, self.segmenter, camera),
+                                    depth_occupancy(self.frames, sim.camera_names))
+
+    def perceive(self, near_xy: tuple[float, float]):
+        """The segmenter's detection nearest near_xy in a fresh pick-camera frame (None if none)."""
+        frame = self.frames(self.camera)
+        detections = self.segmenter.segment(frame.rgb, frame.depth, frame.intrinsics, frame.pose)
+        if not detections:
+            return None
+        best = min(detections, key=lambda d: math.dist(d.centroid_base[:2], near_xy))
+        return estimate_from_footprint(best.centroid_base, best.footprint)
+
+
+def run_trial(bench: PerceptionBench, trial: Trial) -> TrialResult:
+    sim = bench.sim
     sim.reset()
-    skill.controller.sync()
+    bench.controller.sync()
     (name,) = sim.spawn([SpawnRequest("", trial.object_type, (*trial.pick_xy, 0.0), trial.pick_yaw)])
-    sim.step(0.1)
-    pose = sim.object_pose(name)
-    size = sim.object_size(name)
-    target = (*trial.place_xy, size[2] / 2)
-    result = skill.run(PickPlaceRequest(ObjectEstimate(pose.position, pose.yaw, size), target, trial.place_yaw))
-    placed = sim.object_pose(name)
-    position_error = math.dist(placed.position, target)
-    yaw_error = math.degrees(abs(wrap_angle(2 * (placed.yaw - trial.place_yaw))) / 2)
-    success = result.success and position_error <= 0.01 and yaw_error <= 10.0
-    return TrialResult(trial, success, result.failure_reason, result.attempts, position_error, yaw_error,
-                       result.sim_time_s, result.wall_time_s, result.lower_bound_s)
+    sim.step(0.2)
+    truth = sim.object_pose(name)  # scoring only
+    estimate = bench.perceive(trial.pick_xy)
+    if estimate is None:
+        return TrialResult(trial, False, "perception", "the segmenter found nothing", 0, math.inf, math.inf,
+                           math.inf, 0.0, 0.0, 0.0)
+    estimate_error = math.dist(estimate.position, truth.position)
+    target = (*trial.place_xy, estimate.size[2] / 2)
+    result = bench.skill.run(PickPlaceRequest(estimate, target, trial.place_yaw))
+    placed = sim.object_pose(name)  # scoring only
+    true_target = (*trial.place_xy, sim.object_size(name)[2] / 2)
+    position_error = math.dist(placed.position, true_target)
+    yaw_error = yaw_error_deg(placed.yaw, trial.place_yaw, sim.object_size(name))
+    success = result.success and position_error <= SUCCESS_POSITION_M and yaw_error <= SUCCESS_YAW_DEG
+    return TrialResult(trial, success, result.failure_reason, result.message, result.attempts, position_error,
+                       yaw_error, estimate_error, result.sim_time_s, result.wall_time_s, result.time_optimal_s)
+
+
+def yaw_error_deg(yaw: float, target: float, size) -> float:
+    """Yaw difference modulo the footprint's symmetry: a half turn, a quarter turn for squares."""
+    fold = 4 if is_square(size) else 2
+    return math.degrees(abs(wrap_angle(fold * (yaw - target))) / fold)
 
 
 def _percentiles(values, *qs) -> dict:
-    array = np.asarray(values, dtype=float)
+    array = np.asarray([v for v in values if math.isfinite(v)], dtype=float)
     if array.size == 0:
         return {name: None for name, _ in qs}
     return {name: float(np.percentile(array, q)) for name, q in qs}
 
 
-def real_time_factor(sim: Simulation, controller: ArmController, cameras_on: bool,
-                     camera_hz: float = 10.0, seconds: float = 3.0) -> float:
-    """Simulated seconds per wall second while the arm moves back and forth for `seconds` of
-    simulated time (cameras on: both render RGB-D at camera_hz of simulated time)."""
-    state = {"next": 0.0}
+def real_time_factor(bench: PerceptionBench, cameras_on: bool, trials: list[Trial], camera_hz: float = 10.0,
+                     ) -> float:
+    """Simulated seconds per wall second over pick-and-place cycles run as fast as the machine
+    allows, with (cameras_on) a second thread rendering both cameras' RGB-D at camera_hz of wall
+    time meanwhile, as the sim_robot node's camera timer does."""
+    stop = threading.Event()
 
-    def render_cameras():
-        if sim.time >= state["next"]:
-            state["next"] = sim.time + 1.0 / camera_hz
-            for camera in sim.camera_names:
-                sim.render_rgbd(camera)
+    def render_cameras() -> None:
+        period = 1.0 / camera_hz
+        next_frame = time.monotonic()
+        while not stop.is_set():
+            for camera in bench.sim.camera_names:
+                bench.sim.render_rgbd(camera)
+            next_frame += period
+            stop.wait(max(0.0, next_frame - time.monotonic()))
 
-    sim.reset()
-    controller.sync()
-    controller.on_step = render_cameras if cameras_on else None
-    poses = [pose_matrix((0.45, -0.20, 0.15), tcp_down_rotation(0.3)),
-             pose_matrix((0.45, 0.20, 0.15), tcp_down_rotation(-0.3))]
-    sim_start, wall_start = sim.time, time.perf_counter()
+    renderer = threading.Thread(target=render_cameras, daemon=True) if cameras_on else None
+    sim_total, wall_total = 0.0, 0.0
+    if renderer is not None:
+        renderer.start()
     try:
-        index = 0
-        while sim.time - sim_start < seconds:
-            controller.move_to(poses[index % 2])
-            index += 1
+        for trial in trials:
+            result = run_trial(bench, trial)
+            sim_total += result.sim_time_s
+            wall_total += result.wall_time_s
     finally:
-        controller.on_step = None
-    return (sim.time - sim_start) / max(time.perf_counter() - wall_start, 1e-9)
+        stop.set()
+        if renderer is not None:
+            renderer.join()
+    return sim_total / max(wall_total, 1e-9)
 
 
 def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int = 2024) -> dict:
@@ -135,36 +183,56 @@ def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int
 
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    count = trials or (12 if quick else 60)
+    count = trials or (12 if quick else 100)
     sim = Simulation()
     controller = ArmController(sim)
-    skill = PickPlaceSkill(sim, controller)
-    plan = make_trials(count, seed, sim, controller)
+    bench = PerceptionBench(sim, controller)
+    plan = make_trials(count, seed, controller, sim.config.world.workcell)
     controller.ik.stats.solve_times_ms.clear()
-    results = [run_trial(sim, skill, trial) for trial in tqdm(plan, desc="robot bench", unit="trial")]
+    results = [run_trial(bench, trial) for trial in tqdm(plan, desc="robot bench", unit="trial")]
     ik_times = list(controller.ik.stats.solve_times_ms)
-    rtf_off = real_time_factor(sim, controller, cameras_on=False)
-    rtf_on = real_time_factor(sim, controller, cameras_on=True)
+    speed_trials = plan[:4 if quick else 10]
+    rtf_off = real_time_factor(bench, False, speed_trials)
+    rtf_on = real_time_factor(bench, True, speed_trials)
     ok = [r for r in results if r.success]
     placed = [r for r in results if r.failure_reason == ""]
+    timed = [r for r in results if r.failure_reason == "" and r.time_optimal_s > 0]
+    ratios = [r.sim_time_s / r.time_optimal_s for r in timed]
     payload = {
         "pick_place": {
             "trials": len(results),
+            "estimate_source": "perception",
+            "object_types": sorted({r.trial.object_type for r in results}),
             "success_rate": len(ok) / len(results),
+            "first_attempt_rate": sum(1 for r in ok if r.attempts == 1) / len(results),
             "position_error_m": _percentiles([r.position_error_m for r in placed], ("median", 50), ("p95", 95)),
             "yaw_error_deg": _percentiles([r.yaw_error_deg for r in placed], ("median", 50), ("p95", 95)),
+            "estimate_error_m": _percentiles([r.estimate_error_m for r in results], ("median", 50), ("p95", 95)),
             "cycle_time_s": {"sim_median": float(np.median([r.sim_time_s for r in results])),
                              "wall_median": float(np.median([r.wall_time_s for r in results]))},
-            "cycle_time_lower_bound_s": float(np.median([r.lower_bound_s for r in results])),
+            "cycle_time_lower_bound_s": float(np.median([r.time_optimal_s for r in timed])) if timed else None,
             "attempts_mean": float(np.mean([r.attempts for r in results])),
-            "failures": [{"trial": asdict(r.trial), "reason": r.failure_reason,
+            "success_rule": f"placed, centre within {SUCCESS_POSITION_M * 1000:.0f} mm and yaw within "
+                            f"{SUCCESS_YAW_DEG:.0f} degrees (mod 180, mod 90 for squares) of the target",
+            "failures": [{"trial": asdict(r.trial), "reason": r.failure_reason, "message": r.message,
                           "position_error_m": r.position_error_m, "yaw_error_deg": r.yaw_error_deg}
                          for r in results if not r.success],
         },
-        "ik": {"solve_time_ms": _percentiles(ik_times, ("median", 50), ("p99", 99)), "solves": len(ik_times)},
+        "cycle": {
+            "sim_s": {"median": float(np.median([r.sim_time_s for r in timed])) if timed else None},
+            "time_optimal_s": {"median": float(np.median([r.time_optimal_s for r in timed])) if timed else None},
+            "ratio": {"median": float(np.median(ratios)) if ratios else None,
+                      "p95": float(np.percentile(ratios, 95)) if ratios else None},
+            "bound": "the cycle's own joint waypoints visited rest to rest, each joint on its time-optimal "
+                     "profile under the FR3's velocity, acceleration and jerk limits (ruckig); gripper "
+                     "actuation and convergence checks are in the cycle, not in the bound",
+        },
+        "ik": {"solve_time_ms": _percentiles(ik_times, ("median", 50), ("p99", 99)), "solves": len(ik_times),
+               "solve_ms": _percentiles(ik_times, ("median", 50), ("p99", 99))},
         "sim": {"real_time_factor": {"cameras_off": rtf_off, "cameras_on": rtf_on},
-                "camera_setup": "both cameras RGB-D 640x480 at 10 Hz of simulated time",
+                "camera_setup": "both cameras RGB-D 640x480 at 10 Hz of wall time, on a second thread",
                 "physics_timestep_s": sim.timestep, "control_hz": controller.config.control_hz},
+        "real_time_factor": {"cameras_off": rtf_off, "cameras_on": rtf_on},
         "config": {"seed": seed, "quick": quick},
     }
     _plot(results, out_dir / "robot_errors.png")
@@ -178,12 +246,15 @@ def _plot(results: list[TrialResult], path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    figure, axes = plt.subplots(1, 2, figsize=(9, 3.5))
-    axes[0].hist([r.position_error_m * 1000 for r in results], bins=20)
+    placed = [r for r in results if math.isfinite(r.position_error_m)]
+    figure, axes = plt.subplots(1, 3, figsize=(12, 3.5))
+    axes[0].hist([r.position_error_m * 1000 for r in placed], bins=20)
     axes[0].set_xlabel("position error (mm)")
-    axes[1].hist([r.yaw_error_deg for r in results], bins=20)
+    axes[1].hist([r.yaw_error_deg for r in placed], bins=20)
     axes[1].set_xlabel("yaw error (deg, mod 180)")
-    figure.suptitle(f"pick-and-place, {len(results)} trials")
+    axes[2].hist([r.sim_time_s / r.time_optimal_s for r in placed if r.time_optimal_s > 0], bins=20)
+    axes[2].set_xlabel("cycle time / time-optimal bound")
+    figure.suptitle(f"perception-driven pick-and-place, {len(results)} trials")
     figure.tight_layout()
     tmp = path.with_suffix(".tmp.png")
     figure.savefig(tmp, dpi=100)

@@ -1,56 +1,85 @@
-"""Arm motion: min-jerk Cartesian (and joint) trajectories tracked by IK + position servos.
+"""Arm motion: jerk-limited joint trajectories (ruckig) tracked by the FR3's position servos.
 
-Each control step (default 100 Hz) sets the FrameTask target to the interpolated pose, steps the
-IK configuration (which holds the commanded joint angles) and sends those to the position
-actuators, then steps physics. Only one control step at a time holds the simulation lock, so
-other threads can read or render the simulation during a motion.
+Two kinds of move. Free moves (`move_joints`, `move_to`) go in joint space on a time-optimal
+trajectory under the FR3's velocity, acceleration and jerk limits (scaled by a fraction). Moves
+near objects (`move_line`) keep the tool centre point on a straight line: the line is sampled,
+solved by IK into a joint path q(s), and the path parameter s is time-parametrised by ruckig
+under limits that keep every joint within its own. Each move ends with a convergence check on
+the measured joints rather than a fixed wait. Only one control step at a time holds the
+simulation lock, so other threads can read or render during a motion.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 import numpy as np
+from ruckig import InputParameter, Result, Ruckig, Synchronization, Trajectory
 from scipy.spatial.transform import Rotation, Slerp
 
 from hiviscont.robot.ik import ArmIK, pose_matrix
 from hiviscont.robot.simulation import Simulation
-from hiviscont.robot.world import ARM_VELOCITY_LIMITS
+from hiviscont.robot.world import ARM_ACCELERATION_LIMITS, ARM_JERK_LIMITS, ARM_VELOCITY_LIMITS
+
+VELOCITY = np.asarray(ARM_VELOCITY_LIMITS)
+ACCELERATION = np.asarray(ARM_ACCELERATION_LIMITS)
+JERK = np.asarray(ARM_JERK_LIMITS)
 
 
-def min_jerk(tau: float) -> float:
-    tau = min(max(tau, 0.0), 1.0)
-    return tau**3 * (10 - 15 * tau + 6 * tau * tau)
+class MotionError(RuntimeError):
+    """A move that cannot be planned (no IK solution along it, or the trajectory generator failed)."""
 
 
 @dataclass(frozen=True)
 class MotionConfig:
     control_hz: float = 100.0
-    linear_speed: float = 0.35  # mean Cartesian speed of a free move (m/s)
-    slow_linear_speed: float = 0.12  # descents, lifts and retreats near objects
-    angular_speed: float = 2.0  # mean rotation speed (rad/s)
-    min_duration: float = 0.3
-    settle_position_tolerance: float = 5e-4
-    settle_timeout: float = 0.6
-    joint_speed_fraction: float = 0.5  # joint moves run at this fraction of the FR3 limits
+    free_fraction: float = 0.9  # free moves: this fraction of the FR3's velocity/acceleration/jerk limits
+    line_fraction: float = 0.5  # straight lines near objects: gentler, the hand is among the blocks
+    line_step_m: float = 0.005  # IK sample spacing along a straight line
+    converge_position_rad: float = 2e-3  # a move has ended when every measured joint is this close...
+    converge_velocity_rad_s: float = 0.05  # ...and this slow
+    converge_timeout_s: float = 0.5
+    gripper_timeout_s: float = 0.6  # the fingers stop (on an object or at the target) within this
+    gripper_still_m_s: float = 0.002  # finger speed below which the fingers count as stopped
+
+
+def _limits(fraction: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    return VELOCITY * fraction, ACCELERATION * fraction, JERK * fraction
+
+
+def rest_to_rest_s(start_q, goal_q, fraction: float = 1.0) -> float:
+    """Time-optimal duration of a rest-to-rest joint move under the FR3's limits (each joint on its
+    own optimal profile: the least time any controller can take between the two configurations)."""
+    start_q, goal_q = np.asarray(start_q, float), np.asarray(goal_q, float)
+    if np.allclose(start_q, goal_q, atol=1e-9):
+        return 0.0
+    dofs = len(start_q)
+    otg, inp, trajectory = Ruckig(dofs), InputParameter(dofs), Trajectory(dofs)
+    v, a, j = _limits(fraction)
+    inp.current_position, inp.target_position = start_q.tolist(), goal_q.tolist()
+    inp.max_velocity, inp.max_acceleration, inp.max_jerk = v.tolist(), a.tolist(), j.tolist()
+    inp.synchronization = Synchronization.No
+    if otg.calculate(inp, trajectory) not in (Result.Working, Result.Finished):
+        raise MotionError("ruckig could not compute a bound")
+    return float(max(trajectory.independent_min_durations))
 
 
 @dataclass
 class MotionLog:
-    """Commanded joint path and timing of everything done since the last reset()."""
+    """Commanded joint path, the configurations each move ended at, and gripper time."""
 
     joint_path: list[np.ndarray] = field(default_factory=list)
+    waypoints: list[np.ndarray] = field(default_factory=list)
     sim_time: float = 0.0
 
-    def lower_bound_s(self) -> float:
-        """Least time the same joint path takes when each segment runs at the FR3 velocity limits."""
-        if len(self.joint_path) < 2:
-            return 0.0
-        path = np.array(self.joint_path)
-        steps = np.abs(np.diff(path, axis=0)) / np.asarray(ARM_VELOCITY_LIMITS)
-        return float(steps.max(axis=1).sum())
+    def time_optimal_s(self, start: int = 0) -> float:
+        """Least time to visit the same waypoints (from index start) at rest at each, under the FR3's
+        velocity, acceleration and jerk limits."""
+        points = self.waypoints[start:]
+        return float(sum(rest_to_rest_s(a, b) for a, b in zip(points, points[1:])))
 
 
 class RealTimePacer:
@@ -91,7 +120,10 @@ class ArmController:
 
     def sync(self) -> None:
         """Start commanding from the simulation's current servo targets (after a teleport/reset)."""
-        self.ik.reset(self.sim.arm_targets())
+        q = self.sim.arm_targets()
+        self.ik.reset(q)
+        self._q, self._dq, self._ddq = q.copy(), np.zeros(len(q)), np.zeros(len(q))
+        self.log.waypoints.append(q.copy())
 
     def _control_step(self, q_cmd: np.ndarray, gripper: float | None = None) -> None:
         with self.sim.lock:
@@ -107,56 +139,118 @@ class ArmController:
         self.pacer.pace(sim_time)
 
     def tcp_target_pose(self) -> np.ndarray:
-        return self.ik.tcp_pose()
+        return self.ik.tcp_pose(self._q)
 
-    def duration_for(self, start: np.ndarray, goal: np.ndarray, linear_speed: float) -> float:
-        distance = float(np.linalg.norm(goal[:3, 3] - start[:3, 3]))
-        relative = Rotation.from_matrix(start[:3, :3].T @ goal[:3, :3])
-        angle = float(np.linalg.norm(relative.as_rotvec()))
-        return max(distance / linear_speed, angle / self.config.angular_speed, self.config.min_duration)
-
-    def move_to(self, goal: np.ndarray, linear_speed: float | None = None,
-                gripper: float | None = None, settle: bool = True) -> float:
-        """Min-jerk Cartesian move of the TCP to goal (4x4); returns the final TCP position error.
-
-        settle=False for via points: the next move starts while the servos still catch up."""
-        start = self.ik.tcp_pose()
-        duration = self.duration_for(start, goal, linear_speed or self.config.linear_speed)
-        slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]])))
-        steps = max(1, int(np.ceil(duration / self.dt)))
+    # ------------------------------------------------------------------ execution
+    def _run(self, trajectory: Trajectory, sample: Callable[[float], np.ndarray], gripper: float | None) -> None:
+        duration = float(trajectory.duration)
+        steps = max(1, int(math.ceil(duration / self.dt)))
         for k in range(1, steps + 1):
-            s = min_jerk(k / steps)
-            target = pose_matrix(start[:3, 3] + s * (goal[:3, 3] - start[:3, 3]), slerp(s).as_matrix())
-            self._control_step(self.ik.step_towards(target, self.dt), gripper)
-        if not settle:
-            return float(np.linalg.norm(self.sim.tcp_pose()[0] - goal[:3, 3]))
-        return self.settle(goal, gripper)
+            self._control_step(sample(min(k * self.dt, duration)), gripper)
 
-    def settle(self, goal: np.ndarray, gripper: float | None = None) -> float:
-        """Hold the goal until the measured TCP is within tolerance (or the timeout)."""
-        error = np.inf
-        for _ in range(int(self.config.settle_timeout / self.dt)):
-            self._control_step(self.ik.step_towards(goal, self.dt), gripper)
-            error = float(np.linalg.norm(self.sim.tcp_pose()[0] - goal[:3, 3]))
-            if error < self.config.settle_position_tolerance:
+    def _converge(self, goal_q: np.ndarray, gripper: float | None) -> float:
+        """Hold goal_q until the measured joints are on it and still; returns the largest joint error."""
+        error = float(np.abs(self.sim.arm_q() - goal_q).max())
+        for _ in range(int(self.config.converge_timeout_s / self.dt)):
+            if (error < self.config.converge_position_rad
+                    and float(np.abs(self.sim.arm_qvel()).max()) < self.config.converge_velocity_rad_s):
                 break
+            self._control_step(goal_q, gripper)
+            error = float(np.abs(self.sim.arm_q() - goal_q).max())
         return error
 
-    def move_joints(self, goal_q, gripper: float | None = None) -> None:
-        """Min-jerk joint-space move (e.g. home), at a fraction of the FR3 velocity limits."""
-        start_q = self.ik.q
-        goal_q = np.asarray(goal_q, dtype=float)
-        ratio = np.abs(goal_q - start_q) / (np.asarray(ARM_VELOCITY_LIMITS) * self.config.joint_speed_fraction)
-        duration = max(float(ratio.max()) * 1.875, self.config.min_duration)  # 1.875: min-jerk peak/mean
-        steps = max(1, int(np.ceil(duration / self.dt)))
-        for k in range(1, steps + 1):
-            q = start_q + min_jerk(k / steps) * (goal_q - start_q)
-            self._control_step(q, gripper)
+    def _finish(self, goal_q: np.ndarray, gripper: float | None, converge: bool) -> None:
+        self._q, self._dq, self._ddq = goal_q.copy(), np.zeros(len(goal_q)), np.zeros(len(goal_q))
         self.ik.reset(goal_q)
-        for _ in range(int(0.2 / self.dt)):
-            self._control_step(goal_q, gripper)
+        if converge:
+            self._converge(goal_q, gripper)
+        self.log.waypoints.append(goal_q.copy())
+
+    # ------------------------------------------------------------------ moves
+    def move_joints(self, goal_q, gripper: float | None = None, fraction: float | None = None,
+                    converge: bool = True) -> None:
+        """Time-optimal, jerk-limited joint move to goal_q (at rest there)."""
+        goal_q = np.asarray(goal_q, dtype=float)
+        dofs = len(goal_q)
+        otg, inp, trajectory = Ruckig(dofs), InputParameter(dofs), Trajectory(dofs)
+        v, a, j = _limits(fraction or self.config.free_fraction)
+        inp.current_position, inp.current_velocity = self._q.tolist(), self._dq.tolist()
+        inp.current_acceleration = self._ddq.tolist()
+        inp.target_position = goal_q.tolist()
+        inp.max_velocity, inp.max_acceleration, inp.max_jerk = v.tolist(), a.tolist(), j.tolist()
+        if otg.calculate(inp, trajectory) not in (Result.Working, Result.Finished):
+            raise MotionError(f"no joint trajectory to {np.round(goal_q, 3).tolist()}")
+        self._run(trajectory, lambda t: np.asarray(trajectory.at_time(t)[0]), gripper)
+        self._finish(goal_q, gripper, converge)
+
+    def move_to(self, goal: np.ndarray, gripper: float | None = None, fraction: float | None = None,
+                converge: bool = True) -> np.ndarray:
+        """Free move of the TCP to goal (4x4) through joint space; returns the goal configuration."""
+        goal_q, ok = self.ik.solve(goal, self._q, tolerance=(5e-4, 5e-3))
+        if not ok:
+            p = goal[:3, 3]
+            raise MotionError(f"no IK solution at ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f})")
+        self.move_joints(goal_q, gripper, fraction, converge)
+        return goal_q
+
+    def line_path(self, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(s samples in [0, 1], joint configurations) of the TCP's straight line to goal."""
+        start = self.ik.tcp_pose(self._q)
+        distance = float(np.linalg.norm(goal[:3, 3] - start[:3, 3]))
+        angle = float(np.linalg.norm(Rotation.from_matrix(start[:3, :3].T @ goal[:3, :3]).as_rotvec()))
+        count = max(2, int(math.ceil(max(distance / self.config.line_step_m, angle / 0.05))) + 1)
+        slerp = Slerp([0.0, 1.0], Rotation.from_matrix(np.stack([start[:3, :3], goal[:3, :3]])))
+        s = np.linspace(0.0, 1.0, count)
+        path = [self._q.copy()]
+        for value in s[1:]:
+            target = pose_matrix(start[:3, 3] + value * (goal[:3, 3] - start[:3, 3]), slerp(value).as_matrix())
+            q, ok = self.ik.solve(target, path[-1], tolerance=(3e-4, 3e-3))
+            if not ok:
+                p = target[:3, 3]
+                raise MotionError(f"the straight line leaves the arm's reach at ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f})")
+            path.append(q)
+        return s, np.array(path)
+
+    def move_line(self, goal: np.ndarray, gripper: float | None = None, fraction: float | None = None,
+                  converge: bool = True) -> np.ndarray:
+        """Straight-line TCP move to goal (4x4), every joint within the scaled FR3 limits."""
+        s, path = self.line_path(goal)
+        # |dq/ds| bounds how fast s may move: s' * |dq/ds| <= v for every joint (the same for the
+        # acceleration and jerk of s, conservative for the short, nearly straight joint paths here).
+        slope = np.abs(np.diff(path, axis=0)) / np.diff(s)[:, None]
+        steepest = np.maximum(slope.max(axis=0), 1e-9)
+        v, a, j = _limits(fraction or self.config.line_fraction)
+        otg, inp, trajectory = Ruckig(1), InputParameter(1), Trajectory(1)
+        inp.current_position, inp.target_position = [0.0], [1.0]
+        inp.max_velocity = [float((v / steepest).min())]
+        inp.max_acceleration = [float((a / steepest).min())]
+        inp.max_jerk = [float((j / steepest).min())]
+        if otg.calculate(inp, trajectory) not in (Result.Working, Result.Finished):
+            raise MotionError("no trajectory along the straight line")
+
+        def sample(t: float) -> np.ndarray:
+            value = float(np.clip(trajectory.at_time(t)[0][0], 0.0, 1.0))
+            return np.array([np.interp(value, s, path[:, i]) for i in range(path.shape[1])])
+
+        self._run(trajectory, sample, gripper)
+        self._finish(path[-1], gripper, converge)
+        return path[-1]
+
+    # ------------------------------------------------------------------ gripper
+    def actuate_gripper(self, opening: float, min_s: float = 0.05) -> float:
+        """Drive the fingers to opening (per finger) until they stop, on an object or at the target;
+        returns the measured opening. The arm holds its commanded configuration meanwhile."""
+        start_time = self.sim.time
+        previous = self.sim.gripper_opening()
+        for _ in range(max(1, int(self.config.gripper_timeout_s / self.dt))):
+            self._control_step(self._q, opening)
+            current = self.sim.gripper_opening()
+            moving = abs(current - previous) / self.dt > self.config.gripper_still_m_s
+            previous = current
+            if self.sim.time - start_time >= min_s and not moving:
+                break
+        return previous
 
     def hold(self, seconds: float, gripper: float | None = None) -> None:
-        q = self.ik.q
         for _ in range(max(1, int(round(seconds / self.dt)))):
-            self._control_step(q, gripper)
+            self._control_step(self._q, gripper)

@@ -96,7 +96,7 @@ class ArmIK:
                      record: bool = True) -> np.ndarray:
         """Move the IK configuration towards target_pose for dt seconds; returns the arm q.
 
-        record: keep the solve times in self.stats (the control loop's; static solves opt out)."""
+        record: keep each QP solve's time in self.stats."""
         target = mink.SE3.from_matrix(target_pose)
         self.frame_task.set_target(target)
         sub_dt = dt / iterations
@@ -124,7 +124,7 @@ class ArmIK:
         self.configuration.update(self._full(start_q))
         ok = False
         for _ in range(max_iterations):
-            self.step_towards(target_pose, dt, iterations=1, record=False)
+            self.step_towards(target_pose, dt, iterations=1)
             pos_err, rot_err = self.pose_error(target_pose)
             if pos_err < tolerance[0] and rot_err < tolerance[1]:
                 ok = True

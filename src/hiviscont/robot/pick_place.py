@@ -1,11 +1,15 @@
 """Pick-and-place with grasp verification and retries, independent of ROS.
 
-Sequence: approach above the object, descend, close, verify (the fingers stopped on something and
-both touch one object; the object rises with the hand), lift, transport, place at the requested
-position and yaw, release, retreat, go home. On a failed grasp the object is re-perceived through
-the `perceive` hook (the paper's robot looks again) and the grasp retried, up to max_attempts.
+The skill knows the object only as perceived (centre, yaw and footprint, from a camera) and the
+arm only through its joint states. Sequence: check the place footprint is free (depth), approach
+above the object, descend on a straight line, close until the fingers stop, verify from the
+finger opening (they stopped on something, and still hold it after a short lift), lift, transport,
+place at the requested position and yaw, release, retreat, go home. On a failed grasp the object
+is re-perceived through the `perceive` hook and the grasp retried, up to max_attempts. The placed
+pose reported is where the hand put the object (forward kinematics of the measured joints).
 
-Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked, invalid.
+Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
+perception_failed, invalid.
 """
 
 from __future__ import annotations
@@ -17,14 +21,19 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from hiviscont.robot.controller import ArmController, MotionLog
+from hiviscont.robot.controller import ArmController, MotionError
 from hiviscont.robot.ik import pose_matrix
-from hiviscont.robot.simulation import (GRIPPER_OPEN, ObjectPose, Simulation, footprint_corners,
-                                        rectangles_overlap)
+from hiviscont.robot.simulation import GRIPPER_OPEN, Simulation
 
 PAD_HALF_HEIGHT = 0.009  # finger pads reach this far below the TCP
 FINGERTIP_CLEARANCE = 0.002  # keep the fingertips this far above the table
 MIN_GRASP_OPENING = 0.003  # a finger closing further than this holds nothing (m per finger)
+TALL_ASPECT = 1.5  # height over footprint width above which an object counts as tall
+HOLD_SLIP_M = 0.002  # the fingers closing this much further during the lift: the object slipped out
+
+
+class PerceptionUnavailable(RuntimeError):
+    """The cameras or the segmenter could not answer (as opposed to: they answered, no object)."""
 
 
 @dataclass(frozen=True)
@@ -51,11 +60,11 @@ class PickPlaceResult:
     message: str
     failure_reason: str = ""
     attempts: int = 0
-    placed_pose: ObjectPose | None = None
-    object_name: str = ""
+    placed_pose: "ObjectEstimate | None" = None  # from the hand's pose at release (proprioception)
     sim_time_s: float = 0.0
     wall_time_s: float = 0.0
-    lower_bound_s: float = 0.0
+    time_optimal_s: float = 0.0  # the same waypoints at the FR3's limits, rest to rest
+    grasp_opening_m: float = 0.0  # per finger, measured after closing
     attempt_log: list[str] = field(default_factory=list)
 
 
@@ -64,18 +73,22 @@ class SkillConfig:
     approach_height: float = 0.10  # above the grasp/place TCP height
     lift_check_height: float = 0.03
     transport_height: float = 0.12  # TCP clearance above the table while transporting
-    close_time_s: float = 0.5
     release_drop: float = 0.001  # place the object this far above its target before releasing
     reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
-    clear_view_before_perceive: bool = False  # go home first, so the arm does not hide the object
+    clear_view_before_perceive: bool = True  # go home first, so the arm does not hide the object
     # Open each finger only this far beyond the object's side, not fully: fully open (40 mm per
     # finger) the 16 mm fingers of a 30 mm-wide tile land 25-41 mm from its centre line, on a
     # neighbour one inch away; the study inventory and the built structures are that dense.
     pregrasp_clearance: float = 0.007
+    grasp_height_fraction: float = 0.25  # grip at most this fraction of the height above the centre
+    tall_grasp_height_fraction: float = 0.0  # the same for objects taller than TALL_ASPECT x their width
 
 
-Perceive = Callable[[ObjectEstimate], ObjectEstimate | None]
-Occupancy = Callable[[tuple[float, float, float], float, tuple[float, float, float], str], list[str]]
+# Re-perception: the object near the old estimate, None when there is none; raises
+# PerceptionUnavailable when it cannot tell.
+Perceive = Callable[[ObjectEstimate], "ObjectEstimate | None"]
+# Placement check: (centre, yaw, size (l, w, h), object being picked) -> why it is blocked, or "".
+Occupancy = Callable[[tuple[float, float, float], float, tuple[float, float, float], "ObjectEstimate | None"], str]
 
 
 def wrap_angle(angle: float) -> float:
@@ -95,50 +108,16 @@ def tcp_down_rotation(yaw: float) -> np.ndarray:
     return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]]) @ np.diag([1.0, -1.0, -1.0])
 
 
-def nearest_object_perceiver(sim: Simulation, radius: float = 0.08) -> Perceive:
-    """Simulated perception: the spawned object nearest to the estimate within radius."""
-
-    def perceive(estimate: ObjectEstimate) -> ObjectEstimate | None:
-        best, best_distance = None, radius
-        for pose in sim.ground_truth():
-            distance = math.dist(pose.position[:2], estimate.position[:2])
-            if distance < best_distance:
-                best, best_distance = pose, distance
-        if best is None:
-            return None
-        return ObjectEstimate(best.position, best.yaw, sim.object_size(best.name))
-
-    return perceive
-
-
-def simulation_occupancy(sim: Simulation) -> Occupancy:
-    """Objects whose boxes a placed object of `size` at position/yaw would intersect."""
-
-    def blockers(position, yaw, size, exclude: str) -> list[str]:
-        corners = footprint_corners(position[0], position[1], yaw, size[0], size[1])
-        bottom, top = position[2] - size[2] / 2, position[2] + size[2] / 2
-        found = []
-        for pose in sim.ground_truth():
-            if pose.name == exclude:
-                continue
-            other = sim.object_size(pose.name)
-            other_bottom, other_top = pose.position[2] - other[2] / 2, pose.position[2] + other[2] / 2
-            if bottom < other_top - 0.002 and other_bottom < top - 0.002 and rectangles_overlap(
-                    corners, footprint_corners(pose.position[0], pose.position[1], pose.yaw, other[0], other[1]),
-                    margin=-0.001):
-                found.append(pose.name)
-        return found
-
-    return blockers
-
-
 class PickPlaceSkill:
-    def __init__(self, sim: Simulation, controller: ArmController, perceive: Perceive | None = None,
-                 occupancy: Occupancy | None = None, config: SkillConfig | None = None):
+    """Pick-and-place on the simulated arm. `sim` is used as the arm's hardware interface only:
+    joint commands and states, finger commands and opening; objects are known through the hooks."""
+
+    def __init__(self, sim: Simulation, controller: ArmController, perceive: Perceive, occupancy: Occupancy,
+                 config: SkillConfig | None = None):
         self.sim = sim
         self.controller = controller
-        self.perceive = perceive or nearest_object_perceiver(sim)
-        self.occupancy = occupancy or simulation_occupancy(sim)
+        self.perceive = perceive
+        self.occupancy = occupancy
         self.config = config or SkillConfig()
         # Hook for tests: called once after the first grasp approach is planned (e.g. to move the
         # object after perception).
@@ -152,7 +131,12 @@ class PickPlaceSkill:
         bottom = z - height / 2
         # Pads high on the object (grips the arch's solid top, the tiles' full edge), but not above
         # its upper quarter (tall figurines: grip the body, not the head); tips off the table.
-        high = min(top - PAD_HALF_HEIGHT - 0.001, z + 0.25 * height)
+        fraction = self.config.grasp_height_fraction
+        if estimate.size and height > TALL_ASPECT * min(estimate.size[0], estimate.size[1]):
+            # tall and narrow (a horse on thin legs): grip at the middle, so the object neither
+            # swings in the hand nor lands tilted when the fingers open
+            fraction = self.config.tall_grasp_height_fraction
+        high = min(top - PAD_HALF_HEIGHT - 0.001, z + fraction * height)
         return max(high, bottom + PAD_HALF_HEIGHT + FINGERTIP_CLEARANCE)
 
     def _pregrasp_opening(self, estimate: ObjectEstimate, turned: bool) -> float:
@@ -182,47 +166,64 @@ class PickPlaceSkill:
     def run(self, request: PickPlaceRequest) -> PickPlaceResult:
         wall_start = time.perf_counter()
         sim_start = self.sim.time
-        log_start = len(self.controller.log.joint_path)
-        result = self._run(request)
+        self.controller.sync()
+        first_waypoint = len(self.controller.log.waypoints) - 1
+        try:
+            result = self._run(request)
+        except MotionError as error:
+            self._go_home_safely()
+            result = PickPlaceResult(False, f"motion failed: {error}", "unreachable")
         result.sim_time_s = self.sim.time - sim_start
         result.wall_time_s = time.perf_counter() - wall_start
-        path = self.controller.log.joint_path[log_start:]
-        result.lower_bound_s = MotionLog(joint_path=path).lower_bound_s()
+        result.time_optimal_s = self.controller.log.time_optimal_s(first_waypoint)
         return result
+
+    def _go_home_safely(self) -> None:
+        try:
+            self._go_home()
+        except MotionError:
+            pass
 
     def _run(self, request: PickPlaceRequest) -> PickPlaceResult:
         cfg = self.config
         values = [*request.pick.position, request.pick.yaw, *request.place_position, request.place_yaw]
         if not all(math.isfinite(float(v)) for v in values):
             return PickPlaceResult(False, "pick and place poses must be finite numbers", "invalid")
+        size = request.pick.size
+        if size is None or len(size) != 3 or not all(math.isfinite(float(v)) and 0.0 < float(v) < 0.5 for v in size):
+            return PickPlaceResult(False, "the perceived object's footprint (length, width, height) must be "
+                                   "positive and below 0.5 m", "invalid")
         if request.max_attempts < 1:
             return PickPlaceResult(False, "max_attempts must be at least 1", "invalid")
         estimate = request.pick
-        place_z = float(request.place_position[2])
         attempts = 0
         attempt_log: list[str] = []
-        self.controller.sync()
         # Check the place first: never pick what cannot be put down.
-        size = estimate.size or (0.03, 0.03, 2 * estimate.position[2])
         failure = self._check_place(request, size, estimate)
         if failure is not None:
             return failure
         while attempts < request.max_attempts:
             attempts += 1
-            outcome, name, grasp = self._attempt_grasp(estimate, attempts)
+            outcome, reason, grasp = self._attempt_grasp(estimate, attempts)
             attempt_log.append(f"attempt {attempts}: {outcome}")
             if outcome == "unreachable":
                 self._go_home()
-                return PickPlaceResult(False, f"pick pose unreachable: {name}", "unreachable", attempts,
+                return PickPlaceResult(False, f"pick pose unreachable: {reason}", "unreachable", attempts,
                                        attempt_log=attempt_log)
             if outcome == "ok":
-                placed = self._transport_and_place(request, name, grasp)
-                return PickPlaceResult(True, f"placed {name} after {attempts} attempt(s)", "", attempts,
-                                       placed, name, attempt_log=attempt_log)
+                placed = self._transport_and_place(request, estimate, grasp)
+                return PickPlaceResult(True, f"placed the object after {attempts} attempt(s)", "", attempts,
+                                       placed, grasp_opening_m=grasp["measured_opening"], attempt_log=attempt_log)
             # Failed grasp: look again where the object was believed to be.
             if cfg.clear_view_before_perceive:
                 self._go_home()
-            new_estimate = self.perceive(estimate)
+            try:
+                new_estimate = self.perceive(estimate)
+            except PerceptionUnavailable as error:
+                self._go_home()
+                return PickPlaceResult(False, f"grasp attempt {attempts} failed ({outcome}) and the object could "
+                                       f"not be looked for again: {error}", "perception_failed", attempts,
+                                       attempt_log=attempt_log)
             if new_estimate is None:
                 self._go_home()
                 return PickPlaceResult(False, f"no object found near ({estimate.position[0]:.3f}, "
@@ -238,16 +239,6 @@ class PickPlaceSkill:
         if place[2] < size[2] / 2 - 0.003:
             return PickPlaceResult(False, f"place height {place[2]:.3f} m puts the object into the table "
                                    f"(centre must be at least {size[2] / 2:.3f} m)", "invalid")
-        exclude = ""
-        perceived = nearest_object_perceiver(self.sim, radius=0.02)(estimate)
-        if perceived is not None:
-            for pose in self.sim.ground_truth():
-                if math.dist(pose.position, perceived.position) < 1e-6:
-                    exclude = pose.name
-        blockers = self.occupancy(place, float(request.place_yaw), size, exclude)
-        if blockers:
-            return PickPlaceResult(False, f"place pose ({place[0]:.3f}, {place[1]:.3f}) is occupied by "
-                                   f"{', '.join(blockers)}", "placement_blocked")
         grasp_z = self._grasp_tcp_z(estimate)
         tcp_above_centre = grasp_z - estimate.position[2]
         place_tcp = pose_matrix((place[0], place[1], place[2] + tcp_above_centre),
@@ -255,6 +246,10 @@ class PickPlaceSkill:
         reason = self._reachable([place_tcp])
         if reason:
             return PickPlaceResult(False, f"place pose unreachable: {reason}", "unreachable")
+        blocked = self.occupancy(place, float(request.place_yaw), size, estimate)
+        if blocked:
+            return PickPlaceResult(False, f"place pose ({place[0]:.3f}, {place[1]:.3f}) is occupied: {blocked}",
+                                   "placement_blocked")
         return None
 
     def _attempt_grasp(self, estimate: ObjectEstimate, attempt: int):
@@ -283,34 +278,30 @@ class PickPlaceSkill:
         if self.before_grasp is not None:
             self.before_grasp(attempt)
         open_to = self._pregrasp_opening(estimate, turned)
-        ctrl.move_to(above, gripper=open_to, settle=False)
-        ctrl.move_to(grasp, linear_speed=ctrl.config.slow_linear_speed, gripper=open_to)
-        ctrl.hold(cfg.close_time_s, gripper=0.0)
-        opening = self.sim.gripper_opening()
-        touching = {name: sides for name, sides in self.sim.objects_touching_fingers().items() if len(sides) == 2}
-        if opening < MIN_GRASP_OPENING or not touching:
+        ctrl.move_to(above, gripper=open_to, converge=False)
+        ctrl.move_line(grasp, gripper=open_to)
+        closed = ctrl.actuate_gripper(0.0)
+        if closed < MIN_GRASP_OPENING:
             self._release_and_rise(above, open_to)
-            return "fingers closed on nothing", "", None
-        name = next(iter(touching))
-        z_before = self.sim.object_pose(name).position[2]
+            return f"fingers closed on nothing ({closed * 1000:.1f} mm)", "", None
         lift = pose_matrix((x, y, grasp_z + cfg.lift_check_height), rotation)
-        ctrl.move_to(lift, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0, settle=False)
-        risen = self.sim.object_pose(name).position[2] - z_before
-        if risen < 0.7 * cfg.lift_check_height or self.sim.gripper_opening() < MIN_GRASP_OPENING:
+        ctrl.move_line(lift, gripper=0.0, converge=False)
+        held = self.sim.gripper_opening()
+        if held < MIN_GRASP_OPENING or closed - held > HOLD_SLIP_M:
             self._release_and_rise(above, open_to)
-            return f"{name} did not rise with the hand ({risen * 1000:.1f} mm)", "", None
+            return (f"the object slipped from the fingers while lifting (opening {closed * 1000:.1f} -> "
+                    f"{held * 1000:.1f} mm)"), "", None
         # The object sits in the hand as planned: grasped at its perceived centre, and the coupled
         # fingers centre it across the jaws.
-        return "ok", name, {"hand_yaw": hand_yaw, "object_yaw": estimate.yaw,
-                            "tcp_above_centre": grasp_z - estimate.position[2], "rotation": rotation,
-                            "opening": open_to}
+        return "ok", "", {"hand_yaw": hand_yaw, "object_yaw": estimate.yaw,
+                          "tcp_above_centre": grasp_z - estimate.position[2], "rotation": rotation,
+                          "opening": open_to, "measured_opening": held}
 
     def _release_and_rise(self, above: np.ndarray, opening: float) -> None:
-        self.controller.hold(0.3, gripper=opening)
-        self.controller.move_to(above, linear_speed=self.controller.config.slow_linear_speed, gripper=opening,
-                                settle=False)
+        self.controller.actuate_gripper(opening)
+        self.controller.move_line(above, gripper=opening, converge=False)
 
-    def _transport_and_place(self, request: PickPlaceRequest, name: str, grasp: dict) -> ObjectPose:
+    def _transport_and_place(self, request: PickPlaceRequest, estimate: ObjectEstimate, grasp: dict) -> ObjectEstimate:
         cfg = self.config
         ctrl = self.controller
         # The hand turns by the same angle as the object; for 180-degree-symmetric blocks pick the
@@ -324,16 +315,20 @@ class PickPlaceSkill:
         tcp_z = pz + grasp["tcp_above_centre"] + cfg.release_drop
         place = pose_matrix((px, py, tcp_z), rotation)
         carry_z = max(cfg.transport_height, tcp_z + cfg.approach_height)
-        tcp_now = self.sim.tcp_pose()[0]
-        ctrl.move_to(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, settle=False)
-        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation), gripper=0.0, settle=False)
-        ctrl.move_to(place, linear_speed=ctrl.config.slow_linear_speed, gripper=0.0)
+        tcp_now = ctrl.tcp_target_pose()[:3, 3]
+        ctrl.move_line(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, converge=False)
+        ctrl.move_to(pose_matrix((px, py, carry_z), rotation), gripper=0.0, converge=False)
+        ctrl.move_line(place, gripper=0.0)
+        # Where the hand put the object: the measured joints' forward kinematics, less the grasp offset.
+        hand = ctrl.ik.tcp_pose(self.sim.arm_q())
+        placed = ObjectEstimate((float(hand[0, 3]), float(hand[1, 3]),
+                                 float(hand[2, 3] - grasp["tcp_above_centre"] - cfg.release_drop)),
+                                wrap_angle(math.atan2(hand[1, 0], hand[0, 0]) - delta), estimate.size)
         # Release no wider than the grasp opened: the structure's next piece is an inch away.
-        ctrl.hold(0.3, gripper=grasp["opening"])
-        ctrl.move_to(pose_matrix((place[0, 3], place[1, 3], carry_z), rotation),
-                     linear_speed=ctrl.config.slow_linear_speed, gripper=grasp["opening"], settle=False)
+        ctrl.actuate_gripper(grasp["opening"])
+        ctrl.move_line(pose_matrix((px, py, carry_z), rotation), gripper=grasp["opening"], converge=False)
         self._go_home()
-        return self.sim.object_pose(name)
+        return placed
 
     def _go_home(self) -> None:
         self.controller.move_joints(self.sim.config.home_q, gripper=GRIPPER_OPEN)

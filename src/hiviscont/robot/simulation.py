@@ -10,7 +10,9 @@ Object positions are the centres of their bounding boxes.
 
 from __future__ import annotations
 
+import collections
 import concurrent.futures
+import contextlib
 import importlib
 import math
 import threading
@@ -133,21 +135,86 @@ def rectangles_overlap(a: np.ndarray, b: np.ndarray, margin: float = 0.0) -> boo
     return True
 
 
+class RgbdRenderer:
+    """RGB and depth of one camera from one OpenGL pass (mujoco.Renderer draws the scene twice).
+
+    `update` copies the scene out of MjData (the caller holds the simulation lock); `draw` renders
+    and reads back without it, so physics runs on while a frame is drawn. Render thread only."""
+
+    def __init__(self, model: mujoco.MjModel, height: int, width: int):
+        self._model = model
+        self._gl = mujoco.GLContext(width, height)
+        self._gl.make_current()
+        self._context = mujoco.MjrContext(model, mujoco.mjtFontScale.mjFONTSCALE_150.value)
+        mujoco.mjr_setBuffer(mujoco.mjtFramebuffer.mjFB_OFFSCREEN.value, self._context)
+        self._scene = mujoco.MjvScene(model, maxgeom=10000)
+        self._option = mujoco.MjvOption()
+        self._camera = mujoco.MjvCamera()
+        self._camera.type = mujoco.mjtCamera.mjCAMERA_FIXED.value
+        self._rect = mujoco.MjrRect(0, 0, width, height)
+        extent = model.stat.extent
+        self._near = model.vis.map.znear * extent
+        self._far = model.vis.map.zfar * extent
+
+    def update(self, data: mujoco.MjData, camera_id: int) -> None:
+        self._camera.fixedcamid = camera_id
+        mujoco.mjv_updateScene(self._model, data, self._option, None, self._camera,
+                               mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
+
+    def draw(self) -> tuple[np.ndarray, np.ndarray]:
+        self._gl.make_current()
+        rect = self._rect
+        rgb = np.empty((rect.height, rect.width, 3), dtype=np.uint8)
+        z_buffer = np.empty((rect.height, rect.width), dtype=np.float32)
+        mujoco.mjr_render(rect, self._scene, self._context)
+        mujoco.mjr_readPixels(rgb, z_buffer, rect, self._context)
+        # The colour pass's depth buffer (OpenGL's standard mapping) to metres along the optical
+        # axis; it matches MuJoCo's depth pass to 1e-6 m except at edges, where multisampling
+        # mixes object and background as a real sensor's flying pixels do.
+        near, far = float(self._near), float(self._far)
+        depth = (near / (1.0 - z_buffer.astype(np.float64) * (1.0 - near / far))).astype(np.float32)
+        return np.flipud(rgb).copy(), np.flipud(depth).copy()
+
+    def close(self) -> None:
+        self._context.free()
+        self._gl.free()
+
+
 class Simulation:
     def __init__(self, config: SimConfig | None = None):
         self.config = config or SimConfig()
         self.lock = threading.RLock()
         self._objects: dict[str, _SpawnedObject] = {}
-        self._renderer: mujoco.Renderer | None = None
+        self._renderer: mujoco.Renderer | None = None  # segmentation (benchmarks' ground truth)
+        self._rgbd_renderers: dict[int, RgbdRenderer] = {}  # per camera: scenes stay apart
         # An OpenGL (EGL) context may be current in one thread only: all rendering runs on this
         # single worker thread, while the calling thread holds the lock.
         self._render_thread = concurrent.futures.ThreadPoolExecutor(max_workers=1, thread_name_prefix="render")
         self._name_counter = 0
+        self.model_version = 0  # increments whenever objects are spawned or removed
+        # Reads of object state (truth) by scope: a harness marks its own reads with truth_scope,
+        # so that a test can show that nothing else reads the truth.
+        self.truth_reads: collections.Counter = collections.Counter()
+        self._scope = threading.local()
         self._build(keep_state=False)
         self.teleport_arm(self.config.home_q, gripper=GRIPPER_OPEN)
 
     # ----------------------------------------------------------------- model building
+    @contextlib.contextmanager
+    def truth_scope(self, name: str):
+        """Reads of object state inside this block count under name (per thread)."""
+        previous = getattr(self._scope, "name", None)
+        self._scope.name = name
+        try:
+            yield
+        finally:
+            self._scope.name = previous
+
+    def _read_truth(self) -> None:
+        self.truth_reads[getattr(self._scope, "name", None) or "unscoped"] += 1
+
     def _build(self, keep_state: bool) -> None:
+        self.model_version += 1
         saved = self._save_state() if keep_state else None
         xml = world_xml(self.config.world, [o.xml for o in self._objects.values()])
         model = mujoco.MjModel.from_xml_string(xml)
@@ -168,8 +235,12 @@ class Simulation:
         self._close_renderer()
 
     def _close_renderer(self) -> None:
+        renderers = list(self._rgbd_renderers.values())
+        self._rgbd_renderers = {}
         if self._renderer is not None:
-            renderer, self._renderer = self._renderer, None
+            renderers.append(self._renderer)
+            self._renderer = None
+        for renderer in renderers:
             self._render_thread.submit(renderer.close).result()
 
     def _on_render_thread(self, function):
@@ -204,14 +275,17 @@ class Simulation:
     # ----------------------------------------------------------------- objects
     def object_names(self) -> list[str]:
         with self.lock:
+            self._read_truth()
             return list(self._objects)
 
     def object_type(self, name: str) -> str:
         with self.lock:
+            self._read_truth()
             return self._objects[name].object_type
 
     def object_size(self, name: str) -> tuple[float, float, float]:
         with self.lock:
+            self._read_truth()
             return self._objects[name].size_xyz
 
     def _new_name(self, object_type: str) -> str:
@@ -311,6 +385,7 @@ class Simulation:
 
     def ground_truth(self) -> list[ObjectPose]:
         with self.lock:
+            self._read_truth()
             poses = []
             for name, obj in self._objects.items():
                 body = self.data.body(name)
@@ -386,6 +461,7 @@ class Simulation:
     def objects_touching_fingers(self) -> dict[str, set[str]]:
         """Object instance -> which fingers ("left", "right") touch it now."""
         with self.lock:
+            self._read_truth()
             m, d = self.model, self.data
             touching: dict[str, set[str]] = {}
             for i in range(d.ncon):
@@ -446,26 +522,29 @@ class Simulation:
         return self._renderer
 
     def render_rgbd(self, camera: str) -> tuple[np.ndarray, np.ndarray]:
+        """RGB (H, W, 3 uint8) and depth (H, W float32, metres along the optical axis) of a camera.
+
+        The lock is held only while the scene is copied out of the simulation, not while drawing."""
         with self.lock:
             cam_id = self._check_camera(camera)
+            model, data = self.model, self.data
 
-            def render():
-                renderer = self._get_renderer()
-                renderer.disable_depth_rendering()
-                renderer.disable_segmentation_rendering()
-                renderer.update_scene(self.data, camera=cam_id)
-                rgb = renderer.render().copy()
-                renderer.enable_depth_rendering()
-                renderer.update_scene(self.data, camera=cam_id)
-                depth = renderer.render().astype(np.float32).copy()
-                renderer.disable_depth_rendering()
-                return rgb, depth
+            def update() -> RgbdRenderer:
+                renderer = self._rgbd_renderers.get(cam_id)
+                if renderer is None:
+                    world = self.config.world
+                    renderer = self._rgbd_renderers[cam_id] = RgbdRenderer(model, world.image_height,
+                                                                           world.image_width)
+                renderer.update(data, cam_id)
+                return renderer
 
-            return self._on_render_thread(render)
+            renderer = self._on_render_thread(update)
+        return self._on_render_thread(renderer.draw)
 
     def render_instance_masks(self, camera: str) -> dict[str, np.ndarray]:
         """Instance name -> boolean mask of its visible pixels (objects with no pixels are left out)."""
         with self.lock:
+            self._read_truth()
             cam_id = self._check_camera(camera)
 
             def render():

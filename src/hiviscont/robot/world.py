@@ -20,8 +20,11 @@ FINGER_JOINTS = ("fr3_finger_joint1", "fr3_finger_joint2")
 ARM_ACTUATORS = tuple(f"fr3_act{i}" for i in range(1, 8))
 GRIPPER_ACTUATOR = "fr3_gripper"
 TCP_SITE = "tcp"
-# FR3 limits (rad/s), also used by the IK's VelocityLimit and the cycle-time lower bound.
+# FR3 joint limits from Franka's datasheet: velocity (rad/s, also the IK's VelocityLimit),
+# acceleration (rad/s^2) and jerk (rad/s^3); trajectories and the time-optimal bound use all three.
 ARM_VELOCITY_LIMITS = (2.62, 2.62, 2.62, 2.62, 5.26, 4.18, 5.26)
+ARM_ACCELERATION_LIMITS = (10.0, 10.0, 10.0, 10.0, 10.0, 10.0, 10.0)
+ARM_JERK_LIMITS = (5000.0, 5000.0, 5000.0, 5000.0, 5000.0, 5000.0, 5000.0)
 TABLE_THICKNESS = 0.04
 
 
