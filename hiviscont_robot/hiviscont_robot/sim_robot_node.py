@@ -153,13 +153,12 @@ class SimRobotNode(Node):
                           callback_group=cameras)
         self.create_service(PickPlace, "/robot/pick_place", self._on_pick_place, callback_group=motion)
         self.create_service(Trigger, "/robot/home", self._on_home, callback_group=motion)
-        harness = self._sim_service
-        self.create_service(ResetSimulation, "/sim/reset", harness(self._on_reset), callback_group=services)
-        self.create_service(SpawnObjects, "/sim/spawn_objects", harness(self._on_spawn), callback_group=services)
-        self.create_service(RemoveObjects, "/sim/remove_objects", harness(self._on_remove), callback_group=services)
-        self.create_service(GetGroundTruth, "/sim/ground_truth", harness(self._on_ground_truth),
-                            callback_group=services)
-        self.create_service(GetCameraPose, "/sim/camera_pose", harness(self._on_camera_pose), callback_group=services)
+        for kind, name, handler in ((ResetSimulation, "/sim/reset", self._on_reset),
+                                    (SpawnObjects, "/sim/spawn_objects", self._on_spawn),
+                                    (RemoveObjects, "/sim/remove_objects", self._on_remove),
+                                    (GetGroundTruth, "/sim/ground_truth", self._on_ground_truth),
+                                    (GetCameraPose, "/sim/camera_pose", self._on_camera_pose)):
+            self.create_service(kind, name, self._sim_service(name, handler), callback_group=services)
         self.create_service(Trigger, "/sim/truth_reads", self._on_truth_reads, callback_group=services)
         self.get_logger().info(f"sim_robot ready: cameras {', '.join(self.cameras)}, "
                                f"real_time_factor {self.pacer.real_time_factor:g}")
@@ -413,17 +412,18 @@ class SimRobotNode(Node):
         response.message = f"removed {len(removed)} object(s)"
         return response
 
-    def _sim_service(self, handler):
-        """A /sim/* handler: its reads of simulator truth are the harness's, counted apart."""
+    def _sim_service(self, name: str, handler):
+        """A /sim/* handler: its reads of simulator truth are the harness's, counted under its name."""
 
         def scoped(request, response):
-            with self.sim.truth_scope("sim_services"):
+            with self.sim.truth_scope(name):
                 return handler(request, response)
 
         return scoped
 
     def _on_truth_reads(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
-        """How often simulator truth was read, by whom: JSON {"sim_services": n, "unscoped": m}."""
+        """How often simulator truth was read, by whom: JSON {"/sim/ground_truth": n, ..., "unscoped": m};
+        "unscoped" is everything outside the /sim/* services (the robot itself: must stay 0)."""
         response.success = True
         response.message = json.dumps(dict(sorted(self.sim.truth_reads.items())))
         return response
