@@ -1,6 +1,6 @@
 """The sim_robot node: the simulated FR3 work cell behind the project's ROS interfaces.
 
-Publishes /joint_states and, per camera C, /C/image_raw (rgb8), /C/depth (32FC1 metres),
+Publishes /joint_states, /clock (simulated time) and, per camera C, /C/image_raw (rgb8), /C/depth (32FC1 metres),
 /C/camera_info and /C/pose (optical frame in "base", transient local). Serves /robot/pick_place,
 /robot/home, /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth,
 /sim/camera_pose and /sim/truth_reads (who read simulator truth, and how often). Images are
@@ -30,7 +30,9 @@ from geometry_msgs.msg import Point, Pose, PoseStamped, Quaternion
 from hiviscont_msgs.msg import ObjectState
 from hiviscont_msgs.srv import (GetCameraPose, GetGroundTruth, PickPlace, RemoveObjects, ResetSimulation,
                                 SegmentView, SpawnObjects)
+from builtin_interfaces.msg import Time as TimeMsg
 from rcl_interfaces.msg import SetParametersResult
+from rosgraph_msgs.msg import Clock
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
@@ -133,6 +135,8 @@ class SimRobotNode(Node):
                              durability=DurabilityPolicy.TRANSIENT_LOCAL)
         sensor = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE)
         self.joint_pub = self.create_publisher(JointState, "/joint_states", 10)
+        # simulated time, for nodes run with use_sim_time and for measuring the real-time factor
+        self.clock_pub = self.create_publisher(Clock, "/clock", 10)
         self.cameras = {}
         for camera in self.sim.camera_names:
             self.cameras[camera] = {
@@ -194,6 +198,8 @@ class SimRobotNode(Node):
         message.position = [float(v) for v in position]
         message.velocity = [float(v) for v in velocity]
         self.joint_pub.publish(message)
+        sim_ns = int(round(self.sim.time * 1e9))
+        self.clock_pub.publish(Clock(clock=TimeMsg(sec=sim_ns // 1_000_000_000, nanosec=sim_ns % 1_000_000_000)))
 
     def _on_camera_timer(self) -> None:
         stamp = self.get_clock().now().to_msg()

@@ -6,7 +6,8 @@ seeded order) at a random pose in the pick area, segment the pick camera's rende
 the project's segmenter and pick what it found (its centroid and footprint; the simulator is not
 asked), place it at a random task-area pose. The skill's own hooks see only camera frames. After
 the trial the simulator's ground truth scores it: distance between the placed object's centre
-and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square footprints.
+and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square blocks, and none
+for the round flora (a square footprint without an axis).
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
-from hiviscont.domains.blocks import house_leaves
+from hiviscont.domains.blocks import house_leaves, is_block
 from hiviscont.domains.figurines import figurine_leaves
 from hiviscont.perception.segmenter import make_segmenter
 from hiviscont.robot.controller import ArmController
@@ -127,14 +128,18 @@ def run_trial(bench: PerceptionBench, trial: Trial) -> TrialResult:
     placed = sim.object_pose(name)  # scoring only
     true_target = (*trial.place_xy, sim.object_size(name)[2] / 2)
     position_error = math.dist(placed.position, true_target)
-    yaw_error = yaw_error_deg(placed.yaw, trial.place_yaw, sim.object_size(name))
-    success = result.success and position_error <= SUCCESS_POSITION_M and yaw_error <= SUCCESS_YAW_DEG
+    yaw_error = yaw_error_deg(placed.yaw, trial.place_yaw, sim.object_size(name), trial.object_type)
+    yaw_ok = math.isnan(yaw_error) or yaw_error <= SUCCESS_YAW_DEG
+    success = result.success and position_error <= SUCCESS_POSITION_M and yaw_ok
     return TrialResult(trial, success, result.failure_reason, result.message, result.attempts, position_error,
                        yaw_error, estimate_error, result.sim_time_s, result.wall_time_s, result.time_optimal_s)
 
 
-def yaw_error_deg(yaw: float, target: float, size) -> float:
-    """Yaw difference modulo the footprint's symmetry: a half turn, a quarter turn for squares."""
+def yaw_error_deg(yaw: float, target: float, size, object_type: str) -> float:
+    """Yaw difference modulo the footprint's symmetry: a half turn, a quarter turn for square blocks;
+    NaN (not scored) for figurines with a square footprint (the round flora), which have no axis."""
+    if is_square(size) and not is_block(object_type):
+        return math.nan
     fold = 4 if is_square(size) else 2
     return math.degrees(abs(wrap_angle(fold * (yaw - target))) / fold)
 
@@ -213,7 +218,8 @@ def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int
             "cycle_time_lower_bound_s": float(np.median([r.time_optimal_s for r in timed])) if timed else None,
             "attempts_mean": float(np.mean([r.attempts for r in results])),
             "success_rule": f"placed, centre within {SUCCESS_POSITION_M * 1000:.0f} mm and yaw within "
-                            f"{SUCCESS_YAW_DEG:.0f} degrees (mod 180, mod 90 for squares) of the target",
+                            f"{SUCCESS_YAW_DEG:.0f} degrees of the target (mod 180, mod 90 for square blocks; "
+                            "not scored for figurines with a square footprint, which have no axis)",
             "failures": [{"trial": asdict(r.trial), "reason": r.failure_reason, "message": r.message,
                           "position_error_m": r.position_error_m, "yaw_error_deg": r.yaw_error_deg}
                          for r in results if not r.success],
@@ -250,7 +256,7 @@ def _plot(results: list[TrialResult], path: Path) -> None:
     figure, axes = plt.subplots(1, 3, figsize=(12, 3.5))
     axes[0].hist([r.position_error_m * 1000 for r in placed], bins=20)
     axes[0].set_xlabel("position error (mm)")
-    axes[1].hist([r.yaw_error_deg for r in placed], bins=20)
+    axes[1].hist([r.yaw_error_deg for r in placed if math.isfinite(r.yaw_error_deg)], bins=20)
     axes[1].set_xlabel("yaw error (deg, mod 180)")
     axes[2].hist([r.sim_time_s / r.time_optimal_s for r in placed if r.time_optimal_s > 0], bins=20)
     axes[2].set_xlabel("cycle time / time-optimal bound")
