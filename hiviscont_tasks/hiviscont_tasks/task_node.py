@@ -3,13 +3,21 @@
 /utterance (std_msgs/String): during a demonstration every sentence records the object that
 appeared since the last one; otherwise a sentence is a request that is turned into a goal graph
 and built node by node through /perception/segment, /concepts/classify and /robot/pick_place.
-Services /task/start_demonstration, /task/finish_demonstration, /task/cancel_build (Trigger).
-Publishes /task/scene_graph, /task/goal_graph (transient local) and /task/build_status.
+Services /task/start_demonstration, /task/restart_demonstration, /task/finish_demonstration,
+/task/cancel_build (Trigger). Publishes /task/scene_graph, /task/goal_graph (transient local) and
+/task/build_status.
+
+Sentences wait in a bounded queue and are handled in order by one worker thread (a full queue
+refuses a sentence with a status); builds run on their own thread. No callback waits on other
+services, so every /task/* service answers at once, whatever the robot is doing. The modes are
+hiviscont.tasks.modes.TaskModes: a demonstration in progress is discarded only by
+/task/restart_demonstration.
 """
 
 from __future__ import annotations
 
 import math
+import queue
 import threading
 import time
 from pathlib import Path
@@ -33,6 +41,7 @@ from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.paths import data_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
 from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need
+from hiviscont.tasks.modes import BUILDING, DEMONSTRATING, TaskModes
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
@@ -66,6 +75,8 @@ class TaskNode(Node):
         # rank objects whose measured footprint fits none of a node's shapes last (goals.choose_object)
         self.declare_parameter("use_footprints", True)
         self.declare_parameter("classify_demonstrated_objects", True)
+        self.declare_parameter("utterance_queue_size", 16)  # sentences waiting beyond this are refused
+        self.declare_parameter("max_utterance_chars", 500)
         self.facts = DomainFacts.load(self.get_parameter("domain").value)
         self.workcell = DEFAULT_WORKCELL
         self.group = ReentrantCallbackGroup()
@@ -76,22 +87,31 @@ class TaskNode(Node):
         self.status_pub = self.create_publisher(BuildStatus, "/task/build_status", 10)
         self.create_subscription(String, "/utterance", self.on_utterance, 10, callback_group=self.group)
         self.create_service(Trigger, "/task/start_demonstration", self.on_start_demonstration, callback_group=self.group)
+        self.create_service(Trigger, "/task/restart_demonstration", self.on_restart_demonstration,
+                            callback_group=self.group)
         self.create_service(Trigger, "/task/finish_demonstration", self.on_finish_demonstration, callback_group=self.group)
         self.create_service(Trigger, "/task/cancel_build", self.on_cancel_build, callback_group=self.group)
         self.segment_client = self.create_client(SegmentView, "/perception/segment", callback_group=self.group)
         self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
         self.list_client = self.create_client(ListConcepts, "/concepts/list", callback_group=self.group)
         self.pick_place_client = self.create_client(PickPlace, "/robot/pick_place", callback_group=self.group)
-        self.lock = threading.Lock()
-        self.demonstration_lock = threading.Lock()  # one demonstration step at a time, in order
-        self.mode = "idle"  # idle, demonstrating, building
+        self.lock = threading.Lock()  # guards the scene graph
+        self.modes = TaskModes()
         self.graph = SceneGraph.with_origin()
         self.demonstrated = False
         self.cancel_event = threading.Event()
         self.build_thread: threading.Thread | None = None
         self.classifier = None
+        self.utterances: queue.Queue = queue.Queue(maxsize=max(1, int(self.get_parameter("utterance_queue_size").value)))
+        self.stopping = threading.Event()
+        self.worker = threading.Thread(target=self.handle_queued_utterances, name="utterances", daemon=True)
+        self.worker.start()
         self.publish_graph()
         self.get_logger().info("task node ready")
+
+    @property
+    def mode(self) -> str:
+        return self.modes.mode
 
     # --- publishing -------------------------------------------------------------------------
     def status(self, state: str, message: str, node_index: int = 0, node_count: int = 0,
@@ -112,23 +132,38 @@ class TaskNode(Node):
     # --- demonstration ----------------------------------------------------------------------
     def on_start_demonstration(self, request, response):
         with self.lock:
-            if self.mode == "building":
-                response.success, response.message = False, "a build is running; cancel it first (/task/cancel_build)"
-                return response
-            self.mode = "demonstrating"
+            recorded = len(self.graph.objects)
+        transition = self.modes.start_demonstration(recorded)
+        if not transition.accepted:
+            response.success, response.message = False, transition.message
+            return response
+        return self._begin_demonstration(response, "demonstration started")
+
+    def on_restart_demonstration(self, request, response):
+        transition = self.modes.restart_demonstration()
+        if not transition.accepted:
+            response.success, response.message = False, transition.message
+            return response
+        with self.lock:
+            discarded = len(self.graph.objects) if transition.previous == DEMONSTRATING else 0
+        return self._begin_demonstration(response, f"demonstration restarted ({discarded} recorded object(s) "
+                                                   "discarded)" if discarded else "demonstration started")
+
+    def _begin_demonstration(self, response, what: str):
+        with self.lock:
             self.graph = SceneGraph.with_origin()
             self.demonstrated = False
         self.publish_graph()
-        self.status("demonstrating", "demonstration started: place one object at a time and describe it")
-        response.success, response.message = True, "demonstration started; node 0 is the origin marker"
+        self.status("demonstrating", f"{what}: place one object at a time and describe it")
+        response.success, response.message = True, f"{what}; node 0 is the origin marker"
         return response
 
     def on_finish_demonstration(self, request, response):
+        transition = self.modes.finish_demonstration()
+        if not transition.accepted:
+            response.success, response.message = False, transition.message
+            return response
         with self.lock:
-            if self.mode != "demonstrating":
-                response.success, response.message = False, "no demonstration is running (call /task/start_demonstration)"
-                return response
-            self.mode = "idle"
             count = len(self.graph.objects)
             self.demonstrated = count > 0
         self.publish_graph()
@@ -139,9 +174,7 @@ class TaskNode(Node):
         return response
 
     def on_cancel_build(self, request, response):
-        with self.lock:
-            building = self.mode == "building"
-        if not building:
+        if self.mode != BUILDING:
             response.success, response.message = True, "no build is running"
             return response
         self.cancel_event.set()
@@ -149,30 +182,54 @@ class TaskNode(Node):
         return response
 
     def on_utterance(self, msg: String) -> None:
+        """Queue the sentence for the worker; never waits."""
+        text = msg.data if isinstance(msg.data, str) else ""
+        limit = int(self.get_parameter("max_utterance_chars").value)
+        if len(text) > limit:
+            self.status("refused", f"that sentence is {len(text)} characters long; I take at most {limit}")
+            return
         try:
-            self.handle_utterance(msg)
-        except Exception as error:  # never let one bad utterance take the node down
-            self.get_logger().error(f"utterance handling crashed: {error!r}")
-            self.status("failed", f"I could not handle {msg.data!r}: {error}")
+            self.utterances.put_nowait((text, self.modes.demonstration_id))
+        except queue.Full:
+            self.status("refused", f"I am busy: {self.utterances.qsize()} sentences are waiting; say it again "
+                        f"when I have caught up ({text[:60]!r} not taken)")
 
-    def handle_utterance(self, msg: String) -> None:
-        text = (msg.data or "").strip()
-        with self.lock:
-            mode = self.mode
+    def handle_queued_utterances(self) -> None:
+        while not self.stopping.is_set():
+            try:
+                text, demonstration_id = self.utterances.get(timeout=0.2)
+            except queue.Empty:
+                continue
+            try:
+                self.handle_utterance(text, demonstration_id)
+            except Exception as error:  # never let one bad utterance take the node down
+                self.get_logger().error(f"utterance handling crashed: {error!r}")
+                self.status("failed", f"I could not handle {text!r}: {error}")
+
+    def handle_utterance(self, text: str, demonstration_id: int | None = None) -> None:
+        text = (text or "").strip()
+        mode = self.mode
         if not text:
             self.status("refused", "I heard an empty utterance; please say what you want")
             return
         command = demonstration_command(text)
-        if command == "start" and mode != "building":
-            self.on_start_demonstration(None, Trigger.Response())
+        if command == "start":
+            answer = self.on_start_demonstration(None, Trigger.Response())
+            if not answer.success:
+                self.status("refused", answer.message)
             return
-        if mode == "demonstrating":
+        if mode == DEMONSTRATING:
             if command == "finish":
-                self.on_finish_demonstration(None, Trigger.Response())
+                answer = self.on_finish_demonstration(None, Trigger.Response())
+                if not answer.success:
+                    self.status("refused", answer.message)
+                return
+            if demonstration_id is not None and demonstration_id != self.modes.demonstration_id:
+                self.status("demonstrating", f"{text!r} was said during an earlier demonstration; not recorded")
                 return
             self.record_demonstration_step(text)
             return
-        if mode == "building":
+        if mode == BUILDING:
             self.status("refused", f"I am still building; cancel the current build before asking again ({text!r} ignored)")
             return
         self.start_build(text)
@@ -190,10 +247,6 @@ class TaskNode(Node):
         return []
 
     def record_demonstration_step(self, sentence: str) -> None:
-        with self.demonstration_lock:
-            self._record_demonstration_step(sentence)
-
-    def _record_demonstration_step(self, sentence: str) -> None:
         self.get_logger().info(f"demonstration sentence: {sentence!r}")
         try:
             detections_msg = self.segment_with_retries("task_camera")
@@ -292,20 +345,23 @@ class TaskNode(Node):
 
     def start_build(self, request: str) -> None:
         with self.lock:
-            if not self.demonstrated or not self.graph.objects:
-                self.status("refused", "I have not been shown a structure yet: start a demonstration first "
-                            "(/task/start_demonstration), place and describe each object, then finish it")
-                return
-            if not is_intelligible_request(request, self.facts):
-                self.status("refused", f"I did not understand the request {request!r}; say what to build, "
-                            "e.g. 'build the house with a green roof'")
-                return
-            self.mode = "building"
-            self.cancel_event.clear()
-            graph = self.graph
-            # the request is about the scene as it is now: a camera frame from before it (objects
-            # put out for this build not yet in view) must not be chosen from
-            self.views_valid_after = self.get_clock().now()
+            graph, demonstrated = self.graph, self.demonstrated
+        if not demonstrated or not graph.objects:
+            self.status("refused", "I have not been shown a structure yet: start a demonstration first "
+                        "(/task/start_demonstration), place and describe each object, then finish it")
+            return
+        if not is_intelligible_request(request, self.facts):
+            self.status("refused", f"I did not understand the request {request!r}; say what to build, "
+                        "e.g. 'build the house with a green roof'")
+            return
+        transition = self.modes.start_build()  # checked and made atomically
+        if not transition.accepted:
+            self.status("refused", f"{transition.message} ({request!r} ignored)")
+            return
+        self.cancel_event.clear()
+        # the request is about the scene as it is now: a camera frame from before it (objects
+        # put out for this build not yet in view) must not be chosen from
+        self.views_valid_after = self.get_clock().now()
         self.build_thread = threading.Thread(target=self.build, args=(graph, request), daemon=True)
         self.build_thread.start()
 
@@ -328,8 +384,7 @@ class TaskNode(Node):
             self.get_logger().error(f"build crashed: {error!r}")
             self.status("failed", f"build stopped by an internal error: {error}", node_count=count)
         finally:
-            with self.lock:
-                self.mode = "idle"
+            self.modes.build_ended()
 
     def perceive_placed(self, target_task: tuple[float, float]) -> tuple[float, float] | None:
         """Where the placed object really is (task frame): the task camera's detection nearest the
@@ -496,6 +551,7 @@ def main(args=None) -> None:
     finally:
         if node is not None:
             node.cancel_event.set()
+            node.stopping.set()
             node.destroy_node()
         rclpy.try_shutdown()
 

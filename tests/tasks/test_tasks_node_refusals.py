@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import threading
+import time
 
 import pytest
 from ros_helpers import wait_until
@@ -70,4 +71,53 @@ def test_task_node_refusals_and_demonstration_services(ros_context, ros_executor
     finished = trigger("/task/finish_demonstration")
     assert finished.success and "without any object" in finished.message
     say_and_expect("a house with a red floor please", "refused", "demonstration")
+    assert process.alive(), process.output()
+
+
+def test_task_services_answer_within_a_second_during_a_burst(ros_context, ros_executor, start_node):
+    """200 sentences in about 2 s during a demonstration (each waits on a perception node that is
+    not there): the sentences queue or are refused as busy, and every /task/* service still answers
+    within 1 s. A second start does not discard the demonstration; a restart does, explicitly."""
+    from hiviscont_msgs.msg import BuildStatus
+    from rclpy.node import Node
+    from std_msgs.msg import String
+    from std_srvs.srv import Trigger
+
+    process = start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "utterance_queue_size:=8")
+    node = Node("task_burst_probe", context=ros_context)
+    ros_executor.add_node(node)
+    statuses: list[BuildStatus] = []
+    node.create_subscription(BuildStatus, "/task/build_status", statuses.append, 300)
+    utterance = node.create_publisher(String, "/utterance", 300)
+    names = ("/task/start_demonstration", "/task/restart_demonstration", "/task/finish_demonstration",
+             "/task/cancel_build")
+    clients = {name: node.create_client(Trigger, name) for name in names}
+    for name, client in clients.items():
+        assert client.wait_for_service(timeout_sec=30.0), f"{name} missing\n{process.output()}"
+    wait_until(lambda: utterance.get_subscription_count() > 0, 15.0, what="utterance subscriber")
+
+    def timed(name: str) -> tuple[Trigger.Response, float]:
+        started = time.monotonic()
+        future = clients[name].call_async(Trigger.Request())
+        wait_until(future.done, 10.0, what=f"{name}\n{process.output()[-2000:]}")
+        return future.result(), time.monotonic() - started
+
+    assert timed("/task/start_demonstration")[0].success
+    for k in range(200):
+        utterance.publish(String(data=f"I put a blue tile here ({k})"))
+        time.sleep(0.01)
+    latencies = []
+    for name in ("/task/cancel_build", "/task/start_demonstration", "/task/cancel_build"):
+        answer, latency = timed(name)
+        latencies.append(latency)
+        if name == "/task/start_demonstration":
+            assert not answer.success and "restart_demonstration" in answer.message, answer.message
+    answer, latency = timed("/task/restart_demonstration")
+    latencies.append(latency)
+    assert answer.success, answer.message
+    answer, latency = timed("/task/finish_demonstration")
+    latencies.append(latency)
+    assert answer.success, answer.message
+    assert max(latencies) < 1.0, latencies
+    wait_until(lambda: any("busy" in s.message for s in statuses), 10.0, what="a busy refusal")
     assert process.alive(), process.output()

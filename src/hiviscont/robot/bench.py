@@ -212,6 +212,10 @@ def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int
             "first_attempt_rate": sum(1 for r in ok if r.attempts == 1) / len(results),
             "position_error_m": _percentiles([r.position_error_m for r in placed], ("median", 50), ("p95", 95)),
             "yaw_error_deg": _percentiles([r.yaw_error_deg for r in placed], ("median", 50), ("p95", 95)),
+            "position_error_m_by_kind": {
+                kind: _percentiles([r.position_error_m for r in placed if is_block(r.trial.object_type) == block],
+                                   ("median", 50), ("p95", 95))
+                for kind, block in (("blocks", True), ("figurines", False))},
             "estimate_error_m": _percentiles([r.estimate_error_m for r in results], ("median", 50), ("p95", 95)),
             "cycle_time_s": {"sim_median": float(np.median([r.sim_time_s for r in results])),
                              "wall_median": float(np.median([r.wall_time_s for r in results]))},
