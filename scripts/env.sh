@@ -59,3 +59,5 @@ export RMW_IMPLEMENTATION="${RMW_IMPLEMENTATION:-rmw_fastrtps_cpp}"
 export HF_HUB_OFFLINE=1
 export TRANSFORMERS_OFFLINE=1
 export HIVISCONT_DATA="${HIVISCONT_DATA:-$HIVISCONT_ROOT/.cache/hiviscont}"
+# Short discovery lease so a dead node leaves the graph within 1.5 s (scripts/fastdds.xml).
+export FASTRTPS_DEFAULT_PROFILES_FILE="${FASTRTPS_DEFAULT_PROFILES_FILE:-$HIVISCONT_ROOT/scripts/fastdds.xml}"
