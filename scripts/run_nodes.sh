@@ -1,10 +1,14 @@
 #!/usr/bin/env bash
 # Start the whole Hi-Viscont graph, every node in its own process with `ros2 run`.
-# Ctrl-C (or SIGTERM) stops them all.
+# Ctrl-C, SIGINT or SIGTERM (also when backgrounded: ./scripts/run_nodes.sh &) stops every node
+# cleanly; a node still running STOP_TIMEOUT_S (10 s) later is killed.
 #
-#   ./scripts/run_nodes.sh [--model hull|hiviscont|falcon] [--memory PATH] [--real-time-factor X] [--no-sim]
+#   ./scripts/run_nodes.sh [--model hull|hiviscont|falcon] [--memory PATH] [--real-time-factor X]
+#                          [--no-sim] [--nodes sim_robot,perception,concept_server,task_node] [--respawn]
 #
 # --memory defaults to the study-split memory that `hiviscont train` writes for the model.
+# --respawn restarts a node that exits (as launch's respawn does) and reports it on /rosout;
+# without it, the graph stops as soon as any node exits, so failures are not hidden.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
@@ -13,14 +17,18 @@ ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 MODEL=hull  # learners.DEPLOYED_MODEL
 MEMORY=""
 RTF=1.0
-WITH_SIM=1
+NODES="sim_robot,perception,concept_server,task_node"
+RESPAWN=0
+STOP_TIMEOUT_S="${STOP_TIMEOUT_S:-10}"
 while [ $# -gt 0 ]; do
   case "$1" in
     --model) MODEL="$2"; shift 2 ;;
     --memory) MEMORY="$2"; shift 2 ;;
     --real-time-factor) RTF="$2"; shift 2 ;;
-    --no-sim) WITH_SIM=0; shift ;;
-    -h|--help) sed -n '2,8p' "$0"; exit 0 ;;
+    --no-sim) NODES="${NODES/sim_robot,/}"; shift ;;
+    --nodes) NODES="$2"; shift 2 ;;
+    --respawn) RESPAWN=1; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "run_nodes.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -29,34 +37,92 @@ if [ -z "$MEMORY" ]; then
   MEMORY="$HIVISCONT_DATA/memories/study-house-$MODEL"
 fi
 
-pids=()
-start() {
-  echo "[run_nodes] ros2 run $*" >&2
-  ros2 run "$@" &
-  pids+=($!)
+RUN_DIR="$(mktemp -d "${TMPDIR:-/tmp}/hiviscont-run.XXXXXX")"
+supervisors=()
+
+report() {  # a line on stderr and on /rosout, as logger "run_nodes"
+  echo "[run_nodes] $1" >&2
+  python - "$1" <<'EOF' >/dev/null 2>&1 || true
+import sys, time
+import rclpy
+rclpy.init()
+node = rclpy.create_node("run_nodes")
+time.sleep(0.5)  # let /rosout subscribers match
+node.get_logger().warning(sys.argv[1])
+time.sleep(0.3)
+node.destroy_node()
+rclpy.shutdown()
+EOF
 }
+
+supervise() {  # NAME PACKAGE EXECUTABLE [ARGS...]: run the node, restart it with --respawn
+  local name="$1"; shift
+  local rc
+  while :; do
+    ros2 run "$@" &
+    echo "$!" > "$RUN_DIR/$name.pid"
+    rc=0
+    wait "$!" || rc=$?
+    [ -e "$RUN_DIR/stopping" ] && exit 0
+    if [ "$RESPAWN" = 1 ]; then
+      report "$name exited with status $rc; restarting it"
+      sleep 1
+      [ -e "$RUN_DIR/stopping" ] && exit 0
+      continue
+    fi
+    echo "[run_nodes] $name exited with status $rc" >&2
+    exit "$rc"
+  done
+}
+
+start() {  # NAME PACKAGE EXECUTABLE [ARGS...]
+  echo "[run_nodes] ros2 run ${*:2}" >&2
+  supervise "$@" &
+  supervisors+=($!)
+}
+
 stop_all() {
   trap - INT TERM EXIT
+  touch "$RUN_DIR/stopping"
+  local pids=() pid
+  for file in "$RUN_DIR"/*.pid; do
+    [ -e "$file" ] && pids+=("$(cat "$file")")
+  done
   echo "[run_nodes] stopping ${#pids[@]} nodes" >&2
-  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
-  for _ in $(seq 50); do
+  # SIGTERM, not SIGINT: a shell's background jobs ignore SIGINT; rclpy shuts down on either.
+  for pid in "${pids[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+  local waited=0 alive
+  while [ "$waited" -lt $((STOP_TIMEOUT_S * 10)) ]; do
     alive=0
     for pid in "${pids[@]}"; do kill -0 "$pid" 2>/dev/null && alive=1; done
     [ "$alive" = 0 ] && break
     sleep 0.1
+    waited=$((waited + 1))
   done
-  for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do
+    if kill -0 "$pid" 2>/dev/null; then
+      echo "[run_nodes] node $pid did not stop within ${STOP_TIMEOUT_S} s: killing it" >&2
+      kill -KILL "$pid" 2>/dev/null || true
+    fi
+  done
   wait 2>/dev/null || true
+  rm -rf "$RUN_DIR"
+  echo "[run_nodes] stopped" >&2
 }
 trap stop_all INT TERM EXIT
 
-if [ "$WITH_SIM" = 1 ]; then
-  start hiviscont_robot sim_robot --ros-args -p real_time_factor:="$RTF"
-fi
-start hiviscont_perception perception
-start hiviscont_concepts concept_server --ros-args -p model:="$MODEL" -p memory_path:="$MEMORY"
-start hiviscont_tasks task_node
-echo "[run_nodes] graph running (model $MODEL); Ctrl-C to stop" >&2
-# Exit (and stop the rest) as soon as any node dies, so failures are not hidden.
-wait -n "${pids[@]}" || true
+for node in ${NODES//,/ }; do
+  case "$node" in
+    sim_robot) start sim_robot hiviscont_robot sim_robot --ros-args -p real_time_factor:="$RTF" ;;
+    perception) start perception hiviscont_perception perception ;;
+    concept_server) start concept_server hiviscont_concepts concept_server --ros-args -p model:="$MODEL" \
+                      -p memory_path:="$MEMORY" ;;
+    task_node) start task_node hiviscont_tasks task_node ;;
+    *) echo "run_nodes.sh: unknown node $node (sim_robot, perception, concept_server, task_node)" >&2; exit 2 ;;
+  esac
+done
+[ "$RESPAWN" = 1 ] && respawning=", restarting nodes that exit" || respawning=""
+echo "[run_nodes] graph running (model $MODEL$respawning; node pids in $RUN_DIR); Ctrl-C to stop" >&2
+# Without --respawn a supervisor exits when its node does: stop the rest.
+wait -n "${supervisors[@]}" || true
 echo "[run_nodes] a node exited; stopping the graph" >&2
