@@ -11,12 +11,14 @@ from __future__ import annotations
 
 import json
 import threading
+import time
 
 import numpy as np
 import rclpy
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+from rclpy.time import Time
 
 from hiviscont_msgs.msg import ConceptInfo, ConceptScores
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, QueryConcepts, SegmentView, TeachConcept
@@ -76,20 +78,30 @@ class ConceptServerNode(Node):
 
     # ------------------------------------------------------------------ helpers
     def segment(self, camera: str) -> list:
+        """Detections of a view taken after this call began: a frame from before it can show
+        objects that were removed (the pick camera also sees the task area)."""
         timeout = float(self.get_parameter("segment_timeout_s").value)
         if not self.segment_client.wait_for_service(timeout_sec=min(timeout, 2.0)):
             raise SegmentFailed("/perception/segment is not available: start the perception node, "
                                 "or pass the detection to teach from")
-        future = self.segment_client.call_async(SegmentView.Request(camera=camera or DEFAULT_CAMERA))
-        done = threading.Event()
-        future.add_done_callback(lambda _: done.set())
-        if not done.wait(timeout):
-            self.segment_client.remove_pending_request(future)
-            raise SegmentFailed(f"/perception/segment did not answer within {timeout:.0f} s")
-        result = future.result()
-        if result is None or not result.success:
-            raise SegmentFailed(f"segmentation failed: {result.message if result else future.exception()}")
-        return list(result.detections)
+        fresh_after = self.get_clock().now()
+        deadline = time.monotonic() + timeout
+        while True:
+            future = self.segment_client.call_async(SegmentView.Request(camera=camera or DEFAULT_CAMERA))
+            done = threading.Event()
+            future.add_done_callback(lambda _: done.set())
+            if not done.wait(max(0.0, deadline - time.monotonic())):
+                self.segment_client.remove_pending_request(future)
+                raise SegmentFailed(f"/perception/segment did not answer within {timeout:.0f} s")
+            result = future.result()
+            if result is None or not result.success:
+                raise SegmentFailed(f"segmentation failed: {result.message if result else future.exception()}")
+            if Time.from_msg(result.header.stamp) >= fresh_after:
+                return list(result.detections)
+            if time.monotonic() >= deadline:
+                raise SegmentFailed(f"no view of {camera or DEFAULT_CAMERA} newer than the request within "
+                                    f"{timeout:.0f} s (is the camera publishing?)")
+            time.sleep(0.05)
 
     # ------------------------------------------------------------------ services
     def on_teach(self, request, response):

@@ -24,7 +24,7 @@ COMMAND_MODULES = (
     "hiviscont.tasks.commands",
     "hiviscont.study.commands",
 )
-BENCH_AREAS = ("robot", "perception", "domains", "concepts", "tasks")
+BENCH_AREAS = ("robot", "perception", "domains", "concepts", "tasks", "reliability")
 
 
 def write_json_atomic(path: Path, payload: dict) -> None:

@@ -1,6 +1,7 @@
 """Memory round trip, training a tiny memory, teach/classify/query through the core API, bad input."""
 
 import json
+import os
 
 import numpy as np
 import pytest
@@ -45,8 +46,51 @@ def test_memory_save_load_round_trip(tmp_path):
         assert torch.equal(loaded.boxes[name], boxes[name])
     memory.version = 4
     memory.save(tmp_path)
-    assert len(list(tmp_path.glob("boxes-*.safetensors"))) == 1  # older versions cleaned up
     assert json.loads((tmp_path / "memory.json").read_text())["version"] == 4
+    for version in range(5, 12):
+        memory.version = version
+        memory.save(tmp_path)
+    # the last five versions are kept, older ones cleaned up; no temporary file is left behind
+    assert len(list(tmp_path.glob("boxes-*.safetensors"))) == 5
+    assert sorted(p.name for p in (tmp_path / "versions").iterdir())[0] == "memory-000007.json"
+    assert not [p for p in tmp_path.rglob("*.tmp")]
+
+
+def test_a_damaged_memory_is_refused_naming_the_last_good_version(tmp_path):
+    import pytest
+
+    from hiviscont.concepts.memory import DamagedMemory
+
+    records = {"green": ConceptRecord("green", "non_leaf", "color")}
+    memory = ConceptMemory("hull", "house", records, {"green": torch.ones(2, 8)}, version=1)
+    memory.save(tmp_path)
+    memory.version = 2
+    memory.save(tmp_path)
+    (tmp_path / "boxes-000002.safetensors").write_bytes(b"torn write")
+    with pytest.raises(DamagedMemory, match=r"last good version is 1 .*memory-000001.json"):
+        ConceptMemory.load(tmp_path)
+    (tmp_path / "memory.json").write_text("{ not json")
+    with pytest.raises(DamagedMemory, match="last good version is 1"):
+        ConceptMemory.load(tmp_path)
+
+
+def test_one_memory_has_one_writer(tmp_path):
+    import pytest
+
+    from hiviscont.concepts.memory import MemoryLock
+
+    import subprocess
+    import sys
+
+    first = MemoryLock.acquire(tmp_path)
+    assert MemoryLock.acquire(tmp_path) is first  # services of one process share it
+    probe = ("import sys; from hiviscont.concepts.memory import MemoryLock, MemoryInUse\n"
+             "try:\n    MemoryLock.acquire(sys.argv[1])\nexcept MemoryInUse as e:\n    print(e)\n")
+    refused = subprocess.run([sys.executable, "-c", probe, str(tmp_path)], capture_output=True, text=True).stdout
+    assert f"in use by another process (pid {os.getpid()})" in refused
+    first.release()
+    accepted = subprocess.run([sys.executable, "-c", probe, str(tmp_path)], capture_output=True, text=True).stdout
+    assert accepted == ""
 
 
 def test_trained_memory_is_loadable_as_its_model_or_as_falcon_never_with_untrained_parts(tiny_memories):
@@ -113,14 +157,59 @@ def test_bad_teach_input_is_refused_and_memory_unchanged(tiny_memories, crops, t
     assert "green_curve_block" not in ConceptService(target).memory.records
 
 
-def test_existing_name_is_retaught_with_update_flag(tiny_memories, crops, tmp_path):
+def _private_copy(source, tmp_path):
+    import shutil
+
     target = tmp_path / "memory"
-    target.mkdir()
-    for path in tiny_memories["falcon"].iterdir():
-        (target / path.name).write_bytes(path.read_bytes())
+    shutil.copytree(source, target, ignore=shutil.ignore_patterns(".writer.lock"))
+    return target
+
+
+def _digest(directory):
+    import hashlib
+
+    return hashlib.sha256(b"".join(p.name.encode() + p.read_bytes() for p in sorted(directory.rglob("*"))
+                                   if p.is_file() and p.name != ".writer.lock")).hexdigest()
+
+
+def test_update_moves_a_taught_leaf_but_never_changes_type_or_place(tiny_memories, crops, tmp_path):
+    """Reproduction: update_existing with the name `green` and "It is blue ..." used to turn the
+    colour concept into a leaf under blue, and the reply said "updated" for a new concept."""
+    target = _private_copy(tiny_memories["falcon"], tmp_path)
     service = ConceptService(target)
-    result = service.teach("green", "It is green, a kind of flooring.", crops[0], update_existing=True)
-    assert result.version == 2
+    before = _digest(target)
+    with pytest.raises(TeachError, match="colou?r concept learnt from its members"):
+        service.teach("green", "It is blue, a kind of flooring.", crops[0], update_existing=True)
+    assert _digest(target) == before and service.memory.records["green"].kind == "non_leaf"
+    first = service.teach("green curve block", "It is green and it can shelter.", crops[0], update_existing=True)
+    assert first.message.startswith("learned 'green_curve_block'")  # new, though the flag was set
+    moved = service.teach("green curve block", "It is green and it can shelter.", crops[1], update_existing=True)
+    assert moved.message.startswith("updated 'green_curve_block': its box centre moved by")
+    assert service.memory.records["green_curve_block"].relations == first.relations
+    before = _digest(target)
+    with pytest.raises(TeachError, match="keeps its place in the hierarchy"):
+        service.teach("green curve block", "It is blue and it can shelter.", crops[1], update_existing=True)
+    assert _digest(target) == before
+
+
+def test_names_descriptions_and_crops_are_checked_before_anything_is_learnt(tiny_memories, crops, tmp_path):
+    """Reproductions: a 1 MB name was accepted; grün became gr_n; a noise crop was learnt."""
+    target = _private_copy(tiny_memories["falcon"], tmp_path)
+    service = ConceptService(target)
+    before = _digest(target)
+    refusals = [
+        ("x" * 1_000_000, "It is green.", crops[0], "at most 64 characters"),
+        ("grün block", "It is green.", crops[0], "'ü' is not one"),
+        ("名前", "It is green.", crops[0], "is not one"),
+        ("3d block", "It is green.", crops[0], "starts with a letter"),
+        ("green thing", "It is green. " * 60, crops[0], "at most 500 characters"),
+        ("green thing", "It is green.", np.random.default_rng(0).random(crops[0].shape).astype(np.float32),
+         "does not show one separated object"),
+    ]
+    for name, description, crop, words in refusals:
+        with pytest.raises(TeachError, match=words):
+            service.teach(name, description, crop)
+        assert _digest(target) == before
 
 
 def test_parser_and_query(tiny_memories, crops):

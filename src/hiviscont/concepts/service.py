@@ -16,16 +16,16 @@ import numpy as np
 import torch
 
 from hiviscont.concepts.box import membership_probabilities, object_box
-from hiviscont.concepts.executor import (ProgramExecutor, normalise_name, parse_description_relations,
-                                         parse_question)
+from hiviscont.concepts.executor import ProgramExecutor, parse_description_relations, parse_question
 from hiviscont.concepts.learners import examples_absorbed
-from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
+from hiviscont.concepts.memory import ConceptMemory, ConceptRecord, MemoryLock
+from hiviscont.concepts.names import TeachingRefused, concept_name, description_text, single_object_crop
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.training import load_model
 
 
-class TeachError(ValueError):
-    """A teach request that cannot be carried out; the memory is unchanged."""
+# A teach request that cannot be carried out (the memory is unchanged); names.py raises it too.
+TeachError = TeachingRefused
 
 
 class QueryError(ValueError):
@@ -68,6 +68,7 @@ def select_single_object(candidates: list, named: str | None = None):
 class ConceptService:
     def __init__(self, memory_dir: Path, model: str | None = None) -> None:
         self.memory_dir = Path(memory_dir)
+        self.writer_lock = MemoryLock.acquire(self.memory_dir)  # one memory, one writer
         self.memory = ConceptMemory.load(self.memory_dir)
         self.encoder, self.learner, self.config = load_model(self.memory_dir, model or self.memory.model)
         self.model = self.learner.model_name
@@ -124,21 +125,37 @@ class ConceptService:
 
     # ------------------------------------------------------------------ teaching
     def teach(self, name: str, description: str, image: np.ndarray, update_existing: bool = False) -> TeachResult:
+        """Learn a new leaf concept from one example, or (update_existing) move a taught leaf's box.
+
+        An update keeps the concept's type and its place in the hierarchy: the description must
+        name the relations it already has, and only leaf concepts can be re-taught."""
         started = time.perf_counter()
-        concept = normalise_name(name)
-        if not concept:
-            raise TeachError("the concept needs a name, e.g. 'green curve block'")
+        concept = concept_name(name)
+        description = description_text(description)
         image = np.asarray(image)
         if image.shape[:1] != (6,) or image.ndim != 3 or not np.issubdtype(image.dtype, np.floating):
             raise TeachError(f"the object must be a (6, S, S) float crop pair, got {image.shape} {image.dtype}")
+        if not np.isfinite(image).all():
+            raise TeachError("the crop holds non-finite values")
+        single_object_crop((np.transpose(image[:3], (1, 2, 0)) > 1e-6).astype(np.uint8))
         with self._lock:
-            if concept in self.memory.records and not update_existing:
+            existing = self.memory.records.get(concept)
+            if existing is not None and not update_existing:
                 raise TeachError(f"'{concept}' is already a known concept; set update_existing to re-teach it")
             known = [n for n in self.memory.names() if n != concept]
             relations = parse_description_relations(description, self.memory.domain, known)
             if not relations:
                 raise TeachError(f"the description {description!r} names no known concept; say e.g. its "
                                  f"colour or use (known: {', '.join(sorted(known)[:12])}, ...)")
+            if existing is not None:
+                if existing.kind != "leaf":
+                    raise TeachError(f"'{concept}' is a {existing.concept_type} concept learnt from its members; only "
+                                     "objects (leaf concepts) can be re-taught from an example")
+                if sorted(relations) != sorted(existing.relations):
+                    said = ", ".join(f"{r} {c}" for r, c in relations)
+                    held = ", ".join(f"{r} {c}" for r, c in existing.relations)
+                    raise TeachError(f"'{concept}' is {held}; the description says {said}. An update moves its "
+                                     "box but keeps its place in the hierarchy: teach a new name for a new object")
             example = self.encode(image)[0]
             with torch.no_grad():
                 box = self.learner.new_concept(example, [(r, self.memory.boxes[c]) for r, c in relations], hard=True)
@@ -157,10 +174,14 @@ class ConceptService:
                 candidate.boxes[other] = new_box.detach().clone()
             candidate.version += 1
             candidate.save(self.memory_dir)  # persist before answering; on failure nothing changed
+            previous = self.memory.boxes.get(concept)
             self.memory = candidate
-        verb = "updated" if update_existing else "learned"
         ancestors = sorted(updated)
-        message = f"{verb} '{concept}' ({', '.join(f'{r} {c}' for r, c in relations)})"
+        if existing is None:
+            message = f"learned '{concept}' ({', '.join(f'{r} {c}' for r, c in relations)})"
+        else:
+            moved = float(torch.linalg.vector_norm(box[0] - previous[0]))
+            message = f"updated '{concept}': its box centre moved by {moved:.3f}"
         if ancestors:
             message += f"; updated {', '.join(ancestors)}"
         return TeachResult(concept, relations, ancestors, candidate.version, time.perf_counter() - started, message)

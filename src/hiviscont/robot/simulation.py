@@ -31,6 +31,8 @@ HOME_Q = (0.0, -0.5, 0.0, -2.3, 0.0, 1.8, math.pi / 4)
 GRIPPER_OPEN = 0.04
 SPAWN_CLEARANCE = 0.002  # minimum gap between spawned objects (metres)
 SPAWN_Z_MAX = 0.5
+MAX_NAME_CHARS = 64  # object names and types
+MAX_SPAWN_OBJECTS = 200
 
 
 class SimulationError(ValueError):
@@ -308,12 +310,19 @@ class Simulation:
                            z - size[2] / 2, z + size[2] / 2))
         checked = []
         seen_names = set()
+        if len(objects) > MAX_SPAWN_OBJECTS:
+            raise SimulationError(f"{len(objects)} objects in one request; at most {MAX_SPAWN_OBJECTS}")
         for request in objects:
+            for label, text in (("object name", request.name), ("object type", request.object_type)):
+                if len(text) > MAX_NAME_CHARS:
+                    raise SimulationError(f"{label} of {len(text)} characters; at most {MAX_NAME_CHARS}")
+                if not text.isascii():
+                    raise SimulationError(f"{label} {text[:40]!r}: use ASCII letters, digits, _ - . only")
             values = (*request.position_xyz, request.yaw)
             if len(request.position_xyz) != 3 or not all(math.isfinite(float(v)) for v in values):
                 raise SimulationError(f"{request.name or request.object_type}: position/yaw must be finite numbers")
             if not request.object_type or not _known_type(request.object_type):
-                raise SimulationError(f"unknown object type {request.object_type!r} (house blocks are "
+                raise SimulationError(f"unknown object type {request.object_type[:64]!r} (house blocks are "
                                       f"<color>_<shape>, e.g. red_square_block)")
             if request.name and (request.name in self._objects or request.name in seen_names):
                 raise SimulationError(f"an object named {request.name!r} already exists")
@@ -361,7 +370,9 @@ class Simulation:
         with self.lock:
             unknown = [n for n in names if n not in self._objects]
             if unknown:
-                raise SimulationError(f"no such objects: {', '.join(unknown)}")
+                shown = ", ".join(repr(n[:MAX_NAME_CHARS]) for n in unknown[:5])
+                more = f" and {len(unknown) - 5} more" if len(unknown) > 5 else ""
+                raise SimulationError(f"no such objects: {shown}{more}")
             for name in names:
                 del self._objects[name]
             self._build(keep_state=True)

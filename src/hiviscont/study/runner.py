@@ -277,6 +277,17 @@ class GraphProcesses:
     def dead(self) -> list[str]:
         return [name for name, process in self._running.items() if process.poll() is not None]
 
+    def alive(self, executable: str) -> bool:
+        process = self._running.get(executable)
+        return process is not None and process.poll() is None
+
+    def kill(self, executable: str) -> None:
+        """SIGKILL, as a crash would end the node (fault injection)."""
+        process = self._running.get(executable)
+        if process is not None and process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait(timeout=5.0)
+
     def stop(self, executable: str, timeout_s: float = 10.0) -> None:
         process = self._running.pop(executable, None)
         if process is None or process.poll() is not None:

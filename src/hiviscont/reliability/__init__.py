@@ -1,0 +1,1 @@
+"""Reliability benchmark of the running graph (the harness is ROS glue: hiviscont_tasks.reliability_bench)."""
