@@ -1,0 +1,28 @@
+"""The reliability benchmark's seeded small version (20 malformed requests per service), as CI runs
+it: the whole graph in separate processes, fuzz, two bursts and kill -9 of every node mid-call."""
+
+from __future__ import annotations
+
+import pytest
+
+pytestmark = [pytest.mark.ros, pytest.mark.slow]
+
+
+def test_quick_reliability_bench(tmp_path):
+    from hiviscont.reliability.bench import run
+
+    result = run(tmp_path, quick=True)
+    assert result["totals"]["crashes"] == 0 and result["totals"]["hangs"] == 0, result["services"]
+    for name, counts in result["services"].items():
+        assert counts["sent"] == 20, name
+        assert counts.get("errors_without_message", 0) == 0, (name, counts)
+    assert result["services"]["/concepts/teach"]["memory_identical_after_refusals"]
+    assert result["services"]["/utterance"]["task_node_alive"]
+    assert result["burst"]["max_service_latency_s"] < 1.0, result["burst"]
+    faults = result["faults"]
+    assert faults["acknowledged_teach"]["success"], faults["acknowledged_teach"]
+    for node in ("sim_robot", "perception", "concept_server", "task_node"):
+        assert faults[node]["restarted"], (node, faults[node])
+        assert faults[node]["lost_acknowledged"] == 0, (node, faults[node])
+        if not faults[node]["answered_before_kill"]:
+            assert faults[node]["error_after_s"] < 2.0 and "left the graph" in faults[node]["error"], faults[node]
