@@ -41,6 +41,15 @@ def truth_reads(bench, monkeypatch):
     return counts
 
 
+def fresh_scene(bench, *spawns: SpawnRequest) -> None:
+    """An empty table with the arm at home, then the given objects, settled."""
+    bench.sim.reset()
+    bench.controller.sync()
+    if spawns:
+        bench.sim.spawn(list(spawns))
+        bench.sim.step(0.2)
+
+
 def perceived(bench, xy):
     estimate = bench.perceive(xy)
     assert estimate is not None, f"the segmenter found nothing near {xy}"
@@ -60,10 +69,7 @@ def test_seeded_trials_over_blocks_and_figurines_succeed(bench):
 
 def test_the_skill_reads_no_simulator_truth(bench, truth_reads):
     sim = bench.sim
-    sim.reset()
-    bench.controller.sync()
-    sim.spawn([SpawnRequest("target", "orange_short_rectangular_block", (0.46, -0.24, 0.0), 0.5)])
-    sim.step(0.2)
+    fresh_scene(bench, SpawnRequest("target", "orange_short_rectangular_block", (0.46, -0.24, 0.0), 0.5))
     estimate = perceived(bench, (0.46, -0.24))
     truth_reads["armed"] = True
     result = bench.skill.run(PickPlaceRequest(estimate, (0.44, 0.22, estimate.size[2] / 2), 0.0))
@@ -77,10 +83,7 @@ def test_the_skill_reads_no_simulator_truth(bench, truth_reads):
 
 def test_block_moved_after_perception_is_found_again_and_picked(bench):
     sim = bench.sim
-    sim.reset()
-    bench.controller.sync()
-    sim.spawn([SpawnRequest("moved", "green_square_block", (0.46, -0.22, 0.0), 0.2)])
-    sim.step(0.2)
+    fresh_scene(bench, SpawnRequest("moved", "green_square_block", (0.46, -0.22, 0.0), 0.2))
     estimate = perceived(bench, (0.46, -0.22))
 
     def move_block_once(attempt: int) -> None:
@@ -99,12 +102,8 @@ def test_block_moved_after_perception_is_found_again_and_picked(bench):
 
 
 def test_failure_reasons(bench):
-    sim = bench.sim
-    sim.reset()
-    bench.controller.sync()
-    sim.spawn([SpawnRequest("a", "red_square_block", (0.46, -0.22, 0.0), 0.0),
-               SpawnRequest("b", "blue_square_block", (0.42, 0.20, 0.0), 0.0)])
-    sim.step(0.2)
+    fresh_scene(bench, SpawnRequest("a", "red_square_block", (0.46, -0.22, 0.0), 0.0),
+                SpawnRequest("b", "blue_square_block", (0.42, 0.20, 0.0), 0.0))
     estimate = perceived(bench, (0.46, -0.22))
     blocked = bench.skill.run(PickPlaceRequest(estimate, (0.425, 0.205, 0.015), 0.0))
     assert not blocked.success and blocked.failure_reason == "placement_blocked", blocked
@@ -124,8 +123,7 @@ def test_failure_reasons(bench):
 
 def test_perception_that_cannot_answer_fails_with_its_reason(bench):
     sim = bench.sim
-    sim.reset()
-    bench.controller.sync()
+    fresh_scene(bench)
 
     def unavailable(estimate):
         raise PerceptionUnavailable("camera driver stopped")
@@ -140,13 +138,10 @@ def test_grasp_between_neighbours_one_inch_away_leaves_them_in_place(bench):
     """The study's inventory and structures are one inch (25 mm) apart: the fingers open only as
     wide as the object needs, so a tile between two others comes out without touching them."""
     sim = bench.sim
-    sim.reset()
-    bench.controller.sync()
     gap = 0.025
-    sim.spawn([SpawnRequest("middle", "red_square_tile", (0.44, -0.22, 0.0), 0.0),
-               SpawnRequest("below", "yellow_curve_block", (0.44, -0.22 - 0.03 - gap, 0.0), 0.0),
-               SpawnRequest("above", "blue_square_block", (0.44, -0.22 + 0.03 + gap, 0.0), 0.0)])
-    sim.step(0.2)
+    fresh_scene(bench, SpawnRequest("middle", "red_square_tile", (0.44, -0.22, 0.0), 0.0),
+                SpawnRequest("below", "yellow_curve_block", (0.44, -0.22 - 0.03 - gap, 0.0), 0.0),
+                SpawnRequest("above", "blue_square_block", (0.44, -0.22 + 0.03 + gap, 0.0), 0.0))
     before = {name: sim.object_pose(name) for name in ("below", "above")}
     result = bench.skill.run(PickPlaceRequest(perceived(bench, (0.44, -0.22)), (0.46, 0.20, 0.005), 0.0))
     assert result.success and result.attempts == 1, result
@@ -162,8 +157,7 @@ def test_moves_stay_within_the_fr3_limits_and_lines_stay_straight(bench):
     from hiviscont.robot.world import ARM_ACCELERATION_LIMITS, ARM_VELOCITY_LIMITS
 
     sim, controller = bench.sim, bench.controller
-    sim.reset()
-    controller.sync()
+    fresh_scene(bench)
     start = len(controller.log.joint_path)
     controller.move_to(pose_matrix((0.45, -0.2, 0.15), tcp_down_rotation(0.4)))
     line_start = len(controller.log.joint_path)
