@@ -10,8 +10,10 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 from pathlib import Path
 
 
@@ -34,12 +36,18 @@ def run(out_dir: Path, quick: bool = False, seed: int = 7) -> dict:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     memory = _memory(out_dir, quick)
-    work = out_dir / "reliability_run"
+    # the run's memory copy and node logs stay out of the results; logs are kept when it fails
+    work = Path(tempfile.mkdtemp(prefix="hiviscont-reliability-"))
     command = [sys.executable, "-m", "hiviscont_tasks.reliability_bench", "--out", str(work),
                "--memory", str(memory), "--count", "20" if quick else "1000", "--seed", str(seed)]
     # its own graph on its own DDS domain, apart from any graph running on this machine
     env = {**os.environ, "ROS_DOMAIN_ID": str(101 + os.getpid() % 100)}
-    subprocess.run(command, check=True, env=env)
+    try:
+        subprocess.run(command, check=True, env=env)
+    except subprocess.CalledProcessError:
+        shutil.copytree(work / "logs", out_dir / "reliability_logs", dirs_exist_ok=True)
+        raise
     payload = json.loads((work / "reliability.json").read_text())
+    shutil.rmtree(work, ignore_errors=True)
     payload["config"]["memory"] = str(memory)
     return payload
