@@ -24,6 +24,7 @@ from hiviscont_msgs.msg import ConceptInfo, ConceptScores
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, QueryConcepts, SegmentView, TeachConcept
 
 from hiviscont.concepts.learners import DEPLOYED_MODEL, MODEL_NAMES
+from hiviscont.concepts.names import plausible_footprint
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.service import (ConceptService, QueryError, TeachError, crops_to_six_channel,
                                         select_single_object)
@@ -108,6 +109,8 @@ class ConceptServerNode(Node):
         try:
             if request.use_detection:
                 detection = request.detection
+                footprint = detection.footprint
+                plausible_footprint(footprint.length, footprint.width, footprint.height)
             else:
                 detection = select_single_object(self.segment(request.camera))
             result = self.service.teach(request.name, request.description, detection_crops(detection),

@@ -19,7 +19,7 @@ def _image(array: np.ndarray, encoding: str = "rgb8"):
 
 def test_concept_server_teach_and_refusals(ros_context, ros_executor, start_node, tmp_path):
     import torch
-    from hiviscont_msgs.msg import Detection
+    from hiviscont_msgs.msg import Detection, Footprint
     from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, TeachConcept
     from rclpy.node import Node
 
@@ -62,8 +62,15 @@ def test_concept_server_teach_and_refusals(ros_context, ros_executor, start_node
         TeachConcept.Request(name="green curve block", description="It is lovely.", use_detection=True,
                              detection=detection),
         TeachConcept.Request(name="green", description="It is green.", use_detection=True, detection=detection),
+        TeachConcept.Request(name="grün block", description="It is green.", use_detection=True, detection=detection),
+        TeachConcept.Request(name="g" * 100_000, description="It is green.", use_detection=True, detection=detection),
+        TeachConcept.Request(name="green curve block", description="It is green.", use_detection=True,
+                             detection=Detection(id="y", crop_object=detection.crop_object,
+                                                 crop_context=detection.crop_context,
+                                                 footprint=Footprint(length=5.0, width=0.03, height=0.03))),
     ]
-    expected_words = ["perception", "rgb8", "no known concept", "already"]
+    expected_words = ["perception", "rgb8", "no known concept", "already", "is not one", "at most 64",
+                      "not that of a tabletop object"]
     for request, words in zip(refusals, expected_words):
         response = call("teach", request)
         assert not response.success and words in response.message, response.message
