@@ -2,7 +2,9 @@
 
 Parameters: model (hiviscont | falcon | hull), memory_path (a memory directory; empty: the study memory of
 the house domain, trained with the `fast` configuration and cached), segment_timeout_s.
-Services: /concepts/teach, /concepts/classify, /concepts/query, /concepts/list. Teaching from the
+Services: /concepts/teach, /concepts/classify, /concepts/query, /concepts/list, /concepts/forget,
+/concepts/history, /concepts/revert (every teach and forget writes a new memory version; revert goes
+back to a stored one byte for byte). Teaching from the
 object in view calls /perception/segment asynchronously (MultiThreadedExecutor + reentrant group).
 Every request gets success + a message; bad input never changes the memory.
 """
@@ -20,8 +22,9 @@ from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
 from rclpy.time import Time
 
-from hiviscont_msgs.msg import ConceptInfo, ConceptScores
-from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, QueryConcepts, SegmentView, TeachConcept
+from hiviscont_msgs.msg import ConceptInfo, ConceptScores, MemoryVersion
+from hiviscont_msgs.srv import (ClassifyDetections, ConceptHistory, ForgetConcept, ListConcepts, QueryConcepts,
+                                RevertMemory, SegmentView, TeachConcept)
 
 from hiviscont.concepts.learners import DEPLOYED_MODEL, MODEL_NAMES
 from hiviscont.concepts.names import plausible_footprint
@@ -76,6 +79,9 @@ class ConceptServerNode(Node):
         self.create_service(ClassifyDetections, "/concepts/classify", self.on_classify, callback_group=group)
         self.create_service(QueryConcepts, "/concepts/query", self.on_query, callback_group=group)
         self.create_service(ListConcepts, "/concepts/list", self.on_list, callback_group=group)
+        self.create_service(ForgetConcept, "/concepts/forget", self.on_forget, callback_group=group)
+        self.create_service(ConceptHistory, "/concepts/history", self.on_history, callback_group=group)
+        self.create_service(RevertMemory, "/concepts/revert", self.on_revert, callback_group=group)
 
     # ------------------------------------------------------------------ helpers
     def segment(self, camera: str) -> list:
@@ -127,6 +133,43 @@ class ConceptServerNode(Node):
             self.get_logger().error(f"teach failed: {error!r}")
             response.success, response.message = False, f"teaching failed: {error}"
             response.memory_version = int(self.service.memory.version)
+        return response
+
+    def on_forget(self, request, response):
+        try:
+            version, restored, message = self.service.forget(request.name)
+            response.success, response.message = True, message
+            response.memory_version, response.restored_concepts = int(version), list(restored)
+        except TeachError as error:
+            response.success, response.message = False, str(error)
+            response.memory_version = int(self.service.memory.version)
+        except Exception as error:  # never crash the server on a request
+            self.get_logger().error(f"forget failed: {error!r}")
+            response.success, response.message = False, f"forgetting failed: {error}"
+            response.memory_version = int(self.service.memory.version)
+        return response
+
+    def on_history(self, request, response):
+        try:
+            response.versions = [MemoryVersion(version=int(e["version"]), change=e["change"], saved_at=e["saved_at"],
+                                               concept_count=int(e["concept_count"]), current=bool(e["current"]))
+                                 for e in self.service.history()]
+            response.current_version = int(self.service.memory.version)
+            response.success, response.message = True, f"{len(response.versions)} stored version(s)"
+        except Exception as error:  # noqa: BLE001
+            response.success, response.message = False, f"history unavailable: {error}"
+        return response
+
+    def on_revert(self, request, response):
+        try:
+            response.message = self.service.revert(int(request.version))
+            response.success = True
+        except TeachError as error:
+            response.success, response.message = False, str(error)
+        except Exception as error:  # noqa: BLE001
+            self.get_logger().error(f"revert failed: {error!r}")
+            response.success, response.message = False, f"revert failed: {error}"
+        response.memory_version = int(self.service.memory.version)
         return response
 
     def on_classify(self, request, response):

@@ -50,9 +50,9 @@ def test_memory_save_load_round_trip(tmp_path):
     for version in range(5, 12):
         memory.version = version
         memory.save(tmp_path)
-    # the last five versions are kept, older ones cleaned up; no temporary file is left behind
-    assert len(list(tmp_path.glob("boxes-*.safetensors"))) == 5
-    assert sorted(p.name for p in (tmp_path / "versions").iterdir())[0] == "memory-000007.json"
+    # every version is kept for the history; no temporary file is left behind
+    assert len(list(tmp_path.glob("boxes-*.safetensors"))) == 9
+    assert sorted(p.name for p in (tmp_path / "versions").iterdir())[0] == "memory-000003.json"
     assert not [p for p in tmp_path.rglob("*.tmp")]
 
 

@@ -4,7 +4,7 @@ On disk a memory is a directory:
   memory.json                   manifest: format, model, domain, version, concepts, relations, box file
   boxes-<version>.safetensors   the concept boxes ((2, D) each: centre, offset)
   model.json, model.safetensors the encoder and learner that fill it (training.save_model)
-  versions/memory-<version>.json the manifests of the last KEEP_VERSIONS versions
+  versions/memory-<version>.json every version's manifest, with what made it (its history)
 Every save writes the new box file and manifest under unique temporary names, fsyncs them, renames
 them into place and fsyncs the directory, so a crash or power loss leaves either the old or the
 new version, never a mix. A memory that does not load is refused with the last version that does.
@@ -31,7 +31,7 @@ from safetensors.torch import save as save_tensors
 FORMAT = "hiviscont.concept_memory/1"
 MANIFEST = "memory.json"
 VERSIONS = "versions"
-KEEP_VERSIONS = 5
+KEEP_VERSIONS = 1000  # versions kept for history and revert; older ones are pruned
 LOCK = ".writer.lock"
 READ_ERRORS = (ValueError, KeyError, TypeError, OSError, SafetensorError)  # what a damaged file raises
 
@@ -113,6 +113,7 @@ class ConceptRecord:
     concept_type: str  # object / color / affordance (house), leaf / non_leaf (zoo)
     relations: list[tuple[str, str]] = field(default_factory=list)  # (relation_type, concept)
     taught_in_session: bool = False
+    taught_from_version: int | None = None  # the memory version it was taught on top of (forget restores it)
 
     def to_json(self) -> dict:
         data = asdict(self)
@@ -121,9 +122,11 @@ class ConceptRecord:
 
     @staticmethod
     def from_json(data: dict) -> "ConceptRecord":
+        taught_from = data.get("taught_from_version")
         return ConceptRecord(str(data["name"]), str(data["kind"]), str(data["concept_type"]),
                              [(str(a), str(b)) for a, b in data.get("relations", [])],
-                             bool(data.get("taught_in_session", False)))
+                             bool(data.get("taught_in_session", False)),
+                             None if taught_from is None else int(taught_from))
 
 
 @dataclass
@@ -134,6 +137,7 @@ class ConceptMemory:
     boxes: dict[str, torch.Tensor] = field(default_factory=dict)
     version: int = 0
     info: dict = field(default_factory=dict)
+    change: dict = field(default_factory=dict)  # what made this version: {"action", "concept", "saved_at"}
 
     def names(self) -> list[str]:
         return list(self.records)
@@ -145,7 +149,8 @@ class ConceptMemory:
     def copy(self) -> "ConceptMemory":
         return ConceptMemory(self.model, self.domain,
                              {k: ConceptRecord.from_json(v.to_json()) for k, v in self.records.items()},
-                             {k: v.clone() for k, v in self.boxes.items()}, self.version, dict(self.info))
+                             {k: v.clone() for k, v in self.boxes.items()}, self.version, dict(self.info),
+                             dict(self.change))
 
     def save(self, directory: Path) -> Path:
         directory = Path(directory)
@@ -154,7 +159,8 @@ class ConceptMemory:
         tensors = {name: self.boxes[name].detach().contiguous().float() for name in self.records}
         _write_durably(directory / box_name, save_tensors(tensors))
         manifest = {"format": FORMAT, "model": self.model, "domain": self.domain, "version": self.version,
-                    "boxes": box_name, "concepts": [r.to_json() for r in self.records.values()], "info": self.info}
+                    "boxes": box_name, "concepts": [r.to_json() for r in self.records.values()], "info": self.info,
+                    "change": self.change}
         text = (json.dumps(manifest, indent=2) + "\n").encode()
         _write_durably(directory / VERSIONS / f"memory-{self.version:06d}.json", text)
         _write_durably(directory / MANIFEST, text)
@@ -214,4 +220,27 @@ class ConceptMemory:
         if any(not math.isfinite(float(tensors[n].abs().sum())) for n in records):
             raise ValueError(f"{box_path.name}: non-finite box values")
         return ConceptMemory(str(manifest["model"]), str(manifest["domain"]), records,
-                             {n: tensors[n] for n in records}, int(manifest["version"]), manifest.get("info", {}))
+                             {n: tensors[n] for n in records}, int(manifest["version"]), manifest.get("info", {}),
+                             manifest.get("change", {}))
+
+    # ------------------------------------------------------------------ history
+    @staticmethod
+    def stored_versions(directory: Path) -> list[int]:
+        return sorted(int(p.stem.split("-")[1]) for p in Path(directory).glob(f"{VERSIONS}/memory-*.json"))
+
+    @staticmethod
+    def load_version(directory: Path, version: int) -> "ConceptMemory":
+        path = Path(directory) / VERSIONS / f"memory-{int(version):06d}.json"
+        if not path.exists():
+            known = ConceptMemory.stored_versions(directory)
+            raise ValueError(f"no stored version {version}; stored: {', '.join(map(str, known)) or 'none'}")
+        return ConceptMemory._load_manifest(Path(directory), path)
+
+    @staticmethod
+    def restore(directory: Path, version: int) -> "ConceptMemory":
+        """Make memory.json byte-identical to a stored version (its box file is kept with it)."""
+        directory = Path(directory)
+        memory = ConceptMemory.load_version(directory, version)  # checks it loads before touching anything
+        _write_durably(directory / MANIFEST, (directory / VERSIONS / f"memory-{int(version):06d}.json").read_bytes())
+        _fsync_directory(directory)
+        return memory

@@ -7,6 +7,7 @@ anything changes; a successful teach saves the memory (atomically) before it ret
 
 from __future__ import annotations
 
+import datetime
 import threading
 import time
 from dataclasses import dataclass
@@ -18,7 +19,7 @@ import torch
 from hiviscont.concepts.box import membership_probabilities, object_box
 from hiviscont.concepts.executor import ProgramExecutor, parse_description_relations, parse_question
 from hiviscont.concepts.learners import examples_absorbed
-from hiviscont.concepts.memory import ConceptMemory, ConceptRecord, MemoryLock
+from hiviscont.concepts.memory import READ_ERRORS, ConceptMemory, ConceptRecord, MemoryLock
 from hiviscont.concepts.names import TeachingRefused, concept_name, description_text, single_object_crop
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.training import load_model
@@ -168,14 +169,14 @@ class ConceptService:
                                                                       updated.get(other, self.memory.boxes[other]), absorbed)
             candidate = self.memory.copy()
             kind_type = "object" if self.memory.domain == "house" else "leaf"
-            candidate.records[concept] = ConceptRecord(concept, "leaf", kind_type, relations, taught_in_session=True)
+            taught_from = existing.taught_from_version if existing is not None else self.memory.version
+            candidate.records[concept] = ConceptRecord(concept, "leaf", kind_type, relations, taught_in_session=True,
+                                                       taught_from_version=taught_from)
             candidate.boxes[concept] = box.detach().clone()
             for other, new_box in updated.items():
                 candidate.boxes[other] = new_box.detach().clone()
-            candidate.version += 1
-            candidate.save(self.memory_dir)  # persist before answering; on failure nothing changed
             previous = self.memory.boxes.get(concept)
-            self.memory = candidate
+            self._save(candidate, "updated" if existing is not None else "learned", concept)
         ancestors = sorted(updated)
         if existing is None:
             message = f"learned '{concept}' ({', '.join(f'{r} {c}' for r, c in relations)})"
@@ -185,3 +186,70 @@ class ConceptService:
         if ancestors:
             message += f"; updated {', '.join(ancestors)}"
         return TeachResult(concept, relations, ancestors, candidate.version, time.perf_counter() - started, message)
+
+    # ------------------------------------------------------------------ history
+    def _save(self, candidate: ConceptMemory, action: str, concept: str = "") -> None:
+        """Write candidate as the next version (after every stored one) and hold it; persisted first."""
+        stored = ConceptMemory.stored_versions(self.memory_dir)
+        if self.memory.version not in stored:  # a memory saved before histories: keep its version too
+            self.memory.save(self.memory_dir)
+            stored.append(self.memory.version)
+        candidate.version = max([self.memory.version, *stored]) + 1
+        candidate.change = {"action": action, "concept": concept,
+                            "saved_at": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds")}
+        candidate.save(self.memory_dir)
+        self.memory = candidate
+
+    def forget(self, name: str) -> tuple[int, list[str], str]:
+        """Remove a concept taught to this memory and restore the boxes of its related concepts to the
+        version it was taught on; (new version, restored concepts, message)."""
+        concept = concept_name(name)
+        with self._lock:
+            record = self.memory.records.get(concept)
+            if record is None:
+                raise TeachError(f"'{concept}' is not a known concept")
+            if record.taught_from_version is None:
+                raise TeachError(f"'{concept}' was trained with the memory, not taught: it cannot be forgotten "
+                                 "(revert to an earlier version instead)")
+            dependents = sorted(n for n, r in self.memory.records.items() if any(c == concept for _, c in r.relations))
+            if dependents:
+                raise TeachError(f"'{concept}' is related to {', '.join(dependents)}: forget those first")
+            try:
+                before = ConceptMemory.load_version(self.memory_dir, record.taught_from_version)
+            except (ValueError, OSError) as error:
+                raise TeachError(f"the version '{concept}' was taught on is not stored: {error}") from error
+            candidate = self.memory.copy()
+            del candidate.records[concept]
+            del candidate.boxes[concept]
+            restored = sorted({c for _, c in record.relations if c in before.boxes and c in candidate.boxes})
+            for other in restored:
+                candidate.boxes[other] = before.boxes[other].clone()
+            self._save(candidate, "forgot", concept)
+        message = f"forgot '{concept}'"
+        if restored:
+            message += f"; restored {', '.join(restored)} to version {record.taught_from_version}"
+        return candidate.version, restored, message
+
+    def revert(self, version: int) -> str:
+        """Go back to a stored version; the memory is then byte-identical to it."""
+        with self._lock:
+            try:
+                memory = ConceptMemory.restore(self.memory_dir, int(version))
+            except (ValueError, OSError) as error:
+                raise TeachError(f"cannot revert to version {version}: {error}") from error
+            self.memory = memory
+        return f"reverted to version {memory.version} ({len(memory.records)} concepts)"
+
+    def history(self) -> list[dict]:
+        """The stored versions, oldest first: version, change, saved_at, concept_count, current."""
+        entries = []
+        for version in ConceptMemory.stored_versions(self.memory_dir):
+            try:
+                stored = ConceptMemory.load_version(self.memory_dir, version)
+            except READ_ERRORS:
+                continue
+            change = stored.change or {}
+            what = " ".join(p for p in (change.get("action", ""), change.get("concept", "")) if p) or "trained"
+            entries.append({"version": version, "change": what, "saved_at": change.get("saved_at", ""),
+                            "concept_count": len(stored.records), "current": version == self.memory.version})
+        return entries
