@@ -7,16 +7,9 @@ import hashlib
 
 import numpy as np
 import pytest
-from ros_helpers import wait_until
+from concept_server_client import image_msg, start_concept_server
 
 pytestmark = pytest.mark.ros
-
-
-def _image(array: np.ndarray):
-    from sensor_msgs.msg import Image
-
-    height, width = array.shape[:2]
-    return Image(height=height, width=width, encoding="rgb8", step=width * 3, data=array.tobytes())
 
 
 def _boxes_digest(directory, manifest_bytes: bytes) -> str:
@@ -27,43 +20,25 @@ def _boxes_digest(directory, manifest_bytes: bytes) -> str:
 
 
 def test_teach_forget_and_revert_are_exact(ros_context, ros_executor, start_node, tmp_path):
-    import torch
     from hiviscont_msgs.msg import Detection
     from hiviscont_msgs.srv import (ClassifyDetections, ConceptHistory, ForgetConcept, RevertMemory,
                                     TeachConcept)
-    from rclpy.node import Node
 
-    from hiviscont.concepts.memories import train_memory
     from hiviscont.concepts.synthetic import draw_object
-    from hiviscont.concepts.training import load_config
     from hiviscont.perception.crops import crop_pair
 
-    torch.set_num_threads(1)
-    memory = train_memory("house", ("hull",), load_config("tiny"), tmp_path / "mem", ["green_curve_block"],
-                          progress=False)["hull"]
-    process = start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
-                         "-p", "model:=hull")
-    node = Node("history_probe", context=ros_context)
-    ros_executor.add_node(node)
-    clients = {"teach": node.create_client(TeachConcept, "/concepts/teach"),
-               "classify": node.create_client(ClassifyDetections, "/concepts/classify"),
-               "forget": node.create_client(ForgetConcept, "/concepts/forget"),
-               "history": node.create_client(ConceptHistory, "/concepts/history"),
-               "revert": node.create_client(RevertMemory, "/concepts/revert")}
-    for name, client in clients.items():
-        assert client.wait_for_service(timeout_sec=60.0), f"{name} missing\n{process.output()}"
-
-    def call(name, request):
-        future = clients[name].call_async(request)
-        wait_until(future.done, 30.0, what=f"{name}\n{process.output()}")
-        return future.result()
+    server = start_concept_server(start_node, ros_context, ros_executor, tmp_path, "hull", {
+        "teach": (TeachConcept, "/concepts/teach"), "classify": (ClassifyDetections, "/concepts/classify"),
+        "forget": (ForgetConcept, "/concepts/forget"), "history": (ConceptHistory, "/concepts/history"),
+        "revert": (RevertMemory, "/concepts/revert")})
+    call, process, memory = server.call, server.process, server.memory
 
     detections = []
     for k, leaf in enumerate(("green_curve_block", "red_square_block", "yellow_curve_block")):
         rgb, mask = draw_object(leaf, np.random.default_rng(k))
         pair = crop_pair(rgb, mask, size=32)
-        detections.append(Detection(id=f"pick_camera/{k}", crop_object=_image(pair.object_rgb),
-                                    crop_context=_image(pair.context_rgb)))
+        detections.append(Detection(id=f"pick_camera/{k}", crop_object=image_msg(pair.object_rgb),
+                                    crop_context=image_msg(pair.context_rgb)))
     asked = ["green", "sheltering", "red", "supporting"]
 
     def scores():

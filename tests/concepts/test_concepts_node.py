@@ -6,45 +6,22 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from ros_helpers import wait_until
+from concept_server_client import image_msg, start_concept_server
 
 pytestmark = pytest.mark.ros
 
 
-def _image(array: np.ndarray, encoding: str = "rgb8"):
-    from sensor_msgs.msg import Image
-    height, width = array.shape[:2]
-    return Image(height=height, width=width, encoding=encoding, step=width * 3, data=array.tobytes())
-
-
 def test_concept_server_teach_and_refusals(ros_context, ros_executor, start_node, tmp_path):
-    import torch
     from hiviscont_msgs.msg import Detection, Footprint
     from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, TeachConcept
-    from rclpy.node import Node
 
-    from hiviscont.concepts.memories import train_memory
     from hiviscont.concepts.synthetic import draw_object
-    from hiviscont.concepts.training import load_config
     from hiviscont.perception.crops import crop_pair
 
-    torch.set_num_threads(1)
-    memory = train_memory("house", ("hiviscont",), load_config("tiny"), tmp_path / "mem",
-                          ["green_curve_block"], progress=False)["hiviscont"]
-    process = start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
-                         "-p", "model:=hiviscont", "-p", "segment_timeout_s:=2.0")
-    node = Node("concept_probe", context=ros_context)
-    ros_executor.add_node(node)
-    clients = {"teach": node.create_client(TeachConcept, "/concepts/teach"),
-               "list": node.create_client(ListConcepts, "/concepts/list"),
-               "classify": node.create_client(ClassifyDetections, "/concepts/classify")}
-    for name, client in clients.items():
-        assert client.wait_for_service(timeout_sec=60.0), f"{name} missing\n{process.output()}"
-
-    def call(name, request):
-        future = clients[name].call_async(request)
-        wait_until(future.done, 30.0, what=f"{name}\n{process.output()}")
-        return future.result()
+    server = start_concept_server(start_node, ros_context, ros_executor, tmp_path, "hiviscont", {
+        "teach": (TeachConcept, "/concepts/teach"), "list": (ListConcepts, "/concepts/list"),
+        "classify": (ClassifyDetections, "/concepts/classify")}, "segment_timeout_s:=2.0")
+    call, process = server.call, server.process
 
     listed = call("list", ListConcepts.Request())
     assert listed.success and listed.model == "hiviscont" and len(listed.concepts) == 39
@@ -52,13 +29,13 @@ def test_concept_server_teach_and_refusals(ros_context, ros_executor, start_node
     rgb, mask = draw_object("green_curve_block", np.random.default_rng(3))
     pair = crop_pair(rgb, mask, size=32)
     detection = Detection(id="pick_camera/0", camera="pick_camera",
-                          crop_object=_image(pair.object_rgb), crop_context=_image(pair.context_rgb))
+                          crop_object=image_msg(pair.object_rgb), crop_context=image_msg(pair.context_rgb))
 
     refusals = [
         TeachConcept.Request(name="green curve block", description="It is green.", use_detection=False),
         TeachConcept.Request(name="green curve block", description="It is green.", use_detection=True,
-                             detection=Detection(id="x", crop_object=_image(pair.object_rgb, "bgr8"),
-                                                 crop_context=_image(pair.context_rgb, "bgr8"))),
+                             detection=Detection(id="x", crop_object=image_msg(pair.object_rgb, "bgr8"),
+                                                 crop_context=image_msg(pair.context_rgb, "bgr8"))),
         TeachConcept.Request(name="green curve block", description="It is lovely.", use_detection=True,
                              detection=detection),
         TeachConcept.Request(name="green", description="It is green.", use_detection=True, detection=detection),
