@@ -111,8 +111,22 @@ class ConceptServerNode(Node):
             time.sleep(0.05)
 
     # ------------------------------------------------------------------ services
-    def on_teach(self, request, response):
+    def _memory_change(self, action: str, response, change) -> None:
+        """Run change(response) (a teach, forget or revert); any failure becomes the response's message,
+        and memory_version is always the version now held."""
         try:
+            change(response)
+            response.success = True
+        except (TeachError, SegmentFailed) as error:
+            response.success, response.message = False, str(error)
+        except Exception as error:  # never crash the server on a request
+            self.get_logger().error(f"{action} failed: {error!r}")
+            response.success, response.message = False, f"{action} failed: {error}"
+        if not response.success or not response.memory_version:
+            response.memory_version = int(self.service.memory.version)
+
+    def on_teach(self, request, response):
+        def teach(response):
             if request.use_detection:
                 detection = request.detection
                 footprint = detection.footprint
@@ -121,32 +135,28 @@ class ConceptServerNode(Node):
                 detection = select_single_object(self.segment(request.camera))
             result = self.service.teach(request.name, request.description, detection_crops(detection),
                                         update_existing=bool(request.update_existing))
-            response.success = True
             response.message = result.message
             response.relation_types = [r for r, _ in result.relations]
             response.related_concepts = [c for _, c in result.relations]
             response.memory_version = int(result.version)
-        except (TeachError, SegmentFailed) as error:
-            response.success, response.message = False, str(error)
-            response.memory_version = int(self.service.memory.version)
-        except Exception as error:  # never crash the server on a request
-            self.get_logger().error(f"teach failed: {error!r}")
-            response.success, response.message = False, f"teaching failed: {error}"
-            response.memory_version = int(self.service.memory.version)
+
+        self._memory_change("teaching", response, teach)
         return response
 
     def on_forget(self, request, response):
-        try:
-            version, restored, message = self.service.forget(request.name)
-            response.success, response.message = True, message
+        def forget(response):
+            version, restored, response.message = self.service.forget(request.name)
             response.memory_version, response.restored_concepts = int(version), list(restored)
-        except TeachError as error:
-            response.success, response.message = False, str(error)
+
+        self._memory_change("forgetting", response, forget)
+        return response
+
+    def on_revert(self, request, response):
+        def revert(response):
+            response.message = self.service.revert(int(request.version))
             response.memory_version = int(self.service.memory.version)
-        except Exception as error:  # never crash the server on a request
-            self.get_logger().error(f"forget failed: {error!r}")
-            response.success, response.message = False, f"forgetting failed: {error}"
-            response.memory_version = int(self.service.memory.version)
+
+        self._memory_change("revert", response, revert)
         return response
 
     def on_history(self, request, response):
@@ -158,18 +168,6 @@ class ConceptServerNode(Node):
             response.success, response.message = True, f"{len(response.versions)} stored version(s)"
         except Exception as error:  # noqa: BLE001
             response.success, response.message = False, f"history unavailable: {error}"
-        return response
-
-    def on_revert(self, request, response):
-        try:
-            response.message = self.service.revert(int(request.version))
-            response.success = True
-        except TeachError as error:
-            response.success, response.message = False, str(error)
-        except Exception as error:  # noqa: BLE001
-            self.get_logger().error(f"revert failed: {error!r}")
-            response.success, response.message = False, f"revert failed: {error}"
-        response.memory_version = int(self.service.memory.version)
         return response
 
     def on_classify(self, request, response):
