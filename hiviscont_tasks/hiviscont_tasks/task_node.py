@@ -40,7 +40,7 @@ from hiviscont.language.requests import demonstration_command, is_intelligible_r
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.paths import data_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
-from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need
+from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need, unknown_leaf_message
 from hiviscont.tasks.modes import BUILDING, DEMONSTRATING, TaskModes
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph
 from hiviscont.workcell import DEFAULT_WORKCELL
@@ -265,6 +265,13 @@ class TaskNode(Node):
         with self.lock:
             node, message = record_step(self.graph, sentence, detections, self.facts, object_type, self.workcell)
         self.publish_graph()
+        if node is not None and node.object_type:
+            try:
+                unknown = unknown_leaf_message(node.index, node.object_type, self.known_concepts(), self.facts)
+            except ServiceCallError:
+                unknown = ""  # the concept server is checked again when a build is asked for
+            if unknown:
+                message = f"{message}; {unknown}"
         self.status("demonstrating", message if node else f"node not recorded: {message}",
                     node_index=node.index if node else 0, node_count=len(self.graph.objects),
                     chosen=node.object_type if node else "")
@@ -375,7 +382,13 @@ class TaskNode(Node):
                 self.status("failed", f"no node classifier available ({error}); train one with "
                             "`hiviscont train-node-classifier`", node_count=count)
                 return
-            goal = infer_goal_graph(graph, request, classifier, self.facts)
+            try:
+                known = self.known_concepts()
+            except ServiceCallError as error:
+                self.status("failed", f"the concept server cannot tell what I know ({error}); the robot has "
+                            "not moved", node_count=count)
+                return
+            goal = infer_goal_graph(graph, request, classifier, self.facts, known)
             self.goal_pub.publish(scene_graph_to_msg(goal, self.get_clock().now().to_msg(), self.workcell))
             self.build_goal(goal)
         except BuildCancelled:

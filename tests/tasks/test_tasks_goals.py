@@ -145,3 +145,24 @@ def test_an_object_whose_footprint_fits_no_allowed_shape_is_ranked_last():
     pillars = node_need(["yellow", "supporting"], list(facts.leaves), facts)
     assert facts.shape_sizes["short_rectangular_block"] in pillars.sizes
     assert facts.shape_sizes["short_rectangular_tile"] in pillars.sizes
+
+
+def test_a_demonstrated_object_the_memory_does_not_hold_is_built_from_its_known_concepts():
+    """Reproduction: a floor demonstrated with a blue square tile the robot was never taught made the
+    build fail at node 1 with "unknown concept(s)"; now the kept node asks for blue and flooring, and
+    the demonstration says so."""
+    from hiviscont.tasks.goals import unknown_leaf_message
+
+    facts = DomainFacts.load("house")
+    known = [c for c in facts.leaves if c != "blue_square_tile"] + list(facts.colors) + list(facts.affordances)
+    goal = infer_goal_graph(house_graph(), "a green roof",
+                            FixedClassifier("roof", {"color": "green", "affordance": "sheltering", "shape": None}),
+                            facts, known)
+    floor, pillar, roof = goal.objects
+    assert floor.concepts == ["blue", "flooring"] and not floor.changed
+    assert pillar.concepts == ["red_short_rectangular_block"]
+    assert roof.changed and set(roof.concepts) == {"green", "sheltering"}
+    message = unknown_leaf_message(1, "blue_square_tile", known, facts)
+    assert "I do not know blue_square_tile yet" in message and "blue and flooring" in message
+    assert unknown_leaf_message(2, "red_short_rectangular_block", known, facts) == ""
+    assert "none of its concepts" in unknown_leaf_message(1, "blue_square_tile", ["red"], facts)

@@ -63,9 +63,32 @@ def concepts_for_shape_only(prediction: NodePrediction, node: SceneNode, facts: 
     return [leaf] if leaf else []
 
 
+def known_substitutes(leaf: str, known: Sequence[str], facts: DomainFacts) -> list[str]:
+    """The known concepts a leaf the memory does not hold satisfies (orange_square_tile: orange,
+    flooring), so a node demonstrated with it can still be built; [] when the leaf is known."""
+    if leaf in known or leaf not in facts.leaves:
+        return []
+    return sorted(c for c in facts.leaf_concepts(leaf) if c != leaf and c in set(known))
+
+
+def unknown_leaf_message(node_index: int, leaf: str, known: Sequence[str], facts: DomainFacts) -> str:
+    """What the robot says when a demonstrated object is one it was never taught ("" if it was)."""
+    substitutes = known_substitutes(leaf, known, facts)
+    if leaf in known or leaf not in facts.leaves:
+        return ""
+    if not substitutes:
+        return (f"I do not know {leaf} and none of its concepts: teach it (/concepts/teach) before asking me "
+                f"to build node {node_index}")
+    return (f"I do not know {leaf} yet: I will build node {node_index} from what I know of it, "
+            f"{' and '.join(substitutes)}; teach {leaf} (/concepts/teach) to have it by name")
+
+
 def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifierLike,
-                     facts: DomainFacts) -> SceneGraph:
-    """Goal graph: the demonstration's structure with each node's concepts for the request."""
+                     facts: DomainFacts, known: Sequence[str] | None = None) -> SceneGraph:
+    """Goal graph: the demonstration's structure with each node's concepts for the request.
+
+    known: the concepts the memory holds; a kept node whose demonstrated leaf is not among them
+    asks for the known concepts that leaf satisfies (known_substitutes) instead."""
     goal = copy.deepcopy(graph)
     goal.kind, goal.request = "goal", request
     objects = goal.objects
@@ -79,7 +102,8 @@ def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifier
         if prediction.changed and concepts and not satisfied:
             node.changed, node.concepts = True, concepts
         else:
-            node.changed, node.concepts = False, [node.object_type] if node.object_type else []
+            substitutes = known_substitutes(node.object_type, known, facts) if known is not None else []
+            node.changed, node.concepts = False, substitutes or ([node.object_type] if node.object_type else [])
     return goal
 
 
