@@ -8,9 +8,25 @@ cd "$ROOT"
 exec 9>"$ROOT/.setup.lock"
 flock 9
 STAMPS="$ROOT/.venv/.hiviscont-stamps"
-step() { CURRENT_STEP="$1"; echo "[setup] $1" >&2; }
+# One line per step with its time; pip and colcon write to logs here, shown only when they fail.
+LOG_DIR="$ROOT/build/setup-logs"
+mkdir -p "$LOG_DIR"
+now() { date +%s.%N; }
+finish_step() {
+  [ -n "${CURRENT_STEP:-}" ] || return 0
+  echo "[setup] $CURRENT_STEP ($(awk -v a="$STEP_START" -v b="$(now)" 'BEGIN { printf "%.1f", b - a }') s${STEP_NOTE:+, $STEP_NOTE})" >&2
+}
+step() { finish_step; CURRENT_STEP="$1"; STEP_START="$(now)"; STEP_NOTE=""; }
 fail() { echo "[setup] FAILED at step: ${CURRENT_STEP:-start}${1:+: $1}" >&2; exit 1; }
-trap 'fail "command exited with status $? (see the output above)"' ERR
+quietly() {  # LOG_NAME COMMAND...: run with its output in $LOG_DIR/LOG_NAME.log, shown if it fails
+  local log="$LOG_DIR/$1.log"; shift
+  STEP_NOTE=""
+  if ! "$@" >"$log" 2>&1; then
+    tail -n 40 "$log" >&2
+    fail "$(basename "$log" .log) failed (full output: $log)"
+  fi
+}
+trap 'fail "command exited with status $?"' ERR
 
 hash_of() { cat "$@" 2>/dev/null | sha256sum | cut -c1-16; }
 
@@ -48,8 +64,10 @@ fi
 step "create .venv"
 if [ ! -x .venv/bin/python ]; then
   "$PYTHON" -m venv .venv
-  .venv/bin/python -m pip install -q --upgrade "pip>=24" || fail "pip upgrade"
+  quietly pip-upgrade .venv/bin/python -m pip install --upgrade "pip>=24"
   mkdir -p "$STAMPS"
+else
+  STEP_NOTE="already done"
 fi
 mkdir -p "$STAMPS"
 VPY="$ROOT/.venv/bin/python"
@@ -59,10 +77,11 @@ req_hash="$(hash_of requirements.txt requirements.lock)"
 if [ "$(cat "$STAMPS/requirements" 2>/dev/null)" != "$req_hash" ]; then
   # torch first, alone: pinned to the CPU build this machine carries on disk, so that no other
   # package's loose torch requirement pulls a multi-GB CUDA build from the index.
-  "$VPY" -m pip install -q --disable-pip-version-check torch==2.13.0 || fail "pip install torch==2.13.0"
-  "$VPY" -m pip install -q --disable-pip-version-check -r requirements.txt -c requirements.lock \
-    || fail "pip install -r requirements.txt"
+  quietly pip-torch "$VPY" -m pip install --disable-pip-version-check torch==2.13.0
+  quietly pip-requirements "$VPY" -m pip install --disable-pip-version-check -r requirements.txt -c requirements.lock
   echo "$req_hash" > "$STAMPS/requirements"
+else
+  STEP_NOTE="already done"
 fi
 
 step "fix the ROS wheels' CMake paths"
@@ -85,25 +104,30 @@ fi
 step "install the core library and the ros2 command shim (editable)"
 core_hash="$(hash_of pyproject.toml tools/hiviscont_ros2/pyproject.toml)"
 if [ "$(cat "$STAMPS/core" 2>/dev/null)" != "$core_hash" ]; then
-  "$VPY" -m pip install -q --disable-pip-version-check --no-deps --no-build-isolation -e . -e tools/hiviscont_ros2 \
-    || fail "pip install -e ."
+  quietly pip-editable "$VPY" -m pip install --disable-pip-version-check --no-deps --no-build-isolation \
+    -e . -e tools/hiviscont_ros2
   echo "$core_hash" > "$STAMPS/core"
+else
+  STEP_NOTE="already done"
 fi
 
 step "colcon build"
 ROS_PACKAGES=(hiviscont_msgs hiviscont_robot hiviscont_perception hiviscont_concepts hiviscont_tasks)
 ws_hash="$( (find "${ROS_PACKAGES[@]}" colcon.meta -type f -not -name '*.pyc' -print0 | sort -z | xargs -0 sha256sum) | sha256sum | cut -c1-16)"
 if [ "$(cat "$STAMPS/colcon" 2>/dev/null)" != "$ws_hash" ] || [ ! -f install/local_setup.sh ]; then
-  (
+  colcon_build() {
     # shellcheck disable=SC1091
     . .venv/bin/activate
     export AMENT_PREFIX_PATH="$VIRTUAL_ENV" CMAKE_PREFIX_PATH="$VIRTUAL_ENV"
     # Explicit base paths: the venv holds a whole ROS prefix that colcon must not crawl.
     colcon --log-base log build --base-paths "${ROS_PACKAGES[@]}" --metas colcon.meta \
       --symlink-install \
-      --cmake-args -DPython3_EXECUTABLE="$VPY" -DPYTHON_EXECUTABLE="$VPY" -G "Unix Makefiles" >&2
-  ) || fail "colcon build (see log/latest_build)"
+      --cmake-args -DPython3_EXECUTABLE="$VPY" -DPYTHON_EXECUTABLE="$VPY" -G "Unix Makefiles"
+  }
+  quietly colcon-build colcon_build
   echo "$ws_hash" > "$STAMPS/colcon"
+else
+  STEP_NOTE="already done"
 fi
 
 step "check the environment"
@@ -113,5 +137,7 @@ python - <<'PY' || fail "import check"
 import rclpy, mujoco, mink, torch, transformers, cv2, hiviscont  # noqa: F401
 from hiviscont_msgs.srv import TeachConcept  # noqa: F401
 PY
+STEP_NOTE=""
+finish_step
 trap - ERR
 echo "[setup] ready: source scripts/env.sh" >&2

@@ -38,7 +38,7 @@ from std_srvs.srv import Trigger
 
 from hiviscont.language.requests import demonstration_command, is_intelligible_request
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.paths import data_dir
+from hiviscont.language.commands import default_classifier_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
 from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need, unknown_leaf_message
 from hiviscont.tasks.modes import BUILDING, DEMONSTRATING, TaskModes
@@ -60,7 +60,7 @@ class TaskNode(Node):
         # segmentation waits up to this long for a frame taken after the motion ended.
         self.declare_parameter("fresh_view_timeout_s", 5.0)
         self.views_valid_after = None  # rclpy Time after which camera frames show the current scene
-        self.declare_parameter("classifier_path", str(data_dir() / "node_classifier"))
+        self.declare_parameter("classifier_path", str(default_classifier_dir()))
         # learned: the trained node classifier (lexical rules when no checkpoint exists); lexical: rules
         # only; hybrid: rules where they parse the request, the learned classifier for the rest
         self.declare_parameter("node_classifier", "learned")

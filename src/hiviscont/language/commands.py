@@ -7,11 +7,20 @@ import json
 import time
 from pathlib import Path
 
-from hiviscont.paths import data_dir
+from hiviscont.paths import data_dir, sim_assets_dir
+
+
+def trained_classifier_dir() -> Path:
+    """Where `hiviscont train-node-classifier` writes by default."""
+    return data_dir() / "node_classifier"
 
 
 def default_classifier_dir() -> Path:
-    return data_dir() / "node_classifier"
+    """The node classifier to use: one trained here, else the one shipped in sim_assets/models."""
+    trained = trained_classifier_dir()
+    if (trained / "config.json").exists():
+        return trained
+    return sim_assets_dir() / "models" / "node_classifier"
 
 
 def _train(args: argparse.Namespace) -> int:
@@ -61,7 +70,7 @@ def _plot(history: list[dict], path: Path) -> None:
 
 def register(subparsers) -> None:
     parser = subparsers.add_parser("train-node-classifier", help="train the scene-graph node classifier")
-    parser.add_argument("--out", default=str(default_classifier_dir()), help="checkpoint directory")
+    parser.add_argument("--out", default=str(trained_classifier_dir()), help="checkpoint directory")
     parser.add_argument("--encoder", default="", help="local Hugging Face BERT directory (default: packaged MiniLM)")
     parser.add_argument("--domain", default="house")
     # 28800 distinct examples seen twice beat 7200 seen eight times in the same 1800 steps

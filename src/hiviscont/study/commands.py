@@ -150,13 +150,14 @@ def _ensure_node_classifier(domain: str, force: bool) -> int | None:
     Returns the command's exit code (0 when cached), or None when the command does not exist.
     """
     try:
-        from hiviscont.language.commands import default_classifier_dir
+        from hiviscont.language.commands import default_classifier_dir, trained_classifier_dir
     except ImportError:
         return None
     directory = default_classifier_dir()
     if (directory / "config.json").exists() and (directory / "model.safetensors").exists() and not force:
         print(f"train: node classifier {directory}: cached", flush=True)
         return 0
+    directory = trained_classifier_dir()  # never over the shipped one
     from hiviscont.cli import main as cli_main
 
     print(f"train: node classifier {directory}: training (`hiviscont {NODE_CLASSIFIER_COMMAND}`)", flush=True)
