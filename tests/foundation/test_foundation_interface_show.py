@@ -68,9 +68,10 @@ def test_interface_package_and_list():
 
     ours = package_interfaces("hiviscont_msgs")
     assert [n for n in ours if "/srv/" in n] == [f"hiviscont_msgs/srv/{s}" for s in (
-        "ClassifyDetections", "GetCameraPose", "GetGroundTruth", "ListConcepts", "PickPlace", "QueryConcepts",
-        "RemoveObjects", "ResetSimulation", "SegmentView", "SpawnObjects", "TeachConcept")]
-    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 20
+        "ClassifyDetections", "ConceptHistory", "ForgetConcept", "GetCameraPose", "GetGroundTruth", "ListConcepts",
+        "PickPlace", "QueryConcepts", "RemoveObjects", "ResetSimulation", "RevertMemory", "SegmentView",
+        "SpawnObjects", "TeachConcept")]
+    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 24
     everything = all_interfaces()
     assert "sensor_msgs/msg/Image" in everything["msg"] and "std_srvs/srv/Trigger" in everything["srv"]
     with pytest.raises(InterfaceError, match="Unknown package"):

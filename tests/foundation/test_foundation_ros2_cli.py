@@ -105,7 +105,7 @@ def _field_lines(text: str) -> list[str]:
 
 @pytest.mark.parametrize("service", SERVICES)
 def test_interface_show_every_service(service):
-    assert len(SERVICES) == 11
+    assert len(SERVICES) == 14
     result = run_ros2("interface", "show", f"hiviscont_msgs/srv/{service}")
     assert result.returncode == 0, result.stderr
     shown = result.stdout.splitlines()
