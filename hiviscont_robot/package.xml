@@ -15,6 +15,7 @@
   <exec_depend>hiviscont_msgs</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>builtin_interfaces</exec_depend>
+  <exec_depend>action_msgs</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

@@ -3,7 +3,8 @@
 Publishes /joint_states, /clock (simulated time) and, per camera C, /C/image_raw (rgb8), /C/depth (32FC1 metres),
 /C/camera_info and /C/pose (optical frame in "base", transient local). Serves /robot/pick_place,
 /robot/home, /sim/reset, /sim/spawn_objects, /sim/remove_objects, /sim/ground_truth,
-/sim/camera_pose and /sim/truth_reads (who read simulator truth, and how often). Images are
+/sim/camera_pose and /sim/truth_reads (who read simulator truth, and how often); /robot/pick_place
+is also an action (hiviscont_msgs/action/PickPlace: feedback per phase, cancel before a grasp). Images are
 rendered at camera_rate_hz while someone subscribes to them, also while the arm moves; a frame
 holds the simulation's lock only while its scene is copied.
 
@@ -33,6 +34,8 @@ from hiviscont_msgs.srv import (GetCameraPose, GetGroundTruth, PickPlace, Remove
 from builtin_interfaces.msg import Time as TimeMsg
 from rcl_interfaces.msg import SetParametersResult
 from rosgraph_msgs.msg import Clock
+from hiviscont_msgs.action import PickPlace as PickPlaceAction
+from rclpy.action import ActionServer, CancelResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
@@ -157,6 +160,10 @@ class SimRobotNode(Node):
                           callback_group=cameras)
         self.create_service(PickPlace, "/robot/pick_place", self._on_pick_place, callback_group=motion)
         self.create_service(Trigger, "/robot/home", self._on_home, callback_group=motion)
+        # the same as an action, with feedback per phase and cancel (ros2 action send_goal ...)
+        self._pick_place_action = ActionServer(self, PickPlaceAction, "/robot/pick_place", self._execute_pick_place,
+                                               cancel_callback=lambda _goal: CancelResponse.ACCEPT,
+                                               callback_group=motion)
         for kind, name, handler in ((ResetSimulation, "/sim/reset", self._on_reset),
                                     (SpawnObjects, "/sim/spawn_objects", self._on_spawn),
                                     (RemoveObjects, "/sim/remove_objects", self._on_remove),
@@ -296,7 +303,8 @@ class SimRobotNode(Node):
         (tx, ty), (sx, sy) = workcell.table_centre_xy, workcell.table_size_xy
         return abs(x - tx) <= sx / 2 and abs(y - ty) <= sy / 2
 
-    def _on_pick_place(self, request: PickPlace.Request, response: PickPlace.Response) -> PickPlace.Response:
+    def _on_pick_place(self, request: PickPlace.Request, response: PickPlace.Response, on_phase=None,
+                       should_cancel=None) -> PickPlace.Response:
         response.attempts = 0
         pick, place = request.pick_pose.position, request.place_position
         footprint = request.pick_footprint
@@ -335,7 +343,8 @@ class SimRobotNode(Node):
             self.pacer.start(self.sim.time)
             result = self.skill.run(PickPlaceRequest(estimate, (place.x, place.y, place.z),
                                                      float(request.place_yaw), attempts,
-                                                     yaw_symmetric=not request.keep_heading))
+                                                     yaw_symmetric=not request.keep_heading),
+                                    on_phase=on_phase, should_cancel=should_cancel)
         except Exception as error:  # noqa: BLE001 - the node must keep serving
             self.get_logger().error(f"pick_place failed: {error!r}")
             response.success, response.failure_reason = False, "invalid"
@@ -351,6 +360,29 @@ class SimRobotNode(Node):
             response.placed_pose = pose_msg_from_estimate(result.placed_pose)
         self.get_logger().info(f"pick_place: {result.message} ({result.failure_reason or 'ok'})")
         return response
+
+    def _execute_pick_place(self, goal_handle) -> PickPlaceAction.Result:
+        goal = goal_handle.request
+        request = PickPlace.Request(pick_pose=goal.pick_pose, pick_yaw=goal.pick_yaw,
+                                    pick_footprint=goal.pick_footprint, keep_heading=goal.keep_heading,
+                                    place_position=goal.place_position, place_yaw=goal.place_yaw,
+                                    max_attempts=goal.max_attempts, camera=goal.camera)
+
+        def feedback(phase: str, attempt: int) -> None:
+            goal_handle.publish_feedback(PickPlaceAction.Feedback(phase=phase, attempt=int(attempt)))
+
+        answer = self._on_pick_place(request, PickPlace.Response(), on_phase=feedback,
+                                     should_cancel=lambda: goal_handle.is_cancel_requested)
+        result = PickPlaceAction.Result(success=answer.success, message=answer.message,
+                                        failure_reason=answer.failure_reason, attempts=answer.attempts,
+                                        placed_pose=answer.placed_pose)
+        if answer.failure_reason == "cancelled" and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        elif answer.success:
+            goal_handle.succeed()
+        else:
+            goal_handle.abort()
+        return result
 
     def _on_home(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         if not self._motion.acquire(blocking=False):
@@ -453,6 +485,7 @@ class SimRobotNode(Node):
         return response
 
     def destroy_node(self) -> None:
+        self._pick_place_action.destroy()
         self.sim.close()
         super().destroy_node()
 

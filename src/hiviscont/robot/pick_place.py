@@ -9,7 +9,7 @@ is re-perceived through the `perceive` hook and the grasp retried, up to max_att
 pose reported is where the hand put the object (forward kinematics of the measured joints).
 
 Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
-perception_failed, invalid.
+perception_failed, invalid, cancelled.
 """
 
 from __future__ import annotations
@@ -30,6 +30,10 @@ FINGERTIP_CLEARANCE = 0.002  # keep the fingertips this far above the table
 MIN_GRASP_OPENING = 0.003  # a finger closing further than this holds nothing (m per finger)
 TALL_ASPECT = 1.5  # height over footprint width above which an object counts as tall
 HOLD_SLIP_M = 0.002  # the fingers closing this much further during the lift: the object slipped out
+
+
+class CancelledMotion(RuntimeError):
+    """The caller cancelled; raised between motions, never with an object in the hand."""
 
 
 class PerceptionUnavailable(RuntimeError):
@@ -87,6 +91,7 @@ class SkillConfig:
 # Re-perception: the object near the old estimate, None when there is none; raises
 # PerceptionUnavailable when it cannot tell.
 Perceive = Callable[[ObjectEstimate], "ObjectEstimate | None"]
+PhaseHook = Callable[[str, int], None]  # (phase, attempt)
 # Placement check: (centre, yaw, size (l, w, h), object being picked) -> why it is blocked, or "".
 Occupancy = Callable[[tuple[float, float, float], float, tuple[float, float, float], "ObjectEstimate | None"], str]
 
@@ -122,6 +127,8 @@ class PickPlaceSkill:
         # Hook for tests: called once after the first grasp approach is planned (e.g. to move the
         # object after perception).
         self.before_grasp: Callable[[int], None] | None = None
+        self._on_phase: PhaseHook | None = None
+        self._should_cancel: Callable[[], bool] | None = None
 
     # ------------------------------------------------------------------ geometry
     def _grasp_tcp_z(self, estimate: ObjectEstimate) -> float:
@@ -163,13 +170,20 @@ class PickPlaceSkill:
         return ""
 
     # ------------------------------------------------------------------ the skill
-    def run(self, request: PickPlaceRequest) -> PickPlaceResult:
+    def run(self, request: PickPlaceRequest, on_phase: PhaseHook | None = None,
+            should_cancel: Callable[[], bool] | None = None) -> PickPlaceResult:
+        """on_phase(phase, attempt) is told each phase as it starts; should_cancel() is asked before each
+        grasp attempt: a cancel stops there and sends the arm home (an object in the hand is put down first)."""
+        self._on_phase, self._should_cancel = on_phase, should_cancel
         wall_start = time.perf_counter()
         sim_start = self.sim.time
         self.controller.sync()
         first_waypoint = len(self.controller.log.waypoints) - 1
         try:
             result = self._run(request)
+        except CancelledMotion as cancelled:
+            self._go_home_safely()
+            result = PickPlaceResult(False, f"cancelled {cancelled}; the arm went home", "cancelled")
         except MotionError as error:
             self._go_home_safely()
             result = PickPlaceResult(False, f"motion failed: {error}", "unreachable")
@@ -199,10 +213,13 @@ class PickPlaceSkill:
         attempts = 0
         attempt_log: list[str] = []
         # Check the place first: never pick what cannot be put down.
+        self._phase("checking_place", 0)
         failure = self._check_place(request, size, estimate)
         if failure is not None:
             return failure
         while attempts < request.max_attempts:
+            if self._should_cancel is not None and self._should_cancel():
+                raise CancelledMotion(f"before grasp attempt {attempts + 1}")
             attempts += 1
             outcome, reason, grasp = self._attempt_grasp(estimate, attempts)
             attempt_log.append(f"attempt {attempts}: {outcome}")
@@ -218,6 +235,7 @@ class PickPlaceSkill:
             if cfg.clear_view_before_perceive:
                 self._go_home()
             try:
+                self._phase("looking_again", attempts)
                 new_estimate = self.perceive(estimate)
             except PerceptionUnavailable as error:
                 self._go_home()
@@ -278,13 +296,18 @@ class PickPlaceSkill:
         if self.before_grasp is not None:
             self.before_grasp(attempt)
         open_to = self._pregrasp_opening(estimate, turned)
+        self._phase("approaching", attempt)
         ctrl.move_to(above, gripper=open_to, converge=False)
+        if self._should_cancel is not None and self._should_cancel():
+            raise CancelledMotion(f"above the object, before grasp attempt {attempt}")
+        self._phase("grasping", attempt)
         ctrl.move_line(grasp, gripper=open_to)
         closed = ctrl.actuate_gripper(0.0)
         if closed < MIN_GRASP_OPENING:
             self._release_and_rise(above, open_to)
             return f"fingers closed on nothing ({closed * 1000:.1f} mm)", "", None
         lift = pose_matrix((x, y, grasp_z + cfg.lift_check_height), rotation)
+        self._phase("lifting", attempt)
         ctrl.move_line(lift, gripper=0.0, converge=False)
         held = self.sim.gripper_opening()
         if held < MIN_GRASP_OPENING or closed - held > HOLD_SLIP_M:
@@ -315,9 +338,11 @@ class PickPlaceSkill:
         tcp_z = pz + grasp["tcp_above_centre"] + cfg.release_drop
         place = pose_matrix((px, py, tcp_z), rotation)
         carry_z = max(cfg.transport_height, tcp_z + cfg.approach_height)
+        self._phase("transporting", 0)
         tcp_now = ctrl.tcp_target_pose()[:3, 3]
         ctrl.move_line(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, converge=False)
         ctrl.move_to(pose_matrix((px, py, carry_z), rotation), gripper=0.0, converge=False)
+        self._phase("placing", 0)
         ctrl.move_line(place, gripper=0.0)
         # Where the hand put the object: the measured joints' forward kinematics, less the grasp offset.
         hand = ctrl.ik.tcp_pose(self.sim.arm_q())
@@ -325,10 +350,16 @@ class PickPlaceSkill:
                                  float(hand[2, 3] - grasp["tcp_above_centre"] - cfg.release_drop)),
                                 wrap_angle(math.atan2(hand[1, 0], hand[0, 0]) - delta), estimate.size)
         # Release no wider than the grasp opened: the structure's next piece is an inch away.
+        self._phase("releasing", 0)
         ctrl.actuate_gripper(grasp["opening"])
         ctrl.move_line(pose_matrix((px, py, carry_z), rotation), gripper=grasp["opening"], converge=False)
         self._go_home()
         return placed
 
+    def _phase(self, phase: str, attempt: int) -> None:
+        if self._on_phase is not None:
+            self._on_phase(phase, attempt)
+
     def _go_home(self) -> None:
+        self._phase("homing", 0)
         self.controller.move_joints(self.sim.config.home_q, gripper=GRIPPER_OPEN)
