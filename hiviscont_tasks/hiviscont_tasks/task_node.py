@@ -4,7 +4,8 @@
 appeared since the last one; otherwise a sentence is a request that is turned into a goal graph
 and built node by node through /perception/segment, /concepts/classify and /robot/pick_place.
 Services /task/start_demonstration, /task/restart_demonstration, /task/finish_demonstration,
-/task/cancel_build (Trigger). Publishes /task/scene_graph, /task/goal_graph (transient local) and
+/task/cancel_build (Trigger); the action /task/build (hiviscont_msgs/action/Build: a request,
+feedback per node, cancel) does what a request on /utterance does. Publishes /task/scene_graph, /task/goal_graph (transient local) and
 /task/build_status.
 
 Sentences wait in a bounded queue and are handled in order by one worker thread (a full queue
@@ -29,6 +30,8 @@ from geometry_msgs.msg import Point, Pose
 from hiviscont_msgs.msg import BuildStatus
 from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, PickPlace, SegmentView
+from hiviscont_msgs.action import Build as BuildAction
+from rclpy.action import ActionServer, CancelResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
@@ -91,6 +94,10 @@ class TaskNode(Node):
                             callback_group=self.group)
         self.create_service(Trigger, "/task/finish_demonstration", self.on_finish_demonstration, callback_group=self.group)
         self.create_service(Trigger, "/task/cancel_build", self.on_cancel_build, callback_group=self.group)
+        self.status_listeners: list = []  # the build action's view of the statuses
+        self.build_action = ActionServer(self, BuildAction, "/task/build", self.execute_build,
+                                         cancel_callback=lambda _goal: CancelResponse.ACCEPT,
+                                         callback_group=self.group)
         self.segment_client = self.create_client(SegmentView, "/perception/segment", callback_group=self.group)
         self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
         self.list_client = self.create_client(ListConcepts, "/concepts/list", callback_group=self.group)
@@ -120,6 +127,8 @@ class TaskNode(Node):
                           chosen_object=chosen, attempts=attempts, message=message)
         msg.header.stamp = self.get_clock().now().to_msg()
         self.status_pub.publish(msg)
+        for listener in list(self.status_listeners):
+            listener(msg)
         # rclpy loggers insist on one severity per call site, hence two calls.
         if state in ("refused", "failed"):
             self.get_logger().warning(f"[{state}] {message}")
@@ -350,27 +359,70 @@ class TaskNode(Node):
                 self.classifier = LexicalNodeClassifier(self.facts)
         return self.classifier
 
-    def start_build(self, request: str) -> None:
+    def start_build(self, request: str) -> threading.Thread | None:
+        """The build's thread, started; None (with a refused status) when it cannot start."""
         with self.lock:
             graph, demonstrated = self.graph, self.demonstrated
         if not demonstrated or not graph.objects:
             self.status("refused", "I have not been shown a structure yet: start a demonstration first "
                         "(/task/start_demonstration), place and describe each object, then finish it")
-            return
+            return None
         if not is_intelligible_request(request, self.facts):
             self.status("refused", f"I did not understand the request {request!r}; say what to build, "
                         "e.g. 'build the house with a green roof'")
-            return
+            return None
         transition = self.modes.start_build()  # checked and made atomically
         if not transition.accepted:
             self.status("refused", f"{transition.message} ({request!r} ignored)")
-            return
+            return None
         self.cancel_event.clear()
         # the request is about the scene as it is now: a camera frame from before it (objects
         # put out for this build not yet in view) must not be chosen from
         self.views_valid_after = self.get_clock().now()
         self.build_thread = threading.Thread(target=self.build, args=(graph, request), daemon=True)
         self.build_thread.start()
+        return self.build_thread
+
+    def execute_build(self, goal_handle) -> BuildAction.Result:
+        """The /task/build action: the request built as if said, feedback from the build's statuses."""
+        request = goal_handle.request.request
+        statuses: list = []
+        done = threading.Event()
+
+        def listen(msg) -> None:
+            statuses.append(msg)
+            if msg.state in ("planning", "building"):
+                goal_handle.publish_feedback(BuildAction.Feedback(state=msg.state, node_index=msg.node_index,
+                                                                  node_count=msg.node_count, message=msg.message))
+            if msg.state in ("succeeded", "failed", "cancelled", "refused"):
+                done.set()
+
+        self.status_listeners.append(listen)
+        try:
+            limit = int(self.get_parameter("max_utterance_chars").value)
+            if len(request) > limit:
+                self.status("refused", f"that request is {len(request)} characters long; I take at most {limit}")
+                thread = None
+            else:
+                thread = self.start_build(request)
+            while thread is not None and thread.is_alive():
+                if goal_handle.is_cancel_requested:
+                    self.cancel_event.set()
+                thread.join(timeout=0.1)
+        finally:
+            self.status_listeners.remove(listen)
+        final = next((m for m in reversed(statuses) if m.state in ("succeeded", "failed", "cancelled", "refused")),
+                     None)
+        state, message = (final.state, final.message) if final else ("failed", "the build ended without a status")
+        result = BuildAction.Result(success=state == "succeeded", state=state, message=message,
+                                    nodes_built=sum(1 for m in statuses if m.message.endswith(" placed")))
+        if state == "succeeded":
+            goal_handle.succeed()
+        elif state == "cancelled" and goal_handle.is_cancel_requested:
+            goal_handle.canceled()
+        else:
+            goal_handle.abort()
+        return result
 
     def build(self, graph: SceneGraph, request: str) -> None:
         count = len(graph.objects)

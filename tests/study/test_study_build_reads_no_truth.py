@@ -61,6 +61,23 @@ def test_a_whole_build_reads_no_simulator_truth(start_node, tmp_path):
         future = reads_client.call_async(Trigger.Request())
         wait_until(future.done, 30.0, what="/sim/truth_reads")
         reads = json.loads(future.result().message)
+
+        # the same request as the /task/build action: the pick area is empty now, so the build
+        # plans, looks, and fails with the reason, reported as the action's result
+        from hiviscont_msgs.action import Build
+        from rclpy.action import ActionClient
+
+        build = ActionClient(driver._node, Build, "/task/build")
+        assert build.wait_for_server(timeout_sec=30.0)
+        feedback = []
+        sent = build.send_goal_async(Build.Goal(request=session.request_say),
+                                     feedback_callback=lambda m: feedback.append(m.feedback.state))
+        wait_until(sent.done, 30.0, what="build goal accepted")
+        outcome = sent.result().get_result_async()
+        wait_until(outcome.done, 120.0, what=f"build action result\n{logs()}")
+        result = outcome.result().result
+        assert not result.success and result.state == "failed" and "pick area is empty" in result.message, result
+        assert "planning" in feedback and "building" in feedback
     finally:
         driver.close()
     assert reads.get("unscoped", 0) == 0, reads

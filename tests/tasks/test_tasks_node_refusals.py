@@ -121,3 +121,27 @@ def test_task_services_answer_within_a_second_during_a_burst(ros_context, ros_ex
     assert max(latencies) < 1.0, latencies
     wait_until(lambda: any("busy" in s.message for s in statuses), 10.0, what="a busy refusal")
     assert process.alive(), process.output()
+
+
+def test_build_action_refuses_without_a_demonstration(ros_context, ros_executor, start_node):
+    from hiviscont_msgs.action import Build
+    from rclpy.action import ActionClient
+    from rclpy.node import Node
+
+    process = start_node("hiviscont_tasks", "task_node")
+    node = Node("build_action_probe", context=ros_context)
+    ros_executor.add_node(node)
+    client = ActionClient(node, Build, "/task/build")
+    assert client.wait_for_server(timeout_sec=30.0), process.output()
+    sent = client.send_goal_async(Build.Goal(request="Build me a house with a green roof."))
+    wait_until(sent.done, 15.0, what="goal accepted")
+    result_future = sent.result().get_result_async()
+    wait_until(result_future.done, 15.0, what="build result")
+    result = result_future.result().result
+    assert not result.success and result.state == "refused" and "demonstration" in result.message, result
+    too_long = client.send_goal_async(Build.Goal(request="x" * 10_000))
+    wait_until(too_long.done, 15.0, what="second goal")
+    outcome = too_long.result().get_result_async()
+    wait_until(outcome.done, 15.0, what="second result")
+    assert outcome.result().result.state == "refused" and "at most" in outcome.result().result.message
+    assert process.alive(), process.output()
