@@ -323,10 +323,17 @@ class Harness:
         }
         for node, (service, request) in calls.items():
             outcome = {}
+            stop = threading.Event()
 
-            def caller(service=service, request=request, outcome=outcome):
-                response, _, error_text = self.call(service, request, timeout_s=60.0)
-                outcome.update(at=time.monotonic(), answered=response is not None, error=error_text)
+            def caller(service=service, request=request, outcome=outcome, stop=stop):
+                # calls back to back, so that one is in flight when the node dies, however fast it answers
+                calls = 0
+                while not stop.is_set():
+                    response, _, error_text = self.call(service, request, timeout_s=60.0)
+                    calls += 1
+                    if response is None:
+                        outcome.update(at=time.monotonic(), error=error_text, calls=calls)
+                        return
 
             thread = threading.Thread(target=caller, daemon=True)
             thread.start()
@@ -334,15 +341,17 @@ class Harness:
             killed_at = time.monotonic()
             self.processes.kill(node)
             thread.join(timeout=60.0)
-            error_after = (outcome["at"] - killed_at) if outcome and not outcome.get("answered") else 0.0
+            stop.set()
+            error_after = outcome["at"] - killed_at if "at" in outcome else math.inf
             self.processes.start(self.specs[node])
             restarted = True
             try:
                 self.wait_ready([service], timeout_s=120.0)
             except RuntimeError:
                 restarted = False
-            entry = {"error_after_s": round(max(error_after, 0.0), 3), "answered_before_kill": outcome.get("answered"),
-                     "error": outcome.get("error", ""), "restarted": restarted, "lost_acknowledged": 0}
+            entry = {"error_after_s": round(max(error_after, 0.0), 3), "calls_before_error": outcome.get("calls", 0),
+                     "error": outcome.get("error", "no error within 60 s"), "restarted": restarted,
+                     "lost_acknowledged": 0}
             if node == "concept_server":
                 listed, _, _ = self.call("/concepts/list", ListConcepts.Request(), timeout_s=30.0)
                 names = [c.name for c in listed.concepts] if listed else []

@@ -24,5 +24,4 @@ def test_quick_reliability_bench(tmp_path):
     for node in ("sim_robot", "perception", "concept_server", "task_node"):
         assert faults[node]["restarted"], (node, faults[node])
         assert faults[node]["lost_acknowledged"] == 0, (node, faults[node])
-        if not faults[node]["answered_before_kill"]:
-            assert faults[node]["error_after_s"] < 2.0 and "left the graph" in faults[node]["error"], faults[node]
+        assert faults[node]["error_after_s"] < 2.0, (node, faults[node])
