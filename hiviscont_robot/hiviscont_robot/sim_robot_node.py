@@ -170,7 +170,8 @@ class SimRobotNode(Node):
                                     (GetGroundTruth, "/sim/ground_truth", self._on_ground_truth),
                                     (GetCameraPose, "/sim/camera_pose", self._on_camera_pose)):
             self.create_service(kind, name, self._sim_service(name, handler), callback_group=services)
-        self.create_service(Trigger, "/sim/truth_reads", self._on_truth_reads, callback_group=services)
+        self.create_service(Trigger, "/sim/truth_reads", self._sim_service("/sim/truth_reads", self._on_truth_reads),
+                            callback_group=services)
         self.get_logger().info(f"sim_robot ready: cameras {', '.join(self.cameras)}, "
                                f"real_time_factor {self.pacer.real_time_factor:g}")
 
@@ -454,16 +455,22 @@ class SimRobotNode(Node):
         """A /sim/* handler: its reads of simulator truth are the harness's, counted under its name."""
 
         def scoped(request, response):
-            with self.sim.truth_scope(name):
-                return handler(request, response)
+            try:
+                with self.sim.truth_scope(name):
+                    return handler(request, response)
+            except Exception as error:  # a request must always get an answer
+                self.get_logger().error(f"{name} failed: {error!r}")
+                response.success, response.message = False, f"{name} failed: {error}"
+                return response
 
         return scoped
 
     def _on_truth_reads(self, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
         """How often simulator truth was read, by whom: JSON {"/sim/ground_truth": n, ..., "unscoped": m};
         "unscoped" is everything outside the /sim/* services (the robot itself: must stay 0)."""
-        response.success = True
-        response.message = json.dumps(dict(sorted(self.sim.truth_reads.items())))
+        with self.sim.lock:  # the counter is written under the simulation's lock
+            counts = dict(self.sim.truth_reads)
+        response.success, response.message = True, json.dumps(dict(sorted(counts.items())))
         return response
 
     def _on_ground_truth(self, request: GetGroundTruth.Request, response: GetGroundTruth.Response):

@@ -213,7 +213,8 @@ class Simulation:
             self._scope.name = previous
 
     def _read_truth(self) -> None:
-        self.truth_reads[getattr(self._scope, "name", None) or "unscoped"] += 1
+        with self.lock:
+            self.truth_reads[getattr(self._scope, "name", None) or "unscoped"] += 1
 
     def _build(self, keep_state: bool) -> None:
         self.model_version += 1
