@@ -71,7 +71,8 @@ def test_interface_package_and_list():
         "ClassifyDetections", "ConceptHistory", "ForgetConcept", "GetCameraPose", "GetGroundTruth", "ListConcepts",
         "PickPlace", "QueryConcepts", "RemoveObjects", "ResetSimulation", "RevertMemory", "SegmentView",
         "SpawnObjects", "TeachConcept")]
-    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 24
+    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 26
+    assert [n for n in ours if "/action/" in n] == ["hiviscont_msgs/action/Build", "hiviscont_msgs/action/PickPlace"]
     everything = all_interfaces()
     assert "sensor_msgs/msg/Image" in everything["msg"] and "std_srvs/srv/Trigger" in everything["srv"]
     with pytest.raises(InterfaceError, match="Unknown package"):
