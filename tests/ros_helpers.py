@@ -65,3 +65,29 @@ def wait_until(predicate, timeout: float = 20.0, period: float = 0.1, what: str 
     raise AssertionError(f"timed out after {timeout:.0f}s waiting for {what}")
 
 
+
+
+def start_real_time_robot(start_node, ros_context, ros_executor, probe_name: str, blocks: list[tuple[str, float, float]]):
+    """sim_robot paced at real time with small images (motions last seconds of wall clock), a probe
+    node in the test's context, and red square blocks (name, x, y) spawned: (robot process, probe)."""
+    from geometry_msgs.msg import Point
+    from hiviscont_msgs.msg import ObjectState
+    from hiviscont_msgs.srv import SpawnObjects
+    from rclpy.node import Node
+
+    robot = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=1.0",
+                       "-p", "image_width:=160", "-p", "image_height:=120")
+    node = Node(probe_name, context=ros_context)
+    ros_executor.add_node(node)
+    spawn = node.create_client(SpawnObjects, "/sim/spawn_objects")
+    assert spawn.wait_for_service(timeout_sec=60.0), robot.output()
+    objects = []
+    for name, x, y in blocks:
+        item = ObjectState(name=name, object_type="red_square_block")
+        item.pose.position = Point(x=x, y=y, z=0.0)
+        item.pose.orientation.w = 1.0
+        objects.append(item)
+    future = spawn.call_async(SpawnObjects.Request(objects=objects))
+    wait_until(future.done, 30.0, what="spawn")
+    assert future.result().success, future.result().message
+    return robot, node

@@ -15,26 +15,12 @@ pytestmark = pytest.mark.ros
 def test_pick_place_action_feedback_result_and_cancel(start_node, ros_context, ros_executor):
     from geometry_msgs.msg import Point
     from hiviscont_msgs.action import PickPlace
-    from hiviscont_msgs.msg import Footprint, ObjectState
-    from hiviscont_msgs.srv import SpawnObjects
+    from hiviscont_msgs.msg import Footprint
     from rclpy.action import ActionClient
-    from rclpy.node import Node
+    from ros_helpers import start_real_time_robot
 
-    robot = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=1.0",
-                       "-p", "image_width:=160", "-p", "image_height:=120")
-    node = Node("pick_place_action_probe", context=ros_context)
-    ros_executor.add_node(node)
-    spawn = node.create_client(SpawnObjects, "/sim/spawn_objects")
-    assert spawn.wait_for_service(timeout_sec=60.0), robot.output()
-    blocks = []
-    for name, y in (("first", -0.22), ("second", -0.30)):
-        item = ObjectState(name=name, object_type="red_square_block")
-        item.pose.position = Point(x=0.46, y=y, z=0.0)
-        item.pose.orientation.w = 1.0
-        blocks.append(item)
-    future = spawn.call_async(SpawnObjects.Request(objects=blocks))
-    wait_until(future.done, 30.0, what="spawn")
-    assert future.result().success, future.result().message
+    robot, node = start_real_time_robot(start_node, ros_context, ros_executor, "pick_place_action_probe",
+                                        [("first", 0.46, -0.22), ("second", 0.46, -0.30)])
     client = ActionClient(node, PickPlace, "/robot/pick_place")
     assert client.wait_for_server(timeout_sec=30.0), robot.output()
 

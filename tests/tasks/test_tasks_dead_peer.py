@@ -15,22 +15,14 @@ pytestmark = pytest.mark.ros
 
 def test_pick_place_caller_learns_of_a_killed_robot_within_two_seconds(ros_context, ros_executor, start_node):
     from geometry_msgs.msg import Point
-    from hiviscont_msgs.msg import Footprint, ObjectState
-    from hiviscont_msgs.srv import PickPlace, SpawnObjects
-    from rclpy.node import Node
+    from hiviscont_msgs.msg import Footprint
+    from hiviscont_msgs.srv import PickPlace
+    from ros_helpers import start_real_time_robot
 
     from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
-    robot = start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=1.0",
-                       "-p", "image_width:=160", "-p", "image_height:=120")
-    node = Node("dead_peer_probe", context=ros_context)
-    ros_executor.add_node(node)
-    spawn = node.create_client(SpawnObjects, "/sim/spawn_objects")
+    robot, node = start_real_time_robot(start_node, ros_context, ros_executor, "dead_peer_probe", [("b", 0.45, -0.25)])
     pick_place = node.create_client(PickPlace, "/robot/pick_place")
-    block = ObjectState(name="b", object_type="red_square_block")
-    block.pose.position = Point(x=0.45, y=-0.25, z=0.0)
-    block.pose.orientation.w = 1.0
-    assert call_service(spawn, SpawnObjects.Request(objects=[block]), 60.0, wait_for_service_s=60.0).success
     request = PickPlace.Request(pick_footprint=Footprint(length=0.03, width=0.03, height=0.03), max_attempts=1)
     request.pick_pose.position = Point(x=0.45, y=-0.25, z=0.015)
     request.place_position = Point(x=0.45, y=0.2, z=0.015)
