@@ -157,8 +157,13 @@ class RgbdRenderer:
         extent = model.stat.extent
         self._near = model.vis.map.znear * extent
         self._far = model.vis.map.zfar * extent
+        # Frames updated but not yet drawn; a renderer retired (the model was rebuilt) while one
+        # is pending is closed by its last draw. Touched only on the render thread.
+        self.pending = 0
+        self.retired = False
 
     def update(self, data: mujoco.MjData, camera_id: int) -> None:
+        self.pending += 1
         self._camera.fixedcamid = camera_id
         mujoco.mjv_updateScene(self._model, data, self._option, None, self._camera,
                                mujoco.mjtCatBit.mjCAT_ALL.value, self._scene)
@@ -176,6 +181,20 @@ class RgbdRenderer:
         near, far = float(self._near), float(self._far)
         depth = (near / (1.0 - z_buffer.astype(np.float64) * (1.0 - near / far))).astype(np.float32)
         return np.flipud(rgb).copy(), np.flipud(depth).copy()
+
+    def draw_and_release(self) -> tuple[np.ndarray, np.ndarray]:
+        try:
+            return self.draw()
+        finally:
+            self.pending -= 1
+            if self.retired and self.pending == 0:
+                self.close()
+
+    def retire(self) -> None:
+        """Close now, or after the pending draws when frames are still to be drawn."""
+        self.retired = True
+        if self.pending == 0:
+            self.close()
 
     def close(self) -> None:
         self._context.free()
@@ -238,12 +257,12 @@ class Simulation:
         self._close_renderer()
 
     def _close_renderer(self) -> None:
-        renderers = list(self._rgbd_renderers.values())
+        rgbd = list(self._rgbd_renderers.values())
         self._rgbd_renderers = {}
+        for renderer in rgbd:  # a frame updated before the rebuild may still be waiting to be drawn
+            self._render_thread.submit(renderer.retire).result()
         if self._renderer is not None:
-            renderers.append(self._renderer)
-            self._renderer = None
-        for renderer in renderers:
+            renderer, self._renderer = self._renderer, None
             self._render_thread.submit(renderer.close).result()
 
     def _on_render_thread(self, function):
@@ -551,7 +570,7 @@ class Simulation:
                 return renderer
 
             renderer = self._on_render_thread(update)
-        return self._on_render_thread(renderer.draw)
+        return self._on_render_thread(renderer.draw_and_release)
 
     def render_instance_masks(self, camera: str) -> dict[str, np.ndarray]:
         """Instance name -> boolean mask of its visible pixels (objects with no pixels are left out)."""
