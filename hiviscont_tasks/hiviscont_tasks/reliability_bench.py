@@ -37,6 +37,9 @@ SERVICES = {
     "/concepts/classify": "hiviscont_msgs/srv/ClassifyDetections",
     "/concepts/query": "hiviscont_msgs/srv/QueryConcepts",
     "/concepts/list": "hiviscont_msgs/srv/ListConcepts",
+    "/concepts/forget": "hiviscont_msgs/srv/ForgetConcept",
+    "/concepts/history": "hiviscont_msgs/srv/ConceptHistory",
+    "/concepts/revert": "hiviscont_msgs/srv/RevertMemory",
     "/task/start_demonstration": "std_srvs/srv/Trigger",
     "/task/restart_demonstration": "std_srvs/srv/Trigger",
     "/task/finish_demonstration": "std_srvs/srv/Trigger",
@@ -180,14 +183,16 @@ class Harness:
             return None, time.monotonic() - started, str(error)
 
     # -------------------------------------------------------------------- fuzz
-    def fuzz(self, count: int) -> dict:
+    def fuzz(self, count: int, only: list[str] | None = None) -> dict:
         garbage = Garbage(self.seed)
         results = {}
         for name, kind in SERVICES.items():
+            if only and name not in only:
+                continue
             request_type = interface(kind).Request
             node = NODE_OF["/" + name.split("/")[1]]
             counts = {"sent": 0, "errors": 0, "answered_ok": 0, "hangs": 0, "crashes": 0}
-            teaching = name == "/concepts/teach"
+            teaching = name in ("/concepts/teach", "/concepts/forget")
             if teaching:
                 counts["memory_identical_after_refusals"] = True
             for _ in range(count):
@@ -376,13 +381,13 @@ class Harness:
         self.processes.stop_all()
 
 
-def run(out_dir: Path, memory: Path, count: int, seed: int) -> dict:
+def run(out_dir: Path, memory: Path, count: int, seed: int, only: list[str] | None = None) -> dict:
     out_dir.mkdir(parents=True, exist_ok=True)
     started = time.monotonic()
     harness = Harness(out_dir, memory, seed)
     try:
         harness.wait_ready()
-        services = harness.fuzz(count)
+        services = harness.fuzz(count, only)
         bursts = harness.bursts()
         faults = harness.faults()
     finally:
@@ -399,8 +404,9 @@ def main() -> int:
     parser.add_argument("--memory", type=Path, required=True, help="a concept memory directory to copy")
     parser.add_argument("--count", type=int, default=1000, help="malformed requests per service")
     parser.add_argument("--seed", type=int, default=7)
+    parser.add_argument("--only", nargs="*", help="fuzz only these services (bursts and faults still run)")
     args = parser.parse_args()
-    payload = run(args.out, args.memory, args.count, args.seed)
+    payload = run(args.out, args.memory, args.count, args.seed, args.only)
     (args.out / "reliability.json").write_text(json.dumps(payload, indent=2) + "\n")
     print(json.dumps(payload["totals"]), json.dumps(payload["burst"]))
     return 0

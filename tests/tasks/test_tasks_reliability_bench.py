@@ -14,7 +14,7 @@ def test_quick_reliability_bench(tmp_path):
     result = run(tmp_path, quick=True)
     assert result["totals"]["crashes"] == 0 and result["totals"]["hangs"] == 0, result["services"]
     for name, counts in result["services"].items():
-        assert counts["sent"] == 20, name
+        assert counts["sent"] == 20, name  # every service, the memory-history ones included
         assert counts.get("errors_without_message", 0) == 0, (name, counts)
     assert result["services"]["/concepts/teach"]["memory_identical_after_refusals"]
     assert result["services"]["/utterance"]["task_node_alive"]
