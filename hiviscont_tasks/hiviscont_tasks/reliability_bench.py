@@ -106,8 +106,8 @@ class Garbage:
         if kind == "boolean":
             return bool(self.rng.integers(2))
         if "/" in kind:
-            return self.message(interface(kind.replace("/", "/msg/", 1)) if "/msg/" not in kind else interface(kind),
-                                depth + 1)
+            package, name = kind.split("/")[0], kind.split("/")[-1]
+            return self.message(interface(f"{package}/msg/{name}"), depth + 1)
         return self.number(kind)
 
     def message(self, cls, depth: int = 0):
@@ -299,8 +299,8 @@ class Harness:
 
     # -------------------------------------------------------------------- faults
     def faults(self) -> dict:
-        from hiviscont_msgs.msg import Footprint, ObjectState
-        from hiviscont_msgs.srv import ListConcepts, PickPlace, SegmentView, SpawnObjects, TeachConcept
+        from hiviscont_msgs.msg import ObjectState
+        from hiviscont_msgs.srv import ListConcepts, SegmentView, SpawnObjects, TeachConcept
         from std_srvs.srv import Trigger
 
         results = {}
