@@ -47,9 +47,13 @@ import sys, time
 import rclpy
 rclpy.init()
 node = rclpy.create_node("run_nodes")
-time.sleep(0.5)  # let /rosout subscribers match
-node.get_logger().warning(sys.argv[1])
+# /rosout is volatile for most listeners: wait (up to 5 s, discovery is slow under load) for them to match.
+deadline = time.monotonic() + 5.0
+while node.count_subscribers("/rosout") == 0 and time.monotonic() < deadline:
+    time.sleep(0.1)
 time.sleep(0.3)
+node.get_logger().warning(sys.argv[1])
+time.sleep(0.5)
 node.destroy_node()
 rclpy.shutdown()
 EOF
