@@ -3,6 +3,7 @@ project(hiviscont_msgs)
 
 find_package(ament_cmake REQUIRED)
 find_package(rosidl_default_generators REQUIRED)
+find_package(builtin_interfaces REQUIRED)
 find_package(std_msgs REQUIRED)
 find_package(sensor_msgs REQUIRED)
 find_package(geometry_msgs REQUIRED)
@@ -19,7 +20,7 @@ rosidl_generate_interfaces(${PROJECT_NAME}
   ${_msg_files}
   ${_srv_files}
   ${_action_files}
-  DEPENDENCIES std_msgs sensor_msgs geometry_msgs action_msgs
+  DEPENDENCIES builtin_interfaces std_msgs sensor_msgs geometry_msgs action_msgs
 )
 
 ament_export_dependencies(rosidl_default_runtime)

@@ -11,6 +11,7 @@ one from here when it runs the study live. It implements
 from __future__ import annotations
 
 import math
+import queue
 import threading
 import time
 from collections.abc import Sequence
@@ -63,7 +64,7 @@ class RosStudyGraph:
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
-        from hiviscont_msgs.msg import BuildStatus, SceneGraph
+        from hiviscont_msgs.msg import BuildStatus, Question, SceneGraph
         from hiviscont_msgs.srv import (GetGroundTruth, ListConcepts, RemoveObjects, ResetSimulation,
                                         SpawnObjects, TeachConcept)
 
@@ -104,6 +105,11 @@ class RosStudyGraph:
                                        callback_group=group)
         self._node.create_subscription(BuildStatus, "/task/build_status", self._on_status, 50,
                                        callback_group=group)
+        self._node.create_subscription(Question, "/task/question", self._on_question, latched, callback_group=group)
+        self._listener = None  # (kind, payload) -> None, called in order on its own thread
+        self._events: queue.Queue = queue.Queue()
+        self._seen_questions: set[tuple[int, int]] = set()
+        threading.Thread(target=self._deliver_events, daemon=True).start()
         # Frames published per camera, so that a spawn can wait for views that show its objects.
         self._frames = {camera: 0 for camera in CAMERAS}
         for camera in CAMERAS:
@@ -148,9 +154,38 @@ class RosStudyGraph:
         return True
 
     def _on_status(self, message) -> None:
+        status = _status_to_dict(message)
         with self._lock:
-            self._statuses.append(_status_to_dict(message))
+            self._statuses.append(status)
             self._lock.notify_all()
+        if self._listener is not None:
+            self._events.put(("status", status))
+
+    def _on_question(self, message) -> None:
+        key = (int(message.id), int(message.attempt))
+        if self._listener is None or key in self._seen_questions:
+            return  # a latched question seen again after a reconnect
+        self._seen_questions.add(key)
+        self._events.put(("question", {
+            "id": int(message.id), "attempt": int(message.attempt), "kind": message.kind, "text": message.text,
+            "node_index": int(message.node_index), "choices": list(message.choices),
+            "candidates": [{"id": d.id, "x": d.centroid.x, "y": d.centroid.y} for d in message.candidates]}))
+
+    def _deliver_events(self) -> None:
+        while True:
+            kind, payload = self._events.get()
+            listener = self._listener
+            if listener is None:
+                continue
+            try:
+                listener(kind, payload)
+            except Exception as error:  # a participant's failure is the session's, reported there
+                self._node.get_logger().error(f"study listener failed on {kind}: {error!r}")
+
+    def listen(self, listener) -> None:
+        """Call `listener(kind, payload)` for every question ("question") and build status
+        ("status") from now on, in order, on a thread of its own; None stops it."""
+        self._listener = listener
 
     # ------------------------------------------------------------------------------ plumbing
     def close(self) -> None:

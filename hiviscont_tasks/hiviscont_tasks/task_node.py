@@ -27,9 +27,9 @@ import numpy as np
 import rclpy
 from rclpy.time import Time
 from geometry_msgs.msg import Point, Pose
-from hiviscont_msgs.msg import BuildStatus
+from hiviscont_msgs.msg import BuildStatus, Question
 from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
-from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, PickPlace, SegmentView
+from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, PickPlace, SegmentView, TeachConcept
 from hiviscont_msgs.action import Build as BuildAction
 from rclpy.action import ActionServer, CancelResponse
 from rclpy.callback_groups import ReentrantCallbackGroup
@@ -45,9 +45,11 @@ from hiviscont.language.commands import default_classifier_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
 from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need, unknown_leaf_message
 from hiviscont.tasks.modes import BUILDING, DEMONSTRATING, TaskModes
-from hiviscont.tasks.scene_graph import Footprint, SceneGraph
+from hiviscont.tasks.scene_graph import Footprint, SceneGraph, offset
 from hiviscont.workcell import DEFAULT_WORKCELL
+from hiviscont_tasks.asking import QuestionAsker
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
+from hiviscont_tasks.repairs import EXCLUDED_RADIUS_M, SKIPPED, PlacedObject, RepairsMixin
 from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 
@@ -55,7 +57,7 @@ class BuildCancelled(RuntimeError):
     pass
 
 
-class TaskNode(Node):
+class TaskNode(RepairsMixin, Node):
     def __init__(self) -> None:
         super().__init__("task_node")
         self.declare_parameter("domain", "house")
@@ -80,6 +82,15 @@ class TaskNode(Node):
         self.declare_parameter("classify_demonstrated_objects", True)
         self.declare_parameter("utterance_queue_size", 16)  # sentences waiting beyond this are refused
         self.declare_parameter("max_utterance_chars", 500)
+        # The repair dialogue (hiviscont.tasks.dialogue): ask on /task/question when unsure, take
+        # corrections. Off: the robot guesses or stops, as the paper's system does.
+        self.declare_parameter("dialogue", True)
+        self.declare_parameter("ask_margin", 0.2)  # ask when the runner-up scores within this fraction of the best
+        self.declare_parameter("change_margin", 0.15)  # ask when P(node changes) is within this of 0.5
+        self.declare_parameter("answer_timeout_s", 60.0)
+        self.declare_parameter("max_rephrasings", 2)
+        self.declare_parameter("correction_window_s", 1.5)  # after a placement, time to say "not that one"
+        self.declare_parameter("max_corrections_per_node", 2)
         self.facts = DomainFacts.load(self.get_parameter("domain").value)
         self.workcell = DEFAULT_WORKCELL
         self.group = ReentrantCallbackGroup()
@@ -88,6 +99,10 @@ class TaskNode(Node):
         self.scene_pub = self.create_publisher(SceneGraphMsg, "/task/scene_graph", latched)
         self.goal_pub = self.create_publisher(SceneGraphMsg, "/task/goal_graph", latched)
         self.status_pub = self.create_publisher(BuildStatus, "/task/build_status", 10)
+        self.question_pub = self.create_publisher(Question, "/task/question", latched)
+        self.asker = QuestionAsker(self, self.question_pub, self.facts,
+                                   lambda state, text, index: self.status(state, text, node_index=index))
+        self.corrections: queue.Queue = queue.Queue(maxsize=4)
         self.create_subscription(String, "/utterance", self.on_utterance, 10, callback_group=self.group)
         self.create_service(Trigger, "/task/start_demonstration", self.on_start_demonstration, callback_group=self.group)
         self.create_service(Trigger, "/task/restart_demonstration", self.on_restart_demonstration,
@@ -102,6 +117,7 @@ class TaskNode(Node):
         self.classify_client = self.create_client(ClassifyDetections, "/concepts/classify", callback_group=self.group)
         self.list_client = self.create_client(ListConcepts, "/concepts/list", callback_group=self.group)
         self.pick_place_client = self.create_client(PickPlace, "/robot/pick_place", callback_group=self.group)
+        self.teach_client = self.create_client(TeachConcept, "/concepts/teach", callback_group=self.group)
         self.lock = threading.Lock()  # guards the scene graph
         self.modes = TaskModes()
         self.graph = SceneGraph.with_origin()
@@ -197,6 +213,10 @@ class TaskNode(Node):
         if len(text) > limit:
             self.status("refused", f"that sentence is {len(text)} characters long; I take at most {limit}")
             return
+        if self.asker.offer(text):  # the answer to the open question
+            return
+        if self.mode == BUILDING and self.take_correction(text):
+            return
         try:
             self.utterances.put_nowait((text, self.modes.demonstration_id))
         except queue.Full:
@@ -273,14 +293,19 @@ class TaskNode(Node):
             object_type = self.classify_leaf(next(d for d in detections_msg if d.id == found.detection.id), sentence)
         with self.lock:
             node, message = record_step(self.graph, sentence, detections, self.facts, object_type, self.workcell)
-        self.publish_graph()
         if node is not None and node.object_type:
             try:
                 unknown = unknown_leaf_message(node.index, node.object_type, self.known_concepts(), self.facts)
             except ServiceCallError:
                 unknown = ""  # the concept server is checked again when a build is asked for
+            if unknown and self.get_parameter("dialogue").value:
+                seen = next((d for d in detections_msg if found.detection and d.id == found.detection.id), None)
+                taught = self.ask_to_teach(node.object_type, seen, node.index) if seen is not None else ""
+                unknown = taught or unknown
             if unknown:
                 message = f"{message}; {unknown}"
+        # after any question about it: a demonstrator waiting for the node sees it once settled
+        self.publish_graph()
         self.status("demonstrating", message if node else f"node not recorded: {message}",
                     node_index=node.index if node else 0, node_count=len(self.graph.objects),
                     chosen=node.object_type if node else "")
@@ -440,7 +465,8 @@ class TaskNode(Node):
                 self.status("failed", f"the concept server cannot tell what I know ({error}); the robot has "
                             "not moved", node_count=count)
                 return
-            goal = infer_goal_graph(graph, request, classifier, self.facts, known)
+            confirm = self.confirm_change(request) if self.get_parameter("dialogue").value else None
+            goal = infer_goal_graph(graph, request, classifier, self.facts, known, confirm)
             self.goal_pub.publish(scene_graph_to_msg(goal, self.get_clock().now().to_msg(), self.workcell))
             self.build_goal(goal)
         except BuildCancelled:
@@ -477,130 +503,165 @@ class TaskNode(Node):
 
     def build_goal(self, goal: SceneGraph) -> None:
         count = len(goal.objects)
-        used: set[str] = set()
         placed_task: dict[int, tuple[float, float]] = {0: (0.0, 0.0)}
         placed_footprints: dict[int, Footprint] = {}
-        max_attempts = int(self.get_parameter("max_attempts").value)
+        self.drain_corrections()
         for position, node in enumerate(goal.objects):
-            self.check_cancel()
-            attempts, last_error = 0, ""
-            while attempts < max_attempts:
-                attempts += 1
+            excluded: list[tuple[float, float]] = []  # where objects the person rejected for this node lie
+            corrections = 0
+            while True:
                 self.check_cancel()
-                self.status("building", f"node {node.index}: looking for {' and '.join(node.concepts)}",
-                            node.index, count, node.concepts, attempts=attempts)
-                try:
-                    detections = [d for d in self.segment_with_retries("pick_camera")
-                                  if self.workcell.pick_area.contains(d.centroid.x, d.centroid.y, margin=-0.03)]
-                except ServiceCallError as error:
-                    last_error = str(error)
-                    continue
-                if not detections:
-                    last_error = "the pick area is empty"
-                    if attempts < max_attempts:
-                        # an empty view right after objects were put down can be a frame from
-                        # before they appeared: look again before concluding there is nothing
-                        time.sleep(1.0)
-                        continue
+                placed = self.build_node(goal, position, placed_task, placed_footprints, excluded)
+                if placed is None:
+                    return  # stopped; the status says why
+                if placed is SKIPPED:
                     break
-                if not node.concepts:
-                    last_error = "I do not know which object this node needs"
+                if not self.get_parameter("dialogue").value or not self.wait_for_correction():
                     break
-                try:
-                    known = self.known_concepts()
-                    need = node_need(node.concepts, known, self.facts)
-                    # the nodes still to come share the pick area's objects: this node's choice is
-                    # its part of the best assignment of objects to all of them (choose_object)
-                    later = [node_need(n.concepts, known, self.facts)
-                             for n in goal.objects[position + 1:] if n.concepts]
-                    asked = list(dict.fromkeys(c for n in [need, *later] for c in n.concepts_to_ask()))
-                    scores = self.classify(detections, asked)
-                except ServiceCallError as error:
-                    last_error = str(error)
-                    continue
-                by_id = {d.id: d for d in detections}
-                ids = [d.id for d in detections]
-                score_table = {d.id: s for d, s in zip(detections, scores)}
-
-                def score(candidates, concepts, table=score_table):
-                    return np.array([[table[i].get(c, 0.0) for c in concepts] for i in candidates])
-
-                # Physical objects already placed are gone from the pick area; ids are per view.
-                footprints = ({d.id: footprint_from_msg(d.footprint) for d in detections}
-                              if self.get_parameter("use_footprints").value else None)
-                choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value,
-                                       evidence=need.evidence, later=later, footprints=footprints, sizes=need.sizes)
-                if choice.detection_id is None:
-                    last_error = choice.message
-                    if attempts < max_attempts:
-                        # one view can mislead (an object half in shadow, a frame caught mid-update;
-                        # full study runs under load saw a kept node score 0.00 on every object
-                        # whose fresh memory scores the same objects 1.00): look again first
-                        self.get_logger().info(f"node {node.index}: {choice.message}; looking again")
-                        time.sleep(1.0)
-                        self.views_valid_after = self.get_clock().now()
-                        continue
+                if corrections >= int(self.get_parameter("max_corrections_per_node").value):
+                    self.status("building", f"node {node.index}: I have chosen again {corrections} times; I keep "
+                                "this one", node.index, count, node.concepts)
                     break
-                detection = by_id[choice.detection_id]
-                chosen_fp = footprint_from_msg(detection.footprint)
-                place_fp = node.footprint.with_size_of(chosen_fp)
-                ref = placed_task[node.reference]
-                from hiviscont.tasks.scene_graph import offset
-
-                ref_extents = (0.0, 0.0) if node.reference == 0 else placed_footprints[node.reference].task_extents(self.workcell)
-                ox, oy = offset(node.relation, ref_extents, place_fp.task_extents(self.workcell))
-                target_task = (ref[0] + ox, ref[1] + oy)
-                x, y = self.workcell.task_to_base(*target_task)
-                self.status("building", f"node {node.index}: {choice.message}; placing it {node.relation} of node "
-                            f"{node.reference}", node.index, count, node.concepts, choice.detection_id, attempts)
-                pick_pose = Pose()
-                pick_pose.position = Point(x=detection.centroid.x, y=detection.centroid.y, z=detection.centroid.z)
-                pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
-                pick_pose.orientation.z = math.sin(detection.footprint.yaw / 2)
-                request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(detection.footprint.yaw),
-                                            pick_footprint=detection.footprint, keep_heading=False,
-                                            place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
-                                            place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
-                try:
-                    result = call_service(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
-                except ServiceCallError as error:
-                    last_error = str(error)
-                    continue
-                finally:
-                    self.views_valid_after = self.get_clock().now()
-                if not result.success:
-                    if result.failure_reason == "no_object":
-                        last_error = (f"the object I chose ({choice.detection_id}) is no longer where I saw it; "
-                                      "looking again")
-                    else:
-                        last_error = f"pick and place failed ({result.failure_reason or 'unknown'}): {result.message}"
-                    self.status("building", f"node {node.index}: {last_error}", node.index, count, node.concepts,
-                                choice.detection_id, attempts)
-                    if result.failure_reason in ("unreachable", "invalid", "placement_blocked"):
-                        break
-                    continue
-                seen_at = self.perceive_placed(target_task)
-                if seen_at is None:
-                    self.status("failed", f"node {node.index}: the robot reports the object placed, but the task "
-                                f"camera does not see it within 3 cm of ({target_task[0]:.3f}, {target_task[1]:.3f}) "
-                                "in the task frame; the robot has stopped", node.index, count, node.concepts,
-                                choice.detection_id, attempts)
+                corrections += 1
+                if not self.put_back(node, placed, count):
                     return
-                placed_task[node.index] = seen_at
-                placed_footprints[node.index] = place_fp
-                used.add(choice.detection_id)
-                self.status("building", f"node {node.index} placed", node.index, count, node.concepts,
-                            choice.detection_id, attempts)
-                break
-            else:
-                self.status("failed", f"node {node.index}: gave up after {attempts} attempts: {last_error}; "
-                            "the robot has stopped", node.index, count, node.concepts, attempts=attempts)
-                return
-            if node.index not in placed_task:
-                self.status("failed", f"node {node.index}: {last_error}; the robot has stopped safely",
-                            node.index, count, node.concepts, attempts=attempts)
-                return
+                excluded.append(placed.source_xy)
+                del placed_task[node.index], placed_footprints[node.index]
         self.status("succeeded", f"built all {count} nodes", count, count)
+
+    def build_node(self, goal: SceneGraph, position: int, placed_task: dict[int, tuple[float, float]],
+                   placed_footprints: dict[int, Footprint], excluded: list[tuple[float, float]]):
+        """Build one node: a PlacedObject, SKIPPED (the person said so), or None (stopped, status said)."""
+        node, count = goal.objects[position], len(goal.objects)
+        max_attempts = int(self.get_parameter("max_attempts").value)
+        attempts, last_error = 0, ""
+        while attempts < max_attempts:
+            attempts += 1
+            self.check_cancel()
+            self.status("building", f"node {node.index}: looking for {' and '.join(node.concepts)}",
+                        node.index, count, node.concepts, attempts=attempts)
+            try:
+                detections = [d for d in self.segment_with_retries("pick_camera")
+                              if self.workcell.pick_area.contains(d.centroid.x, d.centroid.y, margin=-0.03)
+                              and not any(math.dist((d.centroid.x, d.centroid.y), spot) < EXCLUDED_RADIUS_M
+                                          for spot in excluded)]
+            except ServiceCallError as error:
+                last_error = str(error)
+                continue
+            if not detections:
+                last_error = "the pick area is empty" if not excluded else "no object is left that you have not rejected"
+                if attempts < max_attempts:
+                    # an empty view right after objects were put down can be a frame from
+                    # before they appeared: look again before concluding there is nothing
+                    time.sleep(1.0)
+                    continue
+                break
+            if not node.concepts:
+                last_error = "I do not know which object this node needs"
+                break
+            try:
+                known = self.known_concepts()
+                need = node_need(node.concepts, known, self.facts)
+                # the nodes still to come share the pick area's objects: this node's choice is
+                # its part of the best assignment of objects to all of them (choose_object)
+                later = [node_need(n.concepts, known, self.facts)
+                         for n in goal.objects[position + 1:] if n.concepts]
+                asked = list(dict.fromkeys(c for n in [need, *later] for c in n.concepts_to_ask()))
+                scores = self.classify(detections, asked)
+            except ServiceCallError as error:
+                last_error = str(error)
+                continue
+            by_id = {d.id: d for d in detections}
+            ids = [d.id for d in detections]
+            score_table = {d.id: s for d, s in zip(detections, scores)}
+
+            def score(candidates, concepts, table=score_table):
+                return np.array([[table[i].get(c, 0.0) for c in concepts] for i in candidates])
+
+            # Physical objects already placed are gone from the pick area; ids are per view.
+            footprints = ({d.id: footprint_from_msg(d.footprint) for d in detections}
+                          if self.get_parameter("use_footprints").value else None)
+            choice = choose_object(ids, node.concepts, score, threshold=self.get_parameter("choice_threshold").value,
+                                   evidence=need.evidence, later=later, footprints=footprints, sizes=need.sizes)
+            chosen_id, message = choice.detection_id, choice.message
+            if choice.detection_id is None and attempts < max_attempts:
+                last_error = choice.message
+                # one view can mislead (an object half in shadow, a frame caught mid-update;
+                # full study runs under load saw a kept node score 0.00 on every object
+                # whose fresh memory scores the same objects 1.00): look again first
+                self.get_logger().info(f"node {node.index}: {choice.message}; looking again")
+                time.sleep(1.0)
+                self.views_valid_after = self.get_clock().now()
+                continue
+            if self.get_parameter("dialogue").value:
+                decided = self.ask_which(node, count, detections, choice, score_table)
+                if decided is SKIPPED:
+                    self.status("building", f"node {node.index} skipped, as you said", node.index, count,
+                                node.concepts)
+                    ref = placed_task.get(node.reference, (0.0, 0.0))
+                    ref_fp = placed_footprints.get(node.reference)
+                    ref_extents = (0.0, 0.0) if ref_fp is None else ref_fp.task_extents(self.workcell)
+                    ox, oy = offset(node.relation, ref_extents, node.footprint.task_extents(self.workcell))
+                    placed_task[node.index] = (ref[0] + ox, ref[1] + oy)
+                    placed_footprints[node.index] = node.footprint
+                    return SKIPPED
+                if decided is not None:
+                    chosen_id, message = decided
+            if chosen_id is None:
+                last_error = message
+                break
+            detection = by_id[chosen_id]
+            chosen_fp = footprint_from_msg(detection.footprint)
+            place_fp = node.footprint.with_size_of(chosen_fp)
+            ref = placed_task[node.reference]
+            ref_extents = (0.0, 0.0) if node.reference == 0 else placed_footprints[node.reference].task_extents(self.workcell)
+            ox, oy = offset(node.relation, ref_extents, place_fp.task_extents(self.workcell))
+            target_task = (ref[0] + ox, ref[1] + oy)
+            x, y = self.workcell.task_to_base(*target_task)
+            self.status("building", f"node {node.index}: {message}; placing it {node.relation} of node "
+                        f"{node.reference}", node.index, count, node.concepts, chosen_id, attempts)
+            pick_pose = Pose()
+            pick_pose.position = Point(x=detection.centroid.x, y=detection.centroid.y, z=detection.centroid.z)
+            pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
+            pick_pose.orientation.z = math.sin(detection.footprint.yaw / 2)
+            request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(detection.footprint.yaw),
+                                        pick_footprint=detection.footprint, keep_heading=False,
+                                        place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
+                                        place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
+            try:
+                result = call_service(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
+            except ServiceCallError as error:
+                last_error = str(error)
+                continue
+            finally:
+                self.views_valid_after = self.get_clock().now()
+            if not result.success:
+                if result.failure_reason == "no_object":
+                    last_error = (f"the object I chose ({chosen_id}) is no longer where I saw it; "
+                                  "looking again")
+                else:
+                    last_error = f"pick and place failed ({result.failure_reason or 'unknown'}): {result.message}"
+                self.status("building", f"node {node.index}: {last_error}", node.index, count, node.concepts,
+                            chosen_id, attempts)
+                if result.failure_reason in ("unreachable", "invalid", "placement_blocked"):
+                    break
+                continue
+            seen_at = self.perceive_placed(target_task)
+            if seen_at is None:
+                self.status("failed", f"node {node.index}: the robot reports the object placed, but the task "
+                            f"camera does not see it within 3 cm of ({target_task[0]:.3f}, {target_task[1]:.3f}) "
+                            "in the task frame; the robot has stopped", node.index, count, node.concepts,
+                            chosen_id, attempts)
+                return None
+            placed_task[node.index] = seen_at
+            placed_footprints[node.index] = place_fp
+            self.status("building", f"node {node.index} placed", node.index, count, node.concepts,
+                        chosen_id, attempts)
+            return PlacedObject(chosen_id, (detection.centroid.x, detection.centroid.y), detection.footprint,
+                                seen_at, place_fp)
+        self.status("failed", f"node {node.index}: gave up after {attempts} attempts: {last_error}; "
+                    "the robot has stopped", node.index, count, node.concepts, attempts=attempts)
+        return None
 
 
 def main(args=None) -> None:

@@ -39,6 +39,9 @@ class Workcell:
     # The origin marker sits at the bottom-left of the task area so structures grow top-right.
     origin_marker_xy: tuple[float, float] = (0.36, 0.30)
     origin_marker_size_xy: tuple[float, float] = (0.02, 0.02)
+    # Where the person stands: beside the arm at the table's near edge, seeing the table as the
+    # task camera shows it (image top away from the robot); "nearest me" is measured from here.
+    person_xy: tuple[float, float] = (-0.05, 0.45)
 
     def task_to_base(self, x_task: float, y_task: float) -> tuple[float, float]:
         """Task-area 2-D frame (x right, y top in the task camera) -> base frame x, y."""

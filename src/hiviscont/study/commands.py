@@ -85,7 +85,7 @@ def _run_study(args: argparse.Namespace) -> int:
     config = StudyConfig(models=args.models, out_dir=out_dir,
                          timeouts=RunnerTimeouts(build_s=args.timeout, ready_s=args.ready_timeout),
                          real_time_factor=args.real_time_factor, memory_paths=memories,
-                         node_parameters=_node_parameters(args.param))
+                         node_parameters=_node_parameters(args.param), dialogue=args.dialogue == "on")
     started = time.monotonic()
     payload = run_study_live(entries, config)
     print()
@@ -234,6 +234,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--param", action="append", metavar="EXECUTABLE:NAME=VALUE",
                        help="an extra ROS parameter for one node, e.g. perception:max_stamp_skew_s=2.0")
     study.add_argument("--check-only", action="store_true", help="validate the sessions and stop")
+    study.add_argument("--dialogue", choices=("on", "off"), default="off",
+                       help="on: the robot asks when unsure and takes corrections, a scripted participant "
+                            "answers (sim_assets/study_repairs/FORMAT.md); off (default): the paper's protocol")
     study.set_defaults(handler=_run_study)
     if "train" in subparsers.choices:  # another area owns a `train` command; do not shadow it
         return

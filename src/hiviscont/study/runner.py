@@ -51,6 +51,7 @@ from hiviscont.study.session import (
     duplicate_ids,
     plan_session,
 )
+from hiviscont.study.participant import ScriptedParticipant
 from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
 
 TERMINAL_BUILD_STATES = ("succeeded", "failed", "cancelled", "refused")
@@ -83,6 +84,8 @@ class StudyGraph(Protocol):
     def request_build(self, text: str, timeout_s: float) -> BuildOutcome: ...
     def cancel_build(self) -> None: ...
     def goal_graph(self) -> dict | None: ...
+    # dialogue runs only: listener(kind, payload) for every question and build status
+    def listen(self, listener: Callable[[str, dict], None] | None) -> None: ...
 
 
 @dataclass(frozen=True)
@@ -107,16 +110,42 @@ class SessionRun:
     build: BuildOutcome | None = None
     phases_s: dict[str, float] = field(default_factory=dict)
     demonstration_repeats: int = 0
+    dialogue: list[dict] | None = None  # what the participant said, when the dialogue ran
+    questions: int = 0  # distinct questions the robot asked
 
 
 def _phase(log: Callable[[str], None], session_id: str, text: str) -> None:
     log(f"[{session_id}] {text}")
 
 
+def _participant_listener(graph: StudyGraph, participant: ScriptedParticipant, session_id: str,
+                          log: Callable[[str], None]) -> Callable[[str, dict], None]:
+    """The participant hearing the robot: it answers questions and corrects wrong placements."""
+
+    def listener(kind: str, payload: dict) -> None:
+        if kind == "question":
+            _phase(log, session_id, f"  robot asks ({payload['kind']}, node {payload['node_index']}): {payload['text']}")
+            reply = participant.answer(payload, graph.ground_truth())
+        elif kind == "status" and payload["node_index"] and payload["message"].endswith(" placed"):
+            reply = participant.after_placement(payload["node_index"], graph.ground_truth())
+        else:
+            return
+        if reply:
+            _phase(log, session_id, f"  participant: {reply!r}")
+            graph.say(reply)
+
+    return listener
+
+
 def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: RunnerTimeouts,
-                log: Callable[[str], None] = print, workcell: Workcell = DEFAULT_WORKCELL) -> SessionRun:
-    """Run one checked session through the graph and score it; never raises for graph failures."""
+                log: Callable[[str], None] = print, workcell: Workcell = DEFAULT_WORKCELL,
+                participant: ScriptedParticipant | None = None) -> SessionRun:
+    """Run one checked session through the graph and score it; never raises for graph failures.
+
+    With a participant (the dialogue on), it answers the robot's questions and corrects it."""
     session = plan.session
+    if participant is not None:
+        graph.listen(_participant_listener(graph, participant, session.id, log))
     started = time.monotonic()
     phases: dict[str, float] = {}
     error = ""
@@ -175,6 +204,8 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         graph.spawn(plan.inventory)
         time.sleep(timeouts.settle_s)
         reached_request = True
+        if participant is not None:
+            participant.watch(graph.ground_truth())
         _phase(log, session.id, f"request: {session.request_say!r} ({len(plan.inventory)} objects in the pick area)")
         build = graph.request_build(session.request_say, timeouts.build_s)
         goal = graph.goal_graph()
@@ -193,6 +224,9 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     except GraphError as failure:
         error = _join(error, str(failure))
         _phase(log, session.id, f"error: {failure}")
+    finally:
+        if participant is not None:
+            graph.listen(None)
 
     placed: list[PlacedObject] = []
     if reached_request:  # before the request the task area holds the demonstration, not a build
@@ -206,7 +240,11 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     record = record_from_score(score, error=error, wall_s=round(time.monotonic() - started, 2))
     _phase(log, session.id, f"{model}: {'SUCCESS' if record.success else 'failure'}, node accuracy "
            f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
-    return SessionRun(record, placed, scene_graph, goal, teach_message, build, phases, repeats)
+    run = SessionRun(record, placed, scene_graph, goal, teach_message, build, phases, repeats)
+    if participant is not None:
+        run.dialogue = [{"event": t.event, "node_index": t.node_index, "said": t.said} for t in participant.turns]
+        run.questions = participant.questions
+    return run
 
 
 def describe_build(goal: dict | None, build: BuildOutcome) -> list[str]:
@@ -364,6 +402,9 @@ class StudyConfig:
     memory_paths: dict[str, Path] = field(default_factory=dict)
     # Extra ROS parameters per executable, e.g. {"perception": {"max_stamp_skew_s": "2.0"}}.
     node_parameters: dict[str, dict[str, str]] = field(default_factory=dict)
+    # The repair dialogue: the task node asks and takes corrections, a scripted participant answers
+    # (the session's own, else one with the default phrasings).
+    dialogue: bool = False
 
 
 def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL):
@@ -389,8 +430,17 @@ def write_study_results(out_dir: Path, runs_by_model: dict[str, list[SessionRun]
     summaries = {model: summarise_model(items) for model, items in records.items()}
     tests = compare_models(records)
     table = markdown_table(summaries, tests)
+    def dialogue_summary(runs: list[SessionRun]) -> dict:
+        talked = [run for run in runs if run.dialogue is not None]
+        if not talked:
+            return {}
+        return {"questions_per_session": round(sum(r.questions for r in talked) / len(talked), 3),
+                "participant_turns_per_session": round(sum(len(r.dialogue) for r in talked) / len(talked), 3),
+                "corrections_per_session": round(sum(sum(t["event"] == "correction" for t in r.dialogue)
+                                                     for r in talked) / len(talked), 3)}
+
     payload = {
-        "models": {model: {**summaries[model],
+        "models": {model: {**summaries[model], **dialogue_summary(runs_by_model[model]),
                            "sessions": [_session_json(run) for run in runs_by_model[model]]}
                    for model in runs_by_model},
         "wilcoxon": tests,
@@ -411,6 +461,7 @@ def _session_json(run: SessionRun) -> dict:
             "wall_s": record.wall_s, "phases_s": run.phases_s,
             "demonstration_repeats": run.demonstration_repeats, "figure": record.figure,
             "teach_message": run.teach_message,
+            "questions": run.questions, "dialogue": run.dialogue,
             "build_state": run.build.state if run.build else None,
             "build_message": run.build.message if run.build else None,
             "scene_graph": run.scene_graph, "goal_graph": run.goal_graph,
@@ -464,7 +515,9 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
             try:
                 graph = graph_for_model(model, plan)
                 ready_s = time.monotonic() - preparing
-                run = run_session(graph, plan, model, config.timeouts, log, workcell)
+                participant = (ScriptedParticipant(plan.session, plan.session.participant, workcell)
+                               if config.dialogue else None)
+                run = run_session(graph, plan, model, config.timeouts, log, workcell, participant)
             except (GraphError, OSError) as failure:
                 log(f"[{plan.session.id}] could not prepare the graph: {failure}")
                 score = score_build(plan.session, [], workcell)
@@ -489,6 +542,11 @@ LIVE_NODES = (NodeSpec("hiviscont_perception", "perception", {"max_stamp_skew_s"
               NodeSpec("hiviscont_tasks", "task_node"))
 
 
+# The scripted participant answers at once; a question it leaves unanswered (turns used up)
+# should not hold the build for the node's default minute.
+DIALOGUE_ANSWER_TIMEOUT_S = 15.0
+
+
 def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Callable[[str], None] = print,
                    workcell: Workcell = DEFAULT_WORKCELL) -> dict:
     """The study through the real graph: nodes via `ros2 run`, the runner as an rclpy client.
@@ -508,9 +566,13 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
                                 + " (run `hiviscont train --domain house --split study`)")
     processes = GraphProcesses(config.out_dir / "logs")
 
+    dialogue = {"task_node": {"dialogue": "true" if config.dialogue else "false",
+                              "answer_timeout_s": repr(DIALOGUE_ANSWER_TIMEOUT_S)}}
+
     def with_parameters(spec: NodeSpec) -> NodeSpec:
         return NodeSpec(spec.package, spec.executable,
-                        {**spec.parameters, **config.node_parameters.get(spec.executable, {})})
+                        {**spec.parameters, **dialogue.get(spec.executable, {}),
+                         **config.node_parameters.get(spec.executable, {})})
 
     processes.start(with_parameters(NodeSpec("hiviscont_robot", "sim_robot",
                                              {"real_time_factor": repr(float(config.real_time_factor))})))

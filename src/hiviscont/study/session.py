@@ -84,6 +84,31 @@ class TeachSpec:
     say: str
 
 
+# What the scripted participant of a dialogue session says (sim_assets/study_repairs/FORMAT.md);
+# {colour}, {object} and {place} are filled in.
+DEFAULT_PHRASINGS: dict[str, str] = {
+    "colour": "the {colour} one",
+    "object": "the {object}",
+    "place": "the {object} {place}",
+    "any": "any of them",
+    "skip": "skip it",
+    "yes": "yes",
+    "no": "no",
+    "reject": "no, not that one",
+}
+PHRASING_FIELDS: dict[str, set[str]] = {"colour": {"colour"}, "object": {"object"}, "place": {"object", "place"}}
+
+
+@dataclass(frozen=True)
+class ParticipantSpec:
+    """The scripted participant: how many sentences it may say beyond the request, its phrasings,
+    and how it describes a demonstrated object the robot asks to be taught (node -> description)."""
+
+    max_turns: int = 4
+    say: dict[str, str] = field(default_factory=lambda: dict(DEFAULT_PHRASINGS))
+    describe: dict[int, str] = field(default_factory=dict)
+
+
 @dataclass(frozen=True)
 class Session:
     id: str
@@ -95,6 +120,12 @@ class Session:
     inventory: tuple[str, ...]
     expected: tuple[str, ...]
     source: str = ""
+    participant: ParticipantSpec | None = None  # dialogue sessions only
+
+    @property
+    def repair(self) -> bool:
+        """A session written for the dialogue: its request may be ambiguous on purpose."""
+        return self.participant is not None
 
     @property
     def node_count(self) -> int:
@@ -237,7 +268,42 @@ def parse_session(entry: dict, source: str = "") -> Session:
         inventory=_leaf_list(_require(entry, "inventory", where), f"{where}.inventory"),
         expected=_leaf_list(_require(entry, "expected", where), f"{where}.expected"),
         source=source,
+        participant=_participant(entry.get("participant"), f"{where}.participant"),
     )
+
+
+def _participant(raw, where: str) -> ParticipantSpec | None:
+    if raw is None:
+        return None
+    if not isinstance(raw, dict):
+        raise SessionFormatError(f"{where}: expected a mapping (max_turns, say, describe)")
+    unknown = sorted(set(raw) - {"max_turns", "say", "describe"})
+    if unknown:
+        raise SessionFormatError(f"{where}: unknown keys {unknown} (max_turns, say, describe)")
+    turns = raw.get("max_turns", 4)
+    if isinstance(turns, bool) or not isinstance(turns, int) or not 0 <= turns <= 20:
+        raise SessionFormatError(f"{where}.max_turns: expected an integer 0..20, got {turns!r}")
+    say = dict(DEFAULT_PHRASINGS)
+    for key, text in (raw.get("say") or {}).items():
+        if key not in DEFAULT_PHRASINGS:
+            raise SessionFormatError(f"{where}.say: unknown phrasing {key!r} (one of {', '.join(DEFAULT_PHRASINGS)})")
+        text = _text(text, f"{where}.say.{key}")
+        needed = PHRASING_FIELDS.get(key, set())
+        for name in needed:
+            if "{" + name + "}" not in text:
+                raise SessionFormatError(f"{where}.say.{key}: must contain {{{name}}}")
+        try:
+            text.format(**{name: "x" for name in needed})
+        except (KeyError, IndexError, ValueError) as error:
+            raise SessionFormatError(f"{where}.say.{key}: only {sorted(needed) or 'no'} fields may be used "
+                                     f"({error})") from None
+        say[key] = text
+    describe = {}
+    for node, text in (raw.get("describe") or {}).items():
+        if isinstance(node, bool) or not isinstance(node, int):
+            raise SessionFormatError(f"{where}.describe: keys are demonstration node numbers, got {node!r}")
+        describe[node] = _text(text, f"{where}.describe.{node}")
+    return ParticipantSpec(max_turns=turns, say=say, describe=describe)
 
 
 def load_session_entries(paths: list[Path | str]) -> list[LoadedSession]:
@@ -491,7 +557,8 @@ def check_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> Se
         if not workcell.task_area.contains(bx, by):
             warnings.append(f"node {node.index} lies outside the task area (task frame "
                             f"{node.x:.3f}, {node.y:.3f} m)")
-    problems.extend(request_ambiguities(session))
+    # a dialogue session is ambiguous on purpose: the participant settles it when asked
+    (warnings if session.repair else problems).extend(request_ambiguities(session))
     try:
         inventory_layout(session, workcell)
     except ValueError as error:

@@ -83,23 +83,33 @@ def unknown_leaf_message(node_index: int, leaf: str, known: Sequence[str], facts
             f"{' and '.join(substitutes)}; teach {leaf} (/concepts/teach) to have it by name")
 
 
+ChangeConfirmer = Callable[[SceneNode, NodePrediction, list[str]], "bool | None"]
+"""(node, prediction, the concepts a change would ask for) -> changed, or None to keep the classifier's word."""
+
+
 def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifierLike,
-                     facts: DomainFacts, known: Sequence[str] | None = None) -> SceneGraph:
+                     facts: DomainFacts, known: Sequence[str] | None = None,
+                     confirm: ChangeConfirmer | None = None) -> SceneGraph:
     """Goal graph: the demonstration's structure with each node's concepts for the request.
 
     known: the concepts the memory holds; a kept node whose demonstrated leaf is not among them
-    asks for the known concepts that leaf satisfies (known_substitutes) instead."""
+    asks for the known concepts that leaf satisfies (known_substitutes) instead.
+    confirm: asked for every node whose change would ask for new concepts (the dialogue asks the
+    person when the classifier is unsure); its answer overrides the classifier's."""
     goal = copy.deepcopy(graph)
     goal.kind, goal.request = "goal", request
     objects = goal.objects
     predictions = classifier.predict([node_context(n) for n in objects], request) if objects else []
     for node, prediction in zip(objects, predictions):
-        concepts = concepts_of_prediction(prediction, facts) if prediction.changed else []
-        concepts = concepts_for_shape_only(prediction, node, facts) or concepts
+        concepts = concepts_for_shape_only(prediction, node, facts) or concepts_of_prediction(prediction, facts)
         # A "change" the demonstrated object already satisfies is no change (a green roof asked of
         # a green roof): keep the demonstrated object's concept.
         satisfied = bool(node.object_type) and set(concepts) <= _concepts_of(facts, node.object_type)
-        if prediction.changed and concepts and not satisfied:
+        changed = prediction.changed
+        if confirm is not None and concepts and not satisfied:
+            answer = confirm(node, prediction, concepts)
+            changed = changed if answer is None else answer
+        if changed and concepts and not satisfied:
             node.changed, node.concepts = True, concepts
         else:
             substitutes = known_substitutes(node.object_type, known, facts) if known is not None else []
@@ -121,6 +131,8 @@ class ObjectChoice:
     detection_id: str | None
     probability: float
     message: str
+    # qualified candidates best first with joint x agreement (when none qualifies: every candidate by joint)
+    ranking: tuple[tuple[str, float], ...] = ()
 
 
 @dataclass(frozen=True)
@@ -243,8 +255,10 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
     qualified = [k for k in range(len(candidates)) if joint[k] >= threshold]
     if not qualified:
         best = int(np.argmax(joint))
+        ranking = tuple((candidates[k], float(joint[k])) for k in np.argsort(-joint, kind="stable"))
         return ObjectChoice(None, float(joint[best]),
-                            f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})")
+                            f"no object in the pick area looks {wanted} (best {joint[best]:.2f} < {threshold:.2f})",
+                            ranking)
     order = sorted(qualified, key=lambda k: (joint[k] * agreement[k], joint[k]), reverse=True)
     planned = _plan_choice(candidates, [need, *later], score, threshold, footprints) if later else None
     note = ""
@@ -256,7 +270,8 @@ def choose_object(detection_ids: Sequence[str], concepts: Sequence[str], score: 
     described = [f"{candidates[k]} p={joint[k]:.2f}" + (f" agreement {agreement[k]:.2f}" if extra else "")
                  for k in order[:2]]
     message = f"chose {candidates[best]} as {wanted} ({described[0]}" + (f"; next {described[1]}" if len(order) > 1 else "")
-    return ObjectChoice(candidates[best], float(joint[best]), message + note + ")")
+    ranking = tuple((candidates[k], float(joint[k] * agreement[k])) for k in order)
+    return ObjectChoice(candidates[best], float(joint[best]), message + note + ")", ranking)
 
 
 def leaf_evidence(concepts: Sequence[str], known: Sequence[str], facts: DomainFacts) -> LeafEvidence:
