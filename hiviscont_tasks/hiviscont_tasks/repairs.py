@@ -15,7 +15,7 @@ from hiviscont_msgs.srv import PickPlace, TeachConcept
 
 from hiviscont.language.vocabulary import words
 from hiviscont.tasks.dialogue import (Candidate, close_call, correction_kind, describe, resolve_selection,
-                                      unsure_change)
+                                      shape_of_footprint, unsure_change)
 from hiviscont.tasks.scene_graph import Footprint
 from hiviscont_tasks.asking import NO_ANSWER, Accept, Rephrase
 from hiviscont_tasks.conversions import footprint_from_msg
@@ -68,6 +68,22 @@ class RepairsMixin:
             return True
         except queue.Empty:
             return False
+
+    def remember_rejection(self, node, placed: PlacedObject) -> None:
+        """A rejected object's shape (measured) is avoided for nodes needing the same, this build."""
+        shape = shape_of_footprint(footprint_from_msg(placed.source_footprint), self.facts)
+        if shape:
+            self.rejected_shapes.setdefault(tuple(node.concepts), set()).add(shape)
+
+    def without_rejected_shapes(self, node, detections):
+        """The detections less those shaped like objects the person rejected for such a node
+        (all of them when nothing else is left)."""
+        rejected = self.rejected_shapes.get(tuple(node.concepts))
+        if not rejected:
+            return detections
+        kept = [d for d in detections
+                if shape_of_footprint(footprint_from_msg(d.footprint), self.facts) not in rejected]
+        return kept or detections
 
     def put_back(self, node, placed: PlacedObject, count: int) -> bool:
         """Take a rejected object from the structure back to where it was picked."""
@@ -169,6 +185,13 @@ class RepairsMixin:
             self.get_logger().info(f"cannot describe the objects to ask about them: {error}")
             return None
         by_id = {c.id: c for c in candidates}
+        remembered = self.answer_for.get(tuple(node.concepts))
+        if remembered is not None:  # the person already said which kind, for a node needing the same
+            selection = resolve_selection(remembered, candidates, self.facts, (), self.workcell)
+            looks = {describe(by_id[i], (), self.facts) for i in selection.ids}
+            if selection.ids and len(looks) == 1:
+                best = next((i for i, _ in ranking if i in selection.ids), selection.ids[0])
+                return (best, f"chose {best}: {selection.reason}, as you said before")
         offered_candidates = [by_id[i] for i in offered]
         choices = [describe(c, offered_candidates, self.facts) for c in offered_candidates]
         names = [describe(c, (), self.facts) for c in offered_candidates]
@@ -197,6 +220,8 @@ class RepairsMixin:
                 except ServiceCallError as error:
                     return Rephrase(f"I could not look at the objects again ({error}); which one: {listed}?")
                 selection = resolve_selection(answer, pool, self.facts, offered, self.workcell)
+                if selection.ids and answer.ordinal is None and not answer.position:
+                    self.answer_for[tuple(node.concepts)] = answer  # a kind of object, not one object
                 if len(selection.ids) == 1:
                     return Accept((selection.ids[0], f"chose {selection.ids[0]}: {selection.reason}, as you said"))
                 if not selection.ids:

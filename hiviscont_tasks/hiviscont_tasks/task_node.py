@@ -103,6 +103,8 @@ class TaskNode(RepairsMixin, Node):
         self.asker = QuestionAsker(self, self.question_pub, self.facts,
                                    lambda state, text, index: self.status(state, text, node_index=index))
         self.corrections: queue.Queue = queue.Queue(maxsize=4)
+        self.answer_for: dict = {}  # a build's node concepts -> the person's answer about which kind of object
+        self.rejected_shapes: dict = {}  # a build's node concepts -> shapes the person rejected for them
         self.create_subscription(String, "/utterance", self.on_utterance, 10, callback_group=self.group)
         self.create_service(Trigger, "/task/start_demonstration", self.on_start_demonstration, callback_group=self.group)
         self.create_service(Trigger, "/task/restart_demonstration", self.on_restart_demonstration,
@@ -506,6 +508,8 @@ class TaskNode(RepairsMixin, Node):
         placed_task: dict[int, tuple[float, float]] = {0: (0.0, 0.0)}
         placed_footprints: dict[int, Footprint] = {}
         self.drain_corrections()
+        self.answer_for = {}
+        self.rejected_shapes = {}
         for position, node in enumerate(goal.objects):
             excluded: list[tuple[float, float]] = []  # where objects the person rejected for this node lie
             corrections = 0
@@ -526,6 +530,7 @@ class TaskNode(RepairsMixin, Node):
                 if not self.put_back(node, placed, count):
                     return
                 excluded.append(placed.source_xy)
+                self.remember_rejection(node, placed)
                 del placed_task[node.index], placed_footprints[node.index]
         self.status("succeeded", f"built all {count} nodes", count, count)
 
@@ -559,6 +564,7 @@ class TaskNode(RepairsMixin, Node):
             if not node.concepts:
                 last_error = "I do not know which object this node needs"
                 break
+            detections = self.without_rejected_shapes(node, detections)
             try:
                 known = self.known_concepts()
                 need = node_need(node.concepts, known, self.facts)

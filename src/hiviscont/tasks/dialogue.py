@@ -157,9 +157,14 @@ def _colour_of(candidate: Candidate, facts: DomainFacts) -> str | None:
     return max(colours, key=colours.get) if colours else None
 
 
-def _shape_of(candidate: Candidate, facts: DomainFacts) -> str | None:
-    fits = [s for s, size in facts.shape_sizes.items() if footprint_fits_shape(candidate.footprint, size)]
+def shape_of_footprint(footprint: Footprint, facts: DomainFacts) -> str | None:
+    """The one shape whose nominal size the footprint fits (None: none, or several alike)."""
+    fits = [s for s, size in facts.shape_sizes.items() if footprint_fits_shape(footprint, size)]
     return fits[0] if len(fits) == 1 else None
+
+
+def _shape_of(candidate: Candidate, facts: DomainFacts) -> str | None:
+    return shape_of_footprint(candidate.footprint, facts)
 
 
 def _relative_place(candidate: Candidate, others: Sequence[Candidate]) -> str:
