@@ -331,7 +331,11 @@ class RosStudyGraph:
         deadline = time.monotonic() + timeout_s
         with self._lock:
             while True:
-                terminal = [s for s in self._statuses if s["state"] in TERMINAL_BUILD_STATES]
+                # a refusal ends the wait only before the build started (a sentence refused
+                # during it leaves the build running)
+                started = any(s["state"] in ("planning", "building") for s in self._statuses)
+                terminal = [s for s in self._statuses if s["state"] in TERMINAL_BUILD_STATES
+                            and not (started and s["state"] == "refused")]
                 if terminal:
                     return BuildOutcome(terminal[-1]["state"], terminal[-1]["message"], list(self._statuses))
                 left = deadline - time.monotonic()

@@ -261,7 +261,8 @@ class TaskNode(RepairsMixin, Node):
             self.record_demonstration_step(text)
             return
         if mode == BUILDING:
-            self.status("refused", f"I am still building; cancel the current build before asking again ({text!r} ignored)")
+            # not "refused": that would read as the end of the build to whoever waits for it
+            self.status("building", f"I am still building; cancel the current build before asking again ({text!r} ignored)")
             return
         self.start_build(text)
 

@@ -39,7 +39,8 @@ def test_a_whole_build_reads_no_simulator_truth(start_node, tmp_path):
              start_node("hiviscont_perception", "perception", "--ros-args", "-p", "max_stamp_skew_s:=5.0"),
              # a tiny memory ranks objects poorly: choose the best one whatever its score, since
              # this test is about what the robot reads, not about what it recognises
-             start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "choice_threshold:=0.0"),
+             start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "choice_threshold:=0.0",
+                        "-p", "dialogue:=false"),
              start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
                         "-p", "model:=hull")]
     logs = lambda: "\n".join(n.output()[-3000:] for n in nodes)  # noqa: E731

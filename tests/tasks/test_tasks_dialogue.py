@@ -28,7 +28,8 @@ def scene() -> list[Candidate]:
     ("just skip it", "skip", True), ("STOP!", "stop", True), ("the second one", "ordinal", 1),
     ("the one nearest me", "position", "nearest_person"), ("the top left one", "position", "top_left"),
     ("the green one", "concepts", ("green",)), ("the yellow curve block", "concepts", ("yellow", "yellow_curve_block")),
-    ("the flat square", "shape", "square_tile"),
+    ("the flat square", "shape", "square_tile"), ("the red square tiles, not the cubes", "shape", "square_tile"),
+    ("no, the green one", "concepts", ("green",)),
 ])
 def test_answers_are_read(text, field, value):
     assert getattr(parse_answer(text, FACTS), field) == value
@@ -39,7 +40,7 @@ def test_nonsense_selects_nothing_and_says_nothing():
     assert not (answer.selects or answer.yes or answer.no or answer.any or answer.skip or answer.stop)
 
 
-@pytest.mark.parametrize("text, kind", [("no, not that one", "reject"), ("wrong one!", "reject"),
+@pytest.mark.parametrize("text, kind", [("no, not that one", "reject"), ("wrong one!", "reject"), ("no no, put that back", "reject"),
                                         ("stop", "stop"), ("make the roof blue instead", "revise"),
                                         ("build a house", None)])
 def test_corrections_are_recognised(text, kind):

@@ -37,7 +37,10 @@ _SKIP = ("skip", "skip it", "leave it out", "leave that out", "never mind", "nev
          "leave this one out", "drop it")
 _STOP = ("stop", "halt", "abort", "freeze", "stop it", "cancel")
 _REJECT = ("not that one", "wrong one", "wrong", "not this one", "the other one", "not the one", "that's not it",
-           "thats not it", "that is not it", "put it back", "incorrect", "not right", "mistake")
+           "thats not it", "that is not it", "put it back", "put that back", "take it back", "take that back",
+           "take it away", "not what i wanted", "not what i meant", "incorrect", "not right", "mistake")
+# what follows one of these in an answer is what the person does not want ("the tiles, not the cubes")
+_NEGATIONS = ("not", "no", "nor", "except", "without", "never")
 _REVISE = ("instead", "rather", "actually make", "change the", "swap the", "replace the")
 
 # phrase -> position word; longest first so "top left" beats "top"
@@ -98,6 +101,10 @@ def parse_answer(text: str, facts: DomainFacts) -> Answer:
             break
     ordinal = next((_ORDINALS[t] for t in flat.split() if t in _ORDINALS), None)
     _, mentions = lexicon(facts).find(flat.split())
+    negated_from = next((i for i, t in enumerate(flat.split()) if t in _NEGATIONS
+                         and any(m.end <= i for m in mentions)), None)
+    if negated_from is not None:
+        mentions = [m for m in mentions if m.start < negated_from]
     concepts: list[str] = []
     shape = None
     for mention in mentions:
