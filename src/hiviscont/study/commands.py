@@ -7,6 +7,7 @@ import importlib
 import json
 import os
 import shutil
+import signal
 import sys
 import time
 from pathlib import Path
@@ -87,6 +88,8 @@ def _run_study(args: argparse.Namespace) -> int:
                          real_time_factor=args.real_time_factor, memory_paths=memories,
                          node_parameters=_node_parameters(args.param), dialogue=args.dialogue == "on")
     started = time.monotonic()
+    # SIGTERM (kill, a CI timeout) unwinds like Ctrl-C, so the nodes the study started are stopped
+    signal.signal(signal.SIGTERM, lambda _signum, _frame: sys.exit(143))
     payload = run_study_live(entries, config)
     print()
     print(payload["table_markdown"])
