@@ -8,6 +8,8 @@ from __future__ import annotations
 
 import math
 import queue
+import threading
+import time
 from dataclasses import dataclass
 
 from geometry_msgs.msg import Point, Pose
@@ -21,7 +23,12 @@ from hiviscont_tasks.asking import NO_ANSWER, Accept, Rephrase
 from hiviscont_tasks.conversions import footprint_from_msg
 from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
+class BuildCancelled(RuntimeError):
+    """The person (or /task/cancel_build) stopped the build."""
+
+
 SKIPPED = object()  # the person said to leave a node out
+LATE_CORRECTION = object()  # "not that one" heard while the next node was being chosen
 EXCLUDED_RADIUS_M = 0.02  # a detection this close to where a rejected object was put back is that object
 MAX_OFFERED = 3  # objects a "which" question names
 
@@ -35,7 +42,75 @@ class PlacedObject:
     footprint: Footprint  # as placed
 
 
+@dataclass
+class BuiltStructure:
+    """What the last finished build put where: its goal, the object of every built node, and
+    the positions (task frame) and footprints later nodes are placed against."""
+    goal: object  # SceneGraph
+    placements: dict  # node index -> PlacedObject
+    placed_task: dict
+    placed_footprints: dict
+
+
 class RepairsMixin:
+    # --- "make the roof blue instead": changing a finished build ------------------------------
+    def start_revision(self, text: str) -> None:
+        transition = self.modes.start_build()
+        if not transition.accepted:
+            self.status("refused", f"{transition.message} ({text!r} ignored)")
+            return
+        self.cancel_event.clear()
+        self.views_valid_after = self.get_clock().now()
+        self.build_thread = threading.Thread(target=self.revise, args=(text,), daemon=True)
+        self.build_thread.start()
+
+    def revise(self, text: str) -> None:
+        """Take down the nodes the sentence changes and build them again; the rest stays."""
+        from hiviscont.tasks.goals import infer_goal_graph, revise_goal
+        from hiviscont.tasks.scene_graph import SceneGraph
+        from hiviscont_tasks.conversions import scene_graph_to_msg
+
+        built = self.last_build
+        try:
+            self.status("planning", f"changing the finished build: {text!r}", node_count=len(built.goal.objects))
+            with self.lock:
+                demonstration = self.graph
+            revision = infer_goal_graph(demonstration, text, self.load_classifier(), self.facts, self.known_concepts())
+            goal, redo = revise_goal(built.goal, revision)
+            if not redo:
+                self.status("succeeded", f"nothing to change for {text!r}: every node already is what it asks for")
+                return
+            self.goal_pub.publish(scene_graph_to_msg(goal, self.get_clock().now().to_msg(), self.workcell))
+            nodes = {n.index: n for n in goal.objects}
+            placed_task, placed_footprints = dict(built.placed_task), dict(built.placed_footprints)
+            for index in reversed(redo):  # the last placed first: nothing rests against it
+                placed = built.placements.get(index)
+                if placed is not None:
+                    self.check_cancel()
+                    if not self.put_back(nodes[index], placed, len(redo)):
+                        return
+                    del built.placements[index]
+            subgoal = SceneGraph(nodes=[goal.nodes[0], *(nodes[i] for i in redo)], kind="goal", request=goal.request)
+            for position, index in enumerate(redo):
+                self.check_cancel()
+                placed = self.build_node(subgoal, position, placed_task, placed_footprints, [])
+                if placed is None:
+                    return
+                if placed is not SKIPPED:
+                    built.placements[index] = placed
+            self.last_build = BuiltStructure(goal, built.placements, placed_task, placed_footprints)
+            self.status("succeeded", f"changed node(s) {', '.join(map(str, redo))} for {text!r}",
+                        len(redo), len(redo))
+        except BuildCancelled:
+            self.status("cancelled", "change cancelled; the robot has stopped")
+        except ServiceCallError as error:
+            self.status("failed", f"could not change the build: {error}")
+        except Exception as error:  # a bug must not leave the node stuck in "building"
+            self.get_logger().error(f"revision crashed: {error!r}")
+            self.status("failed", f"change stopped by an internal error: {error}")
+        finally:
+            self.modes.build_ended()
+
     # --- corrections heard while building --------------------------------------------------
     def take_correction(self, text: str) -> bool:
         """A sentence said during a build: "stop" cancels (always); with the dialogue on, "not that
@@ -61,10 +136,26 @@ class RepairsMixin:
             except queue.Empty:
                 return
 
+    def _window_left(self) -> float:
+        if self.last_placed_at is None:
+            return 0.0
+        return self.last_placed_at + float(self.get_parameter("correction_window_s").value) - time.monotonic()
+
     def wait_for_correction(self) -> bool:
-        """True when the person rejects the object just placed within the correction window."""
+        """True when the person rejects the object placed last before its correction window ends."""
         try:
-            self.corrections.get(timeout=float(self.get_parameter("correction_window_s").value))
+            self.corrections.get(timeout=max(0.0, self._window_left()))
+            return True
+        except queue.Empty:
+            return False
+
+    def correction_heard(self) -> bool:
+        """Before the next pick: the last placement's window is waited out, then any correction taken."""
+        left = self._window_left()
+        if left > 0:
+            time.sleep(left)
+        try:
+            self.corrections.get_nowait()
             return True
         except queue.Empty:
             return False

@@ -70,7 +70,10 @@ class RosStudyGraph:
 
         self._rclpy = rclpy
         self._context = Context()
-        rclpy.init(context=self._context)
+        from rclpy.signals import SignalHandlerOptions
+
+        # the study's own handlers stop its nodes on Ctrl-C and SIGTERM; rclpy's would swallow them
+        rclpy.init(context=self._context, signal_handler_options=SignalHandlerOptions.NO)
         self._node = rclpy.create_node(node_name, context=self._context)
         group = ReentrantCallbackGroup()
         self._clients = {

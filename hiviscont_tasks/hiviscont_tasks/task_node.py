@@ -43,18 +43,16 @@ from hiviscont.language.requests import demonstration_command, is_intelligible_r
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.language.commands import default_classifier_dir
 from hiviscont.tasks.demonstration import TaskDetection, record_step
+from hiviscont.tasks.dialogue import correction_kind
 from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need, unknown_leaf_message
 from hiviscont.tasks.modes import BUILDING, DEMONSTRATING, TaskModes
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph, offset
 from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.asking import QuestionAsker
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
-from hiviscont_tasks.repairs import EXCLUDED_RADIUS_M, SKIPPED, PlacedObject, RepairsMixin
+from hiviscont_tasks.repairs import (EXCLUDED_RADIUS_M, LATE_CORRECTION, SKIPPED, BuildCancelled, BuiltStructure,
+                                     PlacedObject, RepairsMixin)
 from hiviscont_tasks.service_calls import ServiceCallError, call_service
-
-
-class BuildCancelled(RuntimeError):
-    pass
 
 
 class TaskNode(RepairsMixin, Node):
@@ -89,7 +87,9 @@ class TaskNode(RepairsMixin, Node):
         self.declare_parameter("change_margin", 0.15)  # ask when P(node changes) is within this of 0.5
         self.declare_parameter("answer_timeout_s", 60.0)
         self.declare_parameter("max_rephrasings", 2)
-        self.declare_parameter("correction_window_s", 1.5)  # after a placement, time to say "not that one"
+        # time to say "not that one" after a placement: the next pick waits this long after it, the
+        # end of the build as well (a person needs a second or two to see and say it)
+        self.declare_parameter("correction_window_s", 2.5)
         self.declare_parameter("max_corrections_per_node", 2)
         self.facts = DomainFacts.load(self.get_parameter("domain").value)
         self.workcell = DEFAULT_WORKCELL
@@ -105,6 +105,8 @@ class TaskNode(RepairsMixin, Node):
         self.corrections: queue.Queue = queue.Queue(maxsize=4)
         self.answer_for: dict = {}  # a build's node concepts -> the person's answer about which kind of object
         self.rejected_shapes: dict = {}  # a build's node concepts -> shapes the person rejected for them
+        self.last_build = None  # BuiltStructure of the last build that finished, for "... instead"
+        self.last_placed_at = None  # time.monotonic() when the last object of this build went down
         self.create_subscription(String, "/utterance", self.on_utterance, 10, callback_group=self.group)
         self.create_service(Trigger, "/task/start_demonstration", self.on_start_demonstration, callback_group=self.group)
         self.create_service(Trigger, "/task/restart_demonstration", self.on_restart_demonstration,
@@ -180,6 +182,7 @@ class TaskNode(RepairsMixin, Node):
         with self.lock:
             self.graph = SceneGraph.with_origin()
             self.demonstrated = False
+            self.last_build = None  # a new structure: nothing built from it yet to change
         self.publish_graph()
         self.status("demonstrating", f"{what}: place one object at a time and describe it")
         response.success, response.message = True, f"{what}; node 0 is the origin marker"
@@ -259,6 +262,10 @@ class TaskNode(RepairsMixin, Node):
                 self.status("demonstrating", f"{text!r} was said during an earlier demonstration; not recorded")
                 return
             self.record_demonstration_step(text)
+            return
+        if mode != BUILDING and self.get_parameter("dialogue").value and correction_kind(text) == "revise" \
+                and self.last_build is not None:
+            self.start_revision(text)
             return
         if mode == BUILDING:
             # not "refused": that would read as the end of the build to whoever waits for it
@@ -509,30 +516,54 @@ class TaskNode(RepairsMixin, Node):
         placed_task: dict[int, tuple[float, float]] = {0: (0.0, 0.0)}
         placed_footprints: dict[int, Footprint] = {}
         self.drain_corrections()
-        self.answer_for = {}
-        self.rejected_shapes = {}
-        for position, node in enumerate(goal.objects):
-            excluded: list[tuple[float, float]] = []  # where objects the person rejected for this node lie
-            corrections = 0
-            while True:
+        self.answer_for, self.rejected_shapes, self.last_build = {}, {}, None
+        self.last_placed_at = None
+        placements: dict[int, PlacedObject] = {}
+        placed_order: list[int] = []  # positions, in the order their objects went down
+        excluded: dict[int, list[tuple[float, float]]] = {n.index: [] for n in goal.objects}
+        corrections: dict[int, int] = {n.index: 0 for n in goal.objects}
+        dialogue = bool(self.get_parameter("dialogue").value)
+        position = 0
+        while True:
+            if position < count:
                 self.check_cancel()
-                placed = self.build_node(goal, position, placed_task, placed_footprints, excluded)
+                node = goal.objects[position]
+                placed = self.build_node(goal, position, placed_task, placed_footprints, excluded[node.index])
                 if placed is None:
                     return  # stopped; the status says why
                 if placed is SKIPPED:
+                    position += 1
+                    continue
+                if placed is not LATE_CORRECTION:
+                    placements[node.index] = placed
+                    placed_order.append(position)
+                    position += 1
+                    continue
+            elif not dialogue or not self.wait_for_correction():
+                break  # the last node stood through the correction window
+            # "not that one": about the object placed last
+            if not placed_order:  # nothing placed yet that it could be about
+                if position >= count:
                     break
-                if not self.get_parameter("dialogue").value or not self.wait_for_correction():
+                continue
+            back = placed_order.pop()
+            node = goal.objects[back]
+            if corrections[node.index] >= int(self.get_parameter("max_corrections_per_node").value):
+                self.status("building", f"node {node.index}: I have chosen again {corrections[node.index]} times; "
+                            "I keep this one", node.index, count, node.concepts)
+                placed_order.append(back)
+                if position >= count:
                     break
-                if corrections >= int(self.get_parameter("max_corrections_per_node").value):
-                    self.status("building", f"node {node.index}: I have chosen again {corrections} times; I keep "
-                                "this one", node.index, count, node.concepts)
-                    break
-                corrections += 1
-                if not self.put_back(node, placed, count):
-                    return
-                excluded.append(placed.source_xy)
-                self.remember_rejection(node, placed)
-                del placed_task[node.index], placed_footprints[node.index]
+                continue
+            corrections[node.index] += 1
+            wrong = placements.pop(node.index)
+            if not self.put_back(node, wrong, count):
+                return
+            excluded[node.index].append(wrong.source_xy)
+            self.remember_rejection(node, wrong)
+            del placed_task[node.index], placed_footprints[node.index]
+            position = back
+        self.last_build = BuiltStructure(goal, placements, placed_task, placed_footprints)
         self.status("succeeded", f"built all {count} nodes", count, count)
 
     def build_node(self, goal: SceneGraph, position: int, placed_task: dict[int, tuple[float, float]],
@@ -627,6 +658,8 @@ class TaskNode(RepairsMixin, Node):
             x, y = self.workcell.task_to_base(*target_task)
             self.status("building", f"node {node.index}: {message}; placing it {node.relation} of node "
                         f"{node.reference}", node.index, count, node.concepts, chosen_id, attempts)
+            if self.get_parameter("dialogue").value and self.correction_heard():
+                return LATE_CORRECTION  # about the node placed before this one, which must come back first
             pick_pose = Pose()
             pick_pose.position = Point(x=detection.centroid.x, y=detection.centroid.y, z=detection.centroid.z)
             pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
@@ -662,6 +695,7 @@ class TaskNode(RepairsMixin, Node):
                 return None
             placed_task[node.index] = seen_at
             placed_footprints[node.index] = place_fp
+            self.last_placed_at = time.monotonic()
             self.status("building", f"node {node.index} placed", node.index, count, node.concepts,
                         chosen_id, attempts)
             return PlacedObject(chosen_id, (detection.centroid.x, detection.centroid.y), detection.footprint,

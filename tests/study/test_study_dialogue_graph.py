@@ -10,7 +10,6 @@ import time
 
 import pytest
 import yaml
-from ros_helpers import wait_until
 
 from hiviscont.study.session import load_sessions, plan_session
 

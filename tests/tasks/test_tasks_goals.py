@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 
 from hiviscont.language.vocabulary import DomainFacts
-from hiviscont.tasks.goals import NodeNeed, NodePrediction, choose_object, infer_goal_graph, node_need, oracle_score
+from hiviscont.tasks.goals import (NodeNeed, NodePrediction, choose_object, infer_goal_graph, node_need, oracle_score,
+                                   revise_goal)
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode
 from hiviscont.tasks.session_goals import evaluate_session
 
@@ -166,3 +167,34 @@ def test_a_demonstrated_object_the_memory_does_not_hold_is_built_from_its_known_
     assert "I do not know blue_square_tile yet" in message and "blue and flooring" in message
     assert unknown_leaf_message(2, "red_short_rectangular_block", known, facts) == ""
     assert "none of its concepts" in unknown_leaf_message(1, "blue_square_tile", ["red"], facts)
+
+
+def test_a_revision_changes_only_the_nodes_it_names_and_keeps_earlier_changes():
+    facts = DomainFacts.load("house")
+    built = infer_goal_graph(house_graph(), "a green roof", FixedClassifier(
+        "roof", {"color": "green", "affordance": "sheltering", "shape": None}), facts)
+    floor = infer_goal_graph(house_graph(), "make the floor red instead", FixedClassifier(
+        "floor", {"color": "red", "affordance": "flooring", "shape": None}), facts)
+    revised, redo = revise_goal(built, floor)
+    assert redo == [1]
+    assert [n.concepts for n in revised.objects] == [["red", "flooring"], ["red_short_rectangular_block"],
+                                                     ["green", "sheltering"]]
+    same = infer_goal_graph(house_graph(), "a green roof instead", FixedClassifier(
+        "roof", {"color": "green", "affordance": "sheltering", "shape": None}), facts)
+    assert revise_goal(revised, same)[1] == []  # already so: nothing to take down
+
+
+def test_an_unsure_classifier_defers_to_the_person():
+    facts = DomainFacts.load("house")
+    asked = []
+
+    def confirm(node, prediction, concepts):
+        asked.append((node.index, concepts))
+        return True
+
+    unsure = FixedClassifier("roof", {"color": "green", "affordance": "sheltering", "shape": None})
+    unsure.predict = lambda contexts, request: [NodePrediction(False, 0.45, {"color": "green", "affordance": "sheltering"})
+                                                if "roof" in c else NodePrediction(False, 0.1, {}) for c in contexts]
+    goal = infer_goal_graph(house_graph(), "a green roof", unsure, facts, confirm=confirm)
+    assert asked == [(3, ["green", "sheltering"])]
+    assert goal.objects[2].changed and goal.objects[2].concepts == ["green", "sheltering"]

@@ -117,6 +117,24 @@ def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifier
     return goal
 
 
+def revise_goal(built: SceneGraph, revision: SceneGraph) -> tuple[SceneGraph, list[int]]:
+    """A finished build's goal with a later change to it ("make the roof blue instead"): the
+    nodes `revision` (the demonstration's goal graph for the new sentence) changes take its
+    concepts, every other node keeps what was built. Returns the revised goal and the indices of
+    the nodes whose concepts differ from what was built (those to take down and build again)."""
+    revised = copy.deepcopy(built)
+    revised.request = f"{built.request}; then: {revision.request}"
+    by_index = {node.index: node for node in revision.objects}
+    redo = []
+    for node in revised.objects:
+        new = by_index.get(node.index)
+        if new is None or not new.changed or list(new.concepts) == list(node.concepts):
+            continue
+        node.changed, node.concepts = True, list(new.concepts)
+        redo.append(node.index)
+    return revised, redo
+
+
 def _concepts_of(facts: DomainFacts, object_type: str) -> set[str]:
     return facts.leaf_concepts(object_type) if object_type in facts.leaves else {object_type}
 
