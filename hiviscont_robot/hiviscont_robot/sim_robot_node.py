@@ -117,6 +117,9 @@ class SimRobotNode(Node):
         self.declare_parameter("joint_state_rate_hz", 50.0)
         self.declare_parameter("default_max_attempts", DEFAULT_ATTEMPTS)
         self.declare_parameter("perception_timeout_s", 10.0)
+        # clean: perfect renders; realistic: hiviscont.robot.sensor_model's depth and colour noise on
+        # every frame, and per-scene lighting and table colour drawn from each /sim/reset seed
+        self.declare_parameter("sensors", "clean")
         width = int(self.get_parameter("image_width").value)
         height = int(self.get_parameter("image_height").value)
         self.sim = Simulation(SimConfig(world=WorldConfig(image_width=width, image_height=height)))
@@ -124,8 +127,14 @@ class SimRobotNode(Node):
         self.controller = ArmController(self.sim, pacer=self.pacer)
         self._segment_client = self.create_client(SegmentView, "/perception/segment",
                                                   callback_group=ReentrantCallbackGroup())
+        self.sensors: dict = {}  # camera -> SimulatedCamera when the sensors are realistic
+        sensors = str(self.get_parameter("sensors").value)
+        if sensors not in ("clean", "realistic"):
+            raise ValueError(f"sensors must be clean or realistic, not {sensors!r}")
+        self._draw_sensors(seed=0)
         self.skill = PickPlaceSkill(self.sim, self.controller, perceive=self._perceive_with_service,
-                                    occupancy=depth_occupancy(simulated_cameras(self.sim), self.sim.camera_names))
+                                    occupancy=depth_occupancy(simulated_cameras(self.sim, self.sensors.get),
+                                                              self.sim.camera_names))
         self._motion = threading.Lock()  # held while the arm moves (pick-place, home)
         self._camera_for_perception = "pick_camera"
         self._view_requested = threading.Event()
@@ -237,6 +246,8 @@ class SimRobotNode(Node):
         self._rendered_state = state
         for camera, (wants_image, wants_depth) in wanted.items():
             rgb, depth = self._cached_frames[camera]
+            if camera in self.sensors:  # a real camera's noise is new in every frame
+                rgb, depth = self.sensors[camera].measure(rgb, depth)
             frame = f"{camera}_optical_frame"
             publishers = self.cameras[camera]
             if wants_image:
@@ -403,11 +414,24 @@ class SimRobotNode(Node):
     def _busy(self) -> bool:
         return self._motion.locked()
 
+    def _draw_sensors(self, seed: int) -> None:
+        """A scene's lighting, table colour and camera automatics, from its seed (realistic sensors)."""
+        if self.get_parameter("sensors").value != "realistic":
+            return
+        from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
+
+        self.sim.set_appearance(SceneAppearance.draw(np.random.default_rng([seed, 1])))
+        self.sensors.clear()
+        for index, camera in enumerate(self.sim.camera_names):
+            self.sensors[camera] = SimulatedCamera.for_scene(SensorModel(), self.sim.camera_intrinsics(camera),
+                                                             [seed, 2, index])
+
     def _on_reset(self, request: ResetSimulation.Request, response: ResetSimulation.Response):
         if self._busy():
             response.success, response.message = False, "busy: wait for the running motion to finish"
             return response
         self.sim.reset()
+        self._draw_sensors(int(request.seed))
         self.controller.sync()
         response.success, response.message = True, f"simulation reset (seed {request.seed}): no objects, arm home"
         return response

@@ -157,7 +157,10 @@ def _plot(out_dir: Path, collector: _Collector, example) -> list[str]:
 
 
 def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config: BenchConfig,
-                collectors: dict[str, _Collector], seed_offset: int, progress) -> tuple | None:
+                collectors: dict[str, _Collector], seed_offset: int, progress, sensor=None) -> tuple | None:
+    """`sensor` (a robot.sensor_model.SensorModel): each scene gets its own lighting and table
+    colour, and every frame the camera's noise, before the segmenter sees it."""
+    from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
     from hiviscont.robot.simulation import SpawnRequest, object_size
 
     types = _house_types() if domain == "house" else _zoo_types()
@@ -167,6 +170,8 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
     for scene in range(scenes):
         rng = np.random.default_rng([config.seed, seed_offset, scene])
         sim.reset()
+        if sensor is not None:
+            sim.set_appearance(SceneAppearance.draw(np.random.default_rng([config.seed, seed_offset, scene, 1])))
         requests = []
         for camera, area in CAMERA_AREAS.items():
             count = int(rng.integers(config.min_objects, most + 1))
@@ -179,6 +184,9 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
             rgb, depth = sim.render_rgbd(camera)
             truth_masks = sim.render_instance_masks(camera)
             intrinsics, pose = sim.camera_intrinsics(camera), sim.camera_pose(camera)
+            if sensor is not None:
+                seed = [config.seed, seed_offset, scene, 2, list(CAMERA_AREAS).index(camera)]
+                rgb, depth = SimulatedCamera.for_scene(sensor, intrinsics, seed).measure(rgb, depth)
             # Best of a few runs per frame: the machine is shared, and another process taking the
             # core mid-frame measures that process, not the segmenter. The first run and the CPU
             # time are recorded too.
@@ -213,6 +221,7 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
 
 
 def run(out_dir: Path, quick: bool = False) -> dict:
+    from hiviscont.robot.sensor_model import SensorModel
     from hiviscont.robot.simulation import Simulation
 
     out_dir = Path(out_dir)
@@ -235,6 +244,12 @@ def run(out_dir: Path, quick: bool = False) -> dict:
         example = _run_scenes(sim, segmenter, "house", config.house_scenes, config, collectors, 0, progress)
         if zoo_available and zoo_types:
             _run_scenes(sim, segmenter, "zoo", config.zoo_scenes, config, collectors, 1, progress)
+    realistic: dict[str, _Collector] = {}
+    with tqdm(total=total, desc="perception bench (realistic sensors)") as progress:
+        _run_scenes(sim, segmenter, "house", config.house_scenes, config, realistic, 0, progress, SensorModel())
+        if zoo_available and zoo_types:
+            _run_scenes(sim, segmenter, "zoo", config.zoo_scenes, config, realistic, 1, progress, SensorModel())
+    sim.set_appearance(None)
     sim.close()
     cv2.setNumThreads(cv2_threads)
 
@@ -264,6 +279,16 @@ def run(out_dir: Path, quick: bool = False) -> dict:
             for attr in ("truth", "detections", "true_positives", "frames", "ignored"):
                 setattr(everything, attr, getattr(everything, attr) + getattr(collectors[name], attr))
     result["all_objects"] = everything.metrics()
+    # the same scenes through robot.sensor_model (depth and colour noise, per-scene light and table)
+    realistic_house = realistic["house"].metrics()
+    result["realistic"] = {
+        "description": "the same scenes with the RGB-D sensor model (hiviscont.robot.sensor_model) and per-scene "
+                       "lighting and table colour; objects still at least gap_m apart",
+        **realistic_house, "goals": _goals(realistic_house),
+        "by_camera": {name.split("/")[1]: c.metrics() for name, c in realistic.items() if name.startswith("house/")},
+    }
+    if "zoo" in realistic:
+        result["realistic"]["zoo"] = realistic["zoo"].metrics()
     result["machine"] = {"cpus": os.cpu_count(), "load_average_1_5_15": [round(v, 2) for v in os.getloadavg()],
                          "latency_note": "latency_ms = best of latency_repeats runs per frame (wall clock), "
                                          "median/p95 over frames; cpu_ms = process CPU time of the best run; "

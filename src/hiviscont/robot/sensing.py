@@ -30,11 +30,15 @@ class CameraFrame:
 FrameSource = Callable[[str], CameraFrame]
 
 
-def simulated_cameras(sim) -> FrameSource:
-    """The simulator's cameras as sensors: a render of the scene as it is now."""
+def simulated_cameras(sim, sensors=None) -> FrameSource:
+    """The simulator's cameras as sensors: a render of the scene as it is now. `sensors` (a callable
+    camera -> robot.sensor_model.SimulatedCamera or None) adds a real camera's noise."""
 
     def frame(camera: str) -> CameraFrame:
         rgb, depth = sim.render_rgbd(camera)
+        sensor = sensors(camera) if sensors is not None else None
+        if sensor is not None:
+            rgb, depth = sensor.measure(rgb, depth)
         return CameraFrame(camera, rgb, depth, sim.camera_intrinsics(camera), sim.camera_pose(camera))
 
     return frame

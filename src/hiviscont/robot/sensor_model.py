@@ -70,6 +70,38 @@ class SensorModel:
 
 
 @dataclass(frozen=True)
+class SceneAppearance:
+    """Per-scene lighting and table colour: a lab's lamps and table are not the renderer's defaults.
+
+    The key light moves up to 0.3 m sideways and changes intensity by up to 30 %; the lights take
+    a tint of their colour temperature; the table's colour moves by up to 0.04 per channel."""
+
+    key_offset_xy: tuple[float, float] = (0.0, 0.0)
+    key_gain: float = 1.0
+    fill_gain: float = 1.0
+    tint: tuple[float, float, float] = (1.0, 1.0, 1.0)
+    table_shift: tuple[float, float, float] = (0.0, 0.0, 0.0)
+
+    @staticmethod
+    def draw(rng: np.random.Generator) -> SceneAppearance:
+        warmth = float(rng.uniform(-1.0, 1.0))
+        return SceneAppearance(key_offset_xy=tuple(float(v) for v in rng.uniform(-0.3, 0.3, 2)),
+                               key_gain=float(rng.uniform(0.7, 1.3)), fill_gain=float(rng.uniform(0.5, 1.5)),
+                               tint=(1.0 + 0.08 * warmth, 1.0, 1.0 - 0.08 * warmth),
+                               table_shift=tuple(float(v) for v in rng.uniform(-0.04, 0.04, 3)))
+
+    def apply(self, model) -> None:
+        """Change a compiled world model (hiviscont.robot.world) in place; `apply` again after a rebuild."""
+        tint = np.asarray(self.tint)
+        key, fill = model.light("key").id, model.light("fill").id
+        model.light_pos[key, :2] += np.asarray(self.key_offset_xy)
+        model.light_diffuse[key] = np.clip(model.light_diffuse[key] * self.key_gain * tint, 0.0, 1.0)
+        model.light_diffuse[fill] = np.clip(model.light_diffuse[fill] * self.fill_gain * tint, 0.0, 1.0)
+        table = model.material("table").id
+        model.mat_rgba[table, :3] = np.clip(model.mat_rgba[table, :3] + np.asarray(self.table_shift), 0.0, 1.0)
+
+
+@dataclass(frozen=True)
 class SceneCamera:
     """Per-scene settings a camera's automatics left where they are (drawn once per scene)."""
 

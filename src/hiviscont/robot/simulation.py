@@ -213,6 +213,7 @@ class Simulation:
         self._render_thread = concurrent.futures.ThreadPoolExecutor(max_workers=1, thread_name_prefix="render")
         self._name_counter = 0
         self.model_version = 0  # increments whenever objects are spawned or removed
+        self.appearance = None  # sensor_model.SceneAppearance of the current scenes, None: the world's own
         # Reads of object state (truth) by scope: a harness marks its own reads with truth_scope,
         # so that a test can show that nothing else reads the truth.
         self.truth_reads: collections.Counter = collections.Counter()
@@ -251,10 +252,19 @@ class Simulation:
         finger_bodies = {model.body(n).id for n in ("fr3_left_finger", "fr3_right_finger")}
         self._pad_geoms = {g for g in range(model.ngeom) if model.geom_bodyid[g] in finger_bodies}
         self._hand_bodies = {model.body(n).id for n in ("fr3_hand", "fr3_left_finger", "fr3_right_finger")}
+        if self.appearance is not None:
+            self.appearance.apply(model)
         if saved is not None:
             self._restore_state(saved)
         mujoco.mj_forward(model, data)
         self._close_renderer()
+
+    def set_appearance(self, appearance) -> None:
+        """Lighting and table colour for the scenes from now on (a sensor_model.SceneAppearance; None:
+        the world's own). Takes effect at once and survives spawns and removals."""
+        with self.lock:
+            self.appearance = appearance
+            self._build(keep_state=True)
 
     def _close_renderer(self) -> None:
         rgbd = list(self._rgbd_renderers.values())

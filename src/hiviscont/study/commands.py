@@ -55,6 +55,13 @@ def _node_parameters(items: list[str] | None) -> dict[str, dict[str, str]]:
     return parameters
 
 
+def _with_sensors(parameters: dict[str, dict[str, str]], sensors: str) -> dict[str, dict[str, str]]:
+    """The simulated cameras' model for the study (an explicit --param sim_robot:sensors=... wins)."""
+    robot = parameters.setdefault("sim_robot", {})
+    robot.setdefault("sensors", sensors)
+    return parameters
+
+
 def _run_study(args: argparse.Namespace) -> int:
     from hiviscont.study.runner import (RunnerTimeouts, StudyConfig, check_entries, run_study_live,
                                         study_memory_path)
@@ -86,7 +93,8 @@ def _run_study(args: argparse.Namespace) -> int:
     config = StudyConfig(models=args.models, out_dir=out_dir,
                          timeouts=RunnerTimeouts(build_s=args.timeout, ready_s=args.ready_timeout),
                          real_time_factor=args.real_time_factor, memory_paths=memories,
-                         node_parameters=_node_parameters(args.param), dialogue=args.dialogue == "on")
+                         node_parameters=_with_sensors(_node_parameters(args.param), args.sensors),
+                         dialogue=args.dialogue == "on")
     started = time.monotonic()
     # SIGTERM (kill, a CI timeout) unwinds like Ctrl-C, so the nodes the study started are stopped
     signal.signal(signal.SIGTERM, lambda _signum, _frame: sys.exit(143))
@@ -237,6 +245,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--param", action="append", metavar="EXECUTABLE:NAME=VALUE",
                        help="an extra ROS parameter for one node, e.g. perception:max_stamp_skew_s=2.0")
     study.add_argument("--check-only", action="store_true", help="validate the sessions and stop")
+    study.add_argument("--sensors", choices=("clean", "realistic"), default="clean",
+                       help="the simulated cameras: perfect renders (default) or with the RGB-D sensor model "
+                            "and per-session lighting (hiviscont.robot.sensor_model)")
     study.add_argument("--dialogue", choices=("on", "off"), default="off",
                        help="on: the robot asks when unsure and takes corrections, a scripted participant "
                             "answers (sim_assets/study_repairs/FORMAT.md); off (default): the paper's protocol")

@@ -530,8 +530,10 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
             runs[model].append(run)
             write_study_results(config.out_dir, runs, invalid,
                                 {"wall_s": round(time.monotonic() - started, 1), "complete": False})
+    conditions = {"sensors": config.node_parameters.get("sim_robot", {}).get("sensors", "clean"),
+                  "dialogue": "on" if config.dialogue else "off"}
     return write_study_results(config.out_dir, runs, invalid,
-                               {"wall_s": round(time.monotonic() - started, 1), "complete": True})
+                               {"wall_s": round(time.monotonic() - started, 1), "complete": True, **conditions})
 
 
 # Perception refuses a colour image and a depth image whose stamps differ by more than
