@@ -20,7 +20,8 @@ import cv2
 import numpy as np
 from tqdm import tqdm
 
-from hiviscont.perception.evaluation import sample_layout, score_frame, summary, yaw_error_deg
+from hiviscont.perception.evaluation import (sample_layout, sample_touching_layout, score_frame, summary,
+                                             yaw_error_deg)
 from hiviscont.perception.segmenter import SegmenterConfig, TableSegmenter
 from hiviscont.workcell import DEFAULT_WORKCELL
 
@@ -176,7 +177,12 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
         for camera, area in CAMERA_AREAS.items():
             count = int(rng.integers(config.min_objects, most + 1))
             chosen = [types[i] for i in rng.integers(0, len(types), size=count)]
-            for placed in sample_layout(rng, chosen, sizes, area, gap=config.gap_m):
+            # realistic scenes: every other one laid out close (sides 2.5-5 mm apart; the simulator
+            # spawns objects at least 2 mm apart)
+            layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=0.0025)
+                      if sensor is not None and scene % 2 == 1
+                      else sample_layout(rng, chosen, sizes, area, gap=config.gap_m))
+            for placed in layout:
                 requests.append(SpawnRequest("", placed.object_type, (placed.x, placed.y, 0.0), placed.yaw))
         sim.spawn(requests)
         truth_poses = {pose.name: pose for pose in sim.ground_truth()}
@@ -283,7 +289,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     realistic_house = realistic["house"].metrics()
     result["realistic"] = {
         "description": "the same scenes with the RGB-D sensor model (hiviscont.robot.sensor_model) and per-scene "
-                       "lighting and table colour; objects still at least gap_m apart",
+                       "lighting and table colour; every other scene laid out close (sides 2.5-5 mm apart)",
         **realistic_house, "goals": _goals(realistic_house),
         "by_camera": {name.split("/")[1]: c.metrics() for name, c in realistic.items() if name.startswith("house/")},
     }

@@ -74,6 +74,47 @@ def sample_layout(rng: np.random.Generator, object_types: list[str], sizes: dict
     return placed
 
 
+def sample_touching_layout(rng: np.random.Generator, object_types: list[str],
+                           sizes: dict[str, tuple[float, float, float]], area: Area, min_gap: float = 0.0,
+                           max_gap: float = 0.005, margin: float = 0.01, tries_per_object: int = 400
+                           ) -> list[PlacedObject]:
+    """Objects laid out as people leave them: each after the first, when it can, beside an earlier
+    one (same heading, sides min_gap to max_gap apart); otherwise anywhere free. No two
+    footprints come closer than min_gap."""
+    placed: list[PlacedObject] = []
+    corners: list[np.ndarray] = []
+    cx, cy = area.centre_xy
+    hx, hy = area.size_xy[0] / 2 - margin, area.size_xy[1] / 2 - margin
+
+    def fits(box: np.ndarray) -> bool:
+        inside = (np.abs(box[:, 0] - cx) <= hx).all() and (np.abs(box[:, 1] - cy) <= hy).all()
+        return bool(inside) and all(rectangles_gap_at_least(box, other, min_gap) for other in corners)
+
+    for object_type in object_types:
+        length, width, height = sizes[object_type]
+        for attempt in range(tries_per_object):
+            if placed and attempt < tries_per_object // 2:
+                anchor = placed[int(rng.integers(len(placed)))]
+                yaw = anchor.yaw
+                side = int(rng.integers(4))  # +x, -x, +y, -y of the anchor's own frame
+                gap = float(rng.uniform(min_gap, max_gap))
+                along = (anchor.size_xyz[0] / 2 + length / 2 + gap) if side < 2 else (anchor.size_xyz[1] / 2 + width / 2 + gap)
+                sign = 1.0 if side % 2 == 0 else -1.0
+                slide = float(rng.uniform(-0.01, 0.01))
+                local = (sign * along, slide) if side < 2 else (slide, sign * along)
+                c, s_ = math.cos(yaw), math.sin(yaw)
+                x, y = anchor.x + local[0] * c - local[1] * s_, anchor.y + local[0] * s_ + local[1] * c
+            else:
+                yaw = float(rng.uniform(-math.pi, math.pi))
+                x, y = float(rng.uniform(cx - hx, cx + hx)), float(rng.uniform(cy - hy, cy + hy))
+            box = footprint_corners(x, y, yaw, length, width)
+            if fits(box):
+                placed.append(PlacedObject(object_type, x, y, yaw, (length, width, height)))
+                corners.append(box)
+                break
+    return placed
+
+
 @dataclass
 class Match:
     detection: int
