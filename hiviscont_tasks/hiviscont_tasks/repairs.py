@@ -264,6 +264,18 @@ class RepairsMixin:
         ranking = list(choice.ranking)
         margin = float(self.get_parameter("ask_margin").value)
         none_qualified = choice.detection_id is None
+        remembered = self.answer_for.get(tuple(node.concepts))
+        if remembered is not None:  # the person already said which kind, for a node needing the same
+            try:
+                candidates = self._candidates(detections, score_table,
+                                              [c for c in remembered.concepts if c not in self.facts.colors])
+            except ServiceCallError:
+                candidates = []
+            selection = resolve_selection(remembered, candidates, self.facts, (), self.workcell)
+            by_id = {c.id: c for c in candidates}
+            if selection.ids and len({describe(by_id[i], (), self.facts) for i in selection.ids}) == 1:
+                best = next((i for i, _ in ranking if i in selection.ids), selection.ids[0])
+                return (best, f"chose {best}: {selection.reason}, as you said before")
         if none_qualified:
             offered = [i for i, _ in ranking[:MAX_OFFERED]]
         elif len(ranking) >= 2 and close_call(ranking[0][1], ranking[1][1], margin):
@@ -276,13 +288,6 @@ class RepairsMixin:
             self.get_logger().info(f"cannot describe the objects to ask about them: {error}")
             return None
         by_id = {c.id: c for c in candidates}
-        remembered = self.answer_for.get(tuple(node.concepts))
-        if remembered is not None:  # the person already said which kind, for a node needing the same
-            selection = resolve_selection(remembered, candidates, self.facts, (), self.workcell)
-            looks = {describe(by_id[i], (), self.facts) for i in selection.ids}
-            if selection.ids and len(looks) == 1:
-                best = next((i for i, _ in ranking if i in selection.ids), selection.ids[0])
-                return (best, f"chose {best}: {selection.reason}, as you said before")
         offered_candidates = [by_id[i] for i in offered]
         choices = [describe(c, offered_candidates, self.facts) for c in offered_candidates]
         names = [describe(c, (), self.facts) for c in offered_candidates]

@@ -256,7 +256,8 @@ def resolve_selection(answer: Answer, candidates: Sequence[Candidate], facts: Do
             best = max(c.scores[concept] for c in scored)
             matching = [c for c in scored if c.scores[concept] >= best - 0.1]
         pool = matching
-        said.append(words(concept))
+        if not any(words(concept) in w or w in words(concept) for w in said):
+            said = [w for w in said if w not in words(concept)] + [words(concept)]
     if answer.shape and not any(words(answer.shape) in w for w in said):
         said.append(words(answer.shape))
     if answer.position and pool:
