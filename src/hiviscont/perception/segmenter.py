@@ -101,6 +101,14 @@ class SegmenterConfig:
     grid_dilation_cells: int = 2          # 4 mm: bridges sparse sampling, keeps 25 mm gaps open
     separation_m: float = 0.0254          # objects are at least one inch apart
     min_footprint_area_m2: float = 1.5e-4
+    # Objects set closer than the grid dilation bridges: a component that holds two pieces each
+    # connected in the image (cut at depth jumps, where one object hides another), each of at
+    # least min_split_piece_m2 and apart from the top, is split between them.
+    split_close_objects: bool = False     # on: close scenes split (see perception README), off: as measured in the study
+    depth_jump_m: float = 0.003
+    chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
+    min_split_piece_m2: float = 4.0e-4
+    max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -373,6 +381,90 @@ class DepthView:
                          self.linear(e2, -float(e2 @ origin), index)], axis=1)
 
 
+def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None = None,
+                 chroma_step: float = 0.0) -> np.ndarray:
+    """Labels of the seeds' 8-connected pieces in the image once every pixel just beyond a depth
+    jump (a neighbour nearer by more than jump_m: where one surface hides another) is cut out,
+    and, with `rgb`, every pixel whose chromaticity differs from a neighbour's by more than
+    chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one)."""
+    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32)
+    nearest = z.copy()
+    nearest[1:, :] = np.minimum(nearest[1:, :], z[:-1, :])
+    nearest[:-1, :] = np.minimum(nearest[:-1, :], z[1:, :])
+    nearest[:, 1:] = np.minimum(nearest[:, 1:], z[:, :-1])
+    nearest[:, :-1] = np.minimum(nearest[:, :-1], z[:, 1:])
+    cut = z - nearest > jump_m
+    if rgb is not None and chroma_step > 0:
+        colour = rgb.astype(np.float32)
+        chroma = colour / np.maximum(colour.sum(axis=2, keepdims=True), 1.0)
+        step = np.zeros(seeds.shape, dtype=np.float32)
+        right = np.abs(chroma[:, 1:] - chroma[:, :-1]).sum(axis=2)
+        down = np.abs(chroma[1:, :] - chroma[:-1, :]).sum(axis=2)
+        step[:, 1:] = np.maximum(step[:, 1:], right)
+        step[:, :-1] = np.maximum(step[:, :-1], right)
+        step[1:, :] = np.maximum(step[1:, :], down)
+        step[:-1, :] = np.maximum(step[:-1, :], down)
+        cut |= step > chroma_step
+    _, pieces = cv2.connectedComponents((seeds & ~cut).view(np.uint8), connectivity=8)
+    return pieces
+
+
+def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
+                    min_piece_cells: int, max_overlap: float) -> tuple[int, np.ndarray]:
+    """Split grid components that hold several objects set close: each component's big image
+    pieces (at least min_piece_cells occupied cells) are grouped when their cells overlap by more
+    than max_overlap of the smaller (parts of one object seen apart, e.g. under an arch); with two
+    or more groups, every cell of the component goes to the nearest group. Returns (count, labels)."""
+    from scipy import ndimage
+
+    shape = labels.shape
+    flat_cells = grid_ij[:, 1] * shape[1] + grid_ij[:, 0]
+    component_of_seed = labels.reshape(-1)[flat_cells]
+    cells_of: dict[int, np.ndarray] = {}
+    for piece in np.unique(pieces):
+        if piece == 0:
+            continue
+        cells = np.unique(flat_cells[pieces == piece])
+        if cells.size >= min_piece_cells:
+            cells_of[int(piece)] = cells
+    by_component: dict[int, list[int]] = {}
+    for piece, cells in cells_of.items():
+        component = int(np.bincount(labels.reshape(-1)[cells]).argmax())
+        by_component.setdefault(component, []).append(piece)
+    out = labels.copy()
+    next_label = count
+    for component, members in by_component.items():
+        if len(members) < 2 or component == 0:
+            continue
+        groups: list[set[int]] = []
+        for piece in members:  # union of pieces that share cells
+            joined = [g for g in groups if any(
+                np.intersect1d(cells_of[piece], cells_of[other], assume_unique=True).size
+                > max_overlap * min(cells_of[piece].size, cells_of[other].size) for other in g)]
+            merged = {piece}.union(*joined)
+            groups = [g for g in groups if g not in joined] + [merged]
+        if len(groups) < 2:
+            continue
+        seeds_mask = np.zeros(labels.size, dtype=np.int32)
+        for number, group in enumerate(groups, start=1):
+            for piece in group:
+                seeds_mask[cells_of[piece]] = number
+        _, (ni, nj) = ndimage.distance_transform_edt(seeds_mask.reshape(shape) == 0, return_indices=True)
+        nearest = seeds_mask.reshape(shape)[ni, nj]
+        inside = labels == component
+        for number in range(1, len(groups) + 1):
+            out[inside & (nearest == number)] = next_label
+            next_label += 1
+    del component_of_seed
+    if next_label == count:
+        return count, labels
+    used = np.unique(out)
+    remap = np.zeros(next_label, dtype=np.int32)
+    nonzero = used[used > 0]
+    remap[nonzero] = np.arange(1, nonzero.size + 1, dtype=np.int32)
+    return int(nonzero.size + 1), remap[out]
+
+
 class TableSegmenter:
     """Default segmenter: depth height above the calibrated table plane, plus table colour."""
 
@@ -412,7 +504,7 @@ class TableSegmenter:
         height = view.height_image(table)  # NaN where depth is invalid
 
         seeds, candidates = self._foreground(rgb, view, height, table)
-        labels, count, seed_ab = self._instances(view, table, seeds, candidates)
+        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb)
         if count == 0:
             return []
         return self._describe(rgb, height, table, labels, count, np.flatnonzero(seeds), seed_ab)
@@ -492,7 +584,7 @@ class TableSegmenter:
         return seeds, candidates
 
     def _instances(self, view: "DepthView", table: TablePlane, seeds: np.ndarray,
-                   candidates: np.ndarray) -> tuple[np.ndarray, int, np.ndarray]:
+                   candidates: np.ndarray, rgb: np.ndarray | None = None) -> tuple[np.ndarray, int, np.ndarray]:
         """Label image (0 = background) from components of the seeds' top-down footprints, the
         number of labels and the seeds' table-plane coordinates (in flatnonzero(seeds) order)."""
         config = self.config
@@ -516,6 +608,12 @@ class TableSegmenter:
         # Footprint area from the cells the seeds really occupy, not the dilated ones.
         occupied = np.zeros(grid_labels.shape, dtype=bool)
         occupied[grid_ij[:, 1], grid_ij[:, 0]] = True
+        if config.split_close_objects and r > 0:
+            pieces = image_pieces(seeds, view.z.reshape(seeds.shape), config.depth_jump_m, rgb,
+                                  config.chroma_step).reshape(-1)[seed_index]
+            count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
+                                                 int(round(config.min_split_piece_m2 / (cell * cell))),
+                                                 config.max_piece_overlap)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)

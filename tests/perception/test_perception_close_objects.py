@@ -1,0 +1,30 @@
+"""Objects set closer than the instance grid's dilation: the optional image-piece split
+(SegmenterConfig.split_close_objects) parts them by colour edges and depth jumps."""
+
+from __future__ import annotations
+
+import math
+
+from perception_synthetic import Box, intrinsics, pick_camera_pose, render, task_camera_pose
+
+from hiviscont.perception.segmenter import SegmenterConfig, TableSegmenter
+
+
+def _scene(x: float, y: float) -> list[Box]:
+    # a red block and a blue block side by side, 3 mm apart, and a yellow tile 3 mm from the red
+    return [Box((x, y), (0.06, 0.03, 0.03), 0.0, (200, 30, 30)),
+            Box((x, y + 0.033), (0.06, 0.03, 0.03), 0.0, (30, 40, 200)),
+            Box((x + 0.063, y), (0.06, 0.03, 0.01), 0.0, (220, 200, 40))]
+
+
+def test_close_objects_merge_on_the_grid_and_split_in_pieces():
+    cam = intrinsics()
+    for pose, boxes in ((pick_camera_pose(), _scene(0.46, -0.25)), (task_camera_pose(), _scene(0.42, 0.2))):
+        rgb, depth, _ = render(boxes, pose, cam)
+        merged = TableSegmenter(SegmenterConfig()).segment(rgb, depth, cam, pose)
+        split = TableSegmenter(SegmenterConfig(split_close_objects=True)).segment(rgb, depth, cam, pose)
+        assert len(merged) < 3
+        assert len(split) == 3, [d.centroid_base for d in split]
+        for box in boxes:
+            nearest = min(split, key=lambda d: math.dist(d.centroid_base[:2], box.centre_xy))
+            assert math.dist(nearest.centroid_base[:2], box.centre_xy) < 0.006
