@@ -387,6 +387,20 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     jump (a neighbour nearer by more than jump_m: where one surface hides another) is cut out,
     and, with `rgb`, every pixel whose chromaticity differs from a neighbour's by more than
     chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one)."""
+    rows, cols = np.flatnonzero(seeds.any(axis=1)), np.flatnonzero(seeds.any(axis=0))
+    pieces = np.zeros(seeds.shape, dtype=np.int32)
+    if rows.size == 0:
+        return pieces
+    # only the seeds' bounding box (plus a pixel) is looked at
+    r0, r1 = max(rows[0] - 1, 0), min(rows[-1] + 2, seeds.shape[0])
+    c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, seeds.shape[1])
+    pieces[r0:r1, c0:c1] = _pieces_in_box(seeds[r0:r1, c0:c1], depth[r0:r1, c0:c1], jump_m,
+                                          None if rgb is None else rgb[r0:r1, c0:c1], chroma_step)
+    return pieces
+
+
+def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None,
+                   chroma_step: float) -> np.ndarray:
     z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32)
     nearest = z.copy()
     nearest[1:, :] = np.minimum(nearest[1:, :], z[:-1, :])
@@ -395,7 +409,7 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     nearest[:, :-1] = np.minimum(nearest[:, :-1], z[:, 1:])
     cut = z - nearest > jump_m
     if rgb is not None and chroma_step > 0:
-        colour = rgb.astype(np.float32)
+        colour = cv2.blur(rgb, (3, 3)).astype(np.float32)  # sensor noise is not an edge
         chroma = colour / np.maximum(colour.sum(axis=2, keepdims=True), 1.0)
         step = np.zeros(seeds.shape, dtype=np.float32)
         right = np.abs(chroma[:, 1:] - chroma[:, :-1]).sum(axis=2)
@@ -609,7 +623,9 @@ class TableSegmenter:
         occupied = np.zeros(grid_labels.shape, dtype=bool)
         occupied[grid_ij[:, 1], grid_ij[:, 0]] = True
         if config.split_close_objects and r > 0:
-            pieces = image_pieces(seeds, view.z.reshape(seeds.shape), config.depth_jump_m, rgb,
+            # a jump must stand out of the depth noise measured on the table
+            jump = max(config.depth_jump_m, 4.0 * table.noise_m)
+            pieces = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
                                   config.chroma_step).reshape(-1)[seed_index]
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
                                                  int(round(config.min_split_piece_m2 / (cell * cell))),
