@@ -176,7 +176,8 @@ def probe(memory: Path, session_paths: list[str], use_footprints: bool = True,
                 top1_ok += leaves[int(np.argmax([p[column[n]] for n in leaves]))] == leaf
     right = sum(c[0] for c in counts.values())
     total = sum(c[1] for c in counts.values())
-    return {"memory": str(memory), "sessions": len(session_paths), "choice_accuracy": right / max(1, total),
+    return {"memory": str(memory), "sessions": len(session_paths), "threshold": CHOICE_THRESHOLD,
+            "choice_accuracy": right / max(1, total),
             "choices": total, "by_kind": {k: {"accuracy": c[0] / c[1], "choices": c[1]} for k, c in counts.items()},
             "builds": {k: {"node_accuracy": b[0] / max(1, b[1]), "success_rate": b[2] / max(1, b[3]),
                            "sessions": b[3]} for k, b in builds.items()},
@@ -184,15 +185,20 @@ def probe(memory: Path, session_paths: list[str], use_footprints: bool = True,
 
 
 def main() -> int:
+    global CHOICE_THRESHOLD
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("memory")
     parser.add_argument("sessions", nargs="+")
     parser.add_argument("--out", default="")
     parser.add_argument("--no-footprints", action="store_true",
                         help="choose by the concepts alone, as the task node with use_footprints:=false")
+    parser.add_argument("--threshold", type=float, default=CHOICE_THRESHOLD,
+                        help=f"least joint probability for an object to qualify (the task node's choice_threshold, "
+                             f"default {CHOICE_THRESHOLD})")
     parser.add_argument("--crosswise", action="store_true",
                         help="lay every inventory crosswise where it fits (seen end-on by the pick camera), the hard case")
     args = parser.parse_args()
+    CHOICE_THRESHOLD = args.threshold
     torch.set_num_threads(1)
     result = probe(Path(args.memory), args.sessions, not args.no_footprints, True if args.crosswise else None)
     text = json.dumps(result, indent=1)
