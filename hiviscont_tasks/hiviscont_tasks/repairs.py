@@ -109,7 +109,7 @@ class RepairsMixin:
             self.get_logger().error(f"revision crashed: {error!r}")
             self.status("failed", f"change stopped by an internal error: {error}")
         finally:
-            self.modes.build_ended()
+            self.end_build()
 
     # --- corrections heard while building --------------------------------------------------
     def take_correction(self, text: str) -> bool:

@@ -128,6 +128,7 @@ class TaskNode(RepairsMixin, Node):
         self.demonstrated = False
         self.cancel_event = threading.Event()
         self.build_thread: threading.Thread | None = None
+        self._ended = threading.local()  # per build thread: whether it has left the building mode
         self.classifier = None
         self.utterances: queue.Queue = queue.Queue(maxsize=max(1, int(self.get_parameter("utterance_queue_size").value)))
         self.stopping = threading.Event()
@@ -143,6 +144,9 @@ class TaskNode(RepairsMixin, Node):
     # --- publishing -------------------------------------------------------------------------
     def status(self, state: str, message: str, node_index: int = 0, node_count: int = 0,
                concepts: list[str] | None = None, chosen: str = "", attempts: int = 0) -> None:
+        if state in ("succeeded", "failed", "cancelled") and threading.current_thread() is self.build_thread:
+            # the build is over before anyone hears so: whoever reacts may start the next at once
+            self.end_build()
         msg = BuildStatus(state=state, node_index=node_index, node_count=node_count, concepts=list(concepts or []),
                           chosen_object=chosen, attempts=attempts, message=message)
         msg.header.stamp = self.get_clock().now().to_msg()
@@ -154,6 +158,13 @@ class TaskNode(RepairsMixin, Node):
             self.get_logger().warning(f"[{state}] {message}")
         else:
             self.get_logger().info(f"[{state}] {message}")
+
+    def end_build(self) -> None:
+        """Leave the building mode once per build thread (a later build's mode is not touched)."""
+        if getattr(self._ended, "done", False):
+            return
+        self._ended.done = True
+        self.modes.build_ended()
 
     def publish_graph(self) -> None:
         self.scene_pub.publish(scene_graph_to_msg(self.graph, self.get_clock().now().to_msg(), self.workcell))
@@ -485,7 +496,7 @@ class TaskNode(RepairsMixin, Node):
             self.get_logger().error(f"build crashed: {error!r}")
             self.status("failed", f"build stopped by an internal error: {error}", node_count=count)
         finally:
-            self.modes.build_ended()
+            self.end_build()
 
     def perceive_placed(self, target_task: tuple[float, float]) -> tuple[float, float] | None:
         """Where the placed object really is (task frame): the task camera's detection nearest the
