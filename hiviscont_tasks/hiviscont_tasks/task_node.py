@@ -71,9 +71,9 @@ class TaskNode(RepairsMixin, Node):
         self.declare_parameter("pick_place_timeout_s", 180.0)
         self.declare_parameter("max_attempts", 3)
         self.declare_parameter("placed_view_tries", 3)  # fresh task-camera views to find a placed object in
-        # Least joint probability for an object to qualify for a node. The fast-config memories
-        # rank objects well but give true matches as little as 0.2 on pick-camera crops (measured on
-        # pub-01), so 0.1: below it the robot says nothing qualifies rather than guess.
+        # Least joint probability for an object to qualify for a node: below it the robot says
+        # nothing qualifies rather than guess. Our own layout sessions build alike from 0.05 to 0.5
+        # (recognition probe); true matches on pick-camera crops score as little as 0.2.
         self.declare_parameter("choice_threshold", 0.1)
         # rank objects whose measured footprint fits none of a node's shapes last (goals.choose_object)
         self.declare_parameter("use_footprints", True)
