@@ -83,6 +83,7 @@ class RepairsMixin:
             self.goal_pub.publish(scene_graph_to_msg(goal, self.get_clock().now().to_msg(), self.workcell))
             nodes = {n.index: n for n in goal.objects}
             placed_task, placed_footprints = dict(built.placed_task), dict(built.placed_footprints)
+            replaced: dict[int, list[tuple[float, float]]] = {index: [] for index in redo}
             for index in reversed(redo):  # the last placed first: nothing rests against it
                 placed = built.placements.get(index)
                 if placed is not None:
@@ -90,10 +91,11 @@ class RepairsMixin:
                     if not self.put_back(nodes[index], placed, len(redo)):
                         return
                     del built.placements[index]
+                    replaced[index].append(placed.source_xy)  # asked to be something else: not it again
             subgoal = SceneGraph(nodes=[goal.nodes[0], *(nodes[i] for i in redo)], kind="goal", request=goal.request)
             for position, index in enumerate(redo):
                 self.check_cancel()
-                placed = self.build_node(subgoal, position, placed_task, placed_footprints, [])
+                placed = self.build_node(subgoal, position, placed_task, placed_footprints, replaced[index])
                 if placed is None:
                     return
                 if placed is not SKIPPED:

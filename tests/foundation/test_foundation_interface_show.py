@@ -4,6 +4,7 @@ expanded one tab deeper without comments, constants and primitive arrays never e
 from __future__ import annotations
 
 import pytest
+from ros_helpers import REPO_ROOT
 
 pytestmark = pytest.mark.ros
 
@@ -71,7 +72,10 @@ def test_interface_package_and_list():
         "ClassifyDetections", "ConceptHistory", "ForgetConcept", "GetCameraPose", "GetGroundTruth", "ListConcepts",
         "PickPlace", "QueryConcepts", "RemoveObjects", "ResetSimulation", "RevertMemory", "SegmentView",
         "SpawnObjects", "TeachConcept")]
-    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and len(ours) == 26
+    package = REPO_ROOT / "hiviscont_msgs"
+    defined = sorted(f"hiviscont_msgs/{path.parent.name}/{path.stem}"
+                     for kind in ("msg", "srv", "action") for path in (package / kind).glob(f"*.{kind}"))
+    assert "hiviscont_msgs/msg/SceneGraphNode" in ours and sorted(ours) == defined
     assert [n for n in ours if "/action/" in n] == ["hiviscont_msgs/action/Build", "hiviscont_msgs/action/PickPlace"]
     everything = all_interfaces()
     assert "sensor_msgs/msg/Image" in everything["msg"] and "std_srvs/srv/Trigger" in everything["srv"]

@@ -433,7 +433,6 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
 
     shape = labels.shape
     flat_cells = grid_ij[:, 1] * shape[1] + grid_ij[:, 0]
-    component_of_seed = labels.reshape(-1)[flat_cells]
     cells_of: dict[int, np.ndarray] = {}
     for piece in np.unique(pieces):
         if piece == 0:
@@ -469,7 +468,6 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
         for number in range(1, len(groups) + 1):
             out[inside & (nearest == number)] = next_label
             next_label += 1
-    del component_of_seed
     if next_label == count:
         return count, labels
     used = np.unique(out)
