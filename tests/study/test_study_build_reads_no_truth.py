@@ -9,6 +9,7 @@ import json
 
 import pytest
 import yaml
+from graph_session import start_graph
 from ros_helpers import wait_until
 
 from hiviscont.paths import sim_assets_dir
@@ -19,30 +20,19 @@ pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
 
 def test_a_whole_build_reads_no_simulator_truth(start_node, tmp_path):
-    import torch
     from std_srvs.srv import Trigger
 
-    from hiviscont.concepts.memories import train_memory
-    from hiviscont.concepts.training import load_config
     from hiviscont_tasks.study_client import RosStudyGraph
 
-    torch.set_num_threads(1)
     # pub-01 with an inventory of exactly the structure's pieces: whichever the tiny memory below
     # picks for a node, its footprint (which the robot measures) keeps the demonstrated layout
     source = yaml.safe_load((sim_assets_dir() / "study" / "pub-01.yaml").read_text())
     source["inventory"] = list(source["expected"])
     (tmp_path / "session.yaml").write_text(yaml.safe_dump(source))
     session = load_sessions([tmp_path / "session.yaml"])[0]
-    memory = train_memory("house", ("hull",), load_config("tiny"), tmp_path / "mem", [session.teach.object_type],
-                          progress=False)["hull"]
-    nodes = [start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=0.0"),
-             start_node("hiviscont_perception", "perception", "--ros-args", "-p", "max_stamp_skew_s:=5.0"),
-             # a tiny memory ranks objects poorly: choose the best one whatever its score, since
-             # this test is about what the robot reads, not about what it recognises
-             start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "choice_threshold:=0.0",
-                        "-p", "dialogue:=false"),
-             start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
-                        "-p", "model:=hull")]
+    # a tiny memory ranks objects poorly: choose the best one whatever its score, since this test
+    # is about what the robot reads, not about what it recognises
+    nodes = start_graph(start_node, tmp_path, [session.teach.object_type], ["choice_threshold:=0.0", "dialogue:=false"])
     logs = lambda: "\n".join(n.output()[-3000:] for n in nodes)  # noqa: E731
     driver = RosStudyGraph("truth_read_test")
     try:

@@ -6,52 +6,28 @@ same id, "stop" cancels the build, and the node keeps serving."""
 from __future__ import annotations
 
 import threading
-import time
 
 import pytest
-import yaml
 
-from hiviscont.study.session import load_sessions, plan_session
+from graph_session import demonstrate, floor_and_pillar, lay_out_inventory, load, start_graph
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-SESSION = {
-    "id": "dialogue-test", "domain": "house", "seed": 7,
-    "demonstration": [
-        {"object": "orange_square_tile", "place": {"reference": 0, "relation": "top right"},
-         "say": "An orange square tile for the floor."},
-        {"object": "red_short_rectangular_block", "place": {"reference": 1, "relation": "top", "yaw": 90},
-         "say": "A red block as a pillar."}],
-    "teach": {"object": "green_curve_block", "say": "This is a green curve block, it is a green roof."},
-    "request": {"say": "Build the same thing again."},
-    "inventory": ["orange_square_tile", "orange_square_block", "red_short_rectangular_block"],
-    "expected": ["orange_square_tile", "red_short_rectangular_block"],
-}
+SESSION = floor_and_pillar("dialogue-test", 7, "orange_square_tile",
+                           ["orange_square_tile", "orange_square_block", "red_short_rectangular_block"])
 DESCRIPTION = "It is an orange square tile, orange and flat, used as a floor."
 
 
 def test_questions_answers_rephrasing_and_stop_through_the_graph(start_node, tmp_path):
-    import torch
     from hiviscont_msgs.srv import ListConcepts
     from std_srvs.srv import Trigger
 
-    from hiviscont.concepts.memories import train_memory
-    from hiviscont.concepts.training import load_config
     from hiviscont_tasks.study_client import RosStudyGraph
 
-    torch.set_num_threads(1)
-    (tmp_path / "session.yaml").write_text(yaml.safe_dump(SESSION))
-    session = load_sessions([tmp_path / "session.yaml"])[0]
-    plan = plan_session(session)
-    memory = train_memory("house", ("hull",), load_config("tiny"), tmp_path / "mem",
-                          [session.teach.object_type, "orange_square_tile"], progress=False)["hull"]
-    nodes = [start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=0.0"),
-             start_node("hiviscont_perception", "perception", "--ros-args", "-p", "max_stamp_skew_s:=5.0"),
-             # every runner-up counts as close (ask_margin 1): the build asks at its first node
-             start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "choice_threshold:=0.0",
-                        "-p", "ask_margin:=1.0", "-p", "answer_timeout_s:=40.0", "-p", "dialogue:=true"),
-             start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
-                        "-p", "model:=hull")]
+    session, plan = load(SESSION, tmp_path)
+    # every runner-up counts as close (ask_margin 1): the build asks at its first node
+    nodes = start_graph(start_node, tmp_path, [session.teach.object_type, "orange_square_tile"],
+                        ["choice_threshold:=0.0", "ask_margin:=1.0", "answer_timeout_s:=40.0", "dialogue:=true"])
     logs = lambda: "\n".join(n.output()[-3000:] for n in nodes)  # noqa: E731
     driver = RosStudyGraph("dialogue_test")
     questions: list[dict] = []
@@ -70,23 +46,14 @@ def test_questions_answers_rephrasing_and_stop_through_the_graph(start_node, tmp
     try:
         driver.wait_until_ready(180.0, model="hull")
         driver.listen(participant)
-        driver.reset(session.seed)
-        driver.start_demonstration()
-        for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
-            driver.spawn([pose])
-            time.sleep(0.3)
-            driver.say(step.say)
-            driver.wait_scene_graph_nodes(index, 90.0)
-        driver.finish_demonstration()
+        demonstrate(driver, session, plan)
         teach = [q for q in questions if q["kind"] == "teach"]
         assert len(teach) == 1 and teach[0]["node_index"] == 1, (questions, logs())
         assert "orange square tile" in teach[0]["text"]
         listed = driver._call("/concepts/list", ListConcepts.Request())
         assert "orange_square_tile" in [c.name for c in listed.concepts], logs()
 
-        driver.remove_all()
-        driver.spawn(plan.inventory)
-        time.sleep(0.3)
+        lay_out_inventory(driver, plan)
         outcome = driver.request_build(session.request_say, 240.0)
         assert outcome.state == "cancelled", (outcome, logs())
         which = [q for q in questions if q["kind"] == "which"]

@@ -7,64 +7,30 @@ import math
 import time
 
 import pytest
-import yaml
 
-from hiviscont.study.session import load_sessions, plan_session
+from graph_session import demonstrate, floor_and_pillar, lay_out_inventory, load, start_graph
+from hiviscont.study.session import InventoryItem
 from hiviscont.workcell import DEFAULT_WORKCELL
 
 pytestmark = [pytest.mark.ros, pytest.mark.slow]
 
-SESSION = {
-    "id": "revision-test", "domain": "house", "seed": 11,
-    "demonstration": [
-        {"object": "blue_square_tile", "place": {"reference": 0, "relation": "top right"},
-         "say": "A blue square tile for the floor."},
-        {"object": "red_short_rectangular_block", "place": {"reference": 1, "relation": "top", "yaw": 90},
-         "say": "A red short rectangular block as a pillar."}],
-    "teach": {"object": "green_curve_block", "say": "This is a green curve block, it is a green roof."},
-    "request": {"say": "Build the same thing again."},
-    "inventory": ["blue_square_tile", "red_short_rectangular_block"],
-    "expected": ["blue_square_tile", "red_short_rectangular_block"],
-}
+SESSION = floor_and_pillar("revision-test", 11, "blue_square_tile", ["blue_square_tile", "red_short_rectangular_block"])
 
 
 def test_a_change_after_the_build_rebuilds_only_the_changed_node(start_node, tmp_path):
-    import torch
-
-    from hiviscont.concepts.memories import train_memory
-    from hiviscont.concepts.training import load_config
     from hiviscont_tasks.study_client import RosStudyGraph
 
-    torch.set_num_threads(1)
-    (tmp_path / "session.yaml").write_text(yaml.safe_dump(SESSION))
-    session = load_sessions([tmp_path / "session.yaml"])[0]
-    plan = plan_session(session)
-    memory = train_memory("house", ("hull",), load_config("tiny"), tmp_path / "mem", [session.teach.object_type],
-                          progress=False)["hull"]
-    nodes = [start_node("hiviscont_robot", "sim_robot", "--ros-args", "-p", "real_time_factor:=0.0"),
-             start_node("hiviscont_perception", "perception", "--ros-args", "-p", "max_stamp_skew_s:=5.0"),
-             # a tiny memory ranks objects poorly: any object may do, this is about what moves
-             start_node("hiviscont_tasks", "task_node", "--ros-args", "-p", "choice_threshold:=0.0",
-                        "-p", "ask_margin:=0.0", "-p", "answer_timeout_s:=5.0", "-p", "correction_window_s:=0.5",
-                        "-p", "dialogue:=true",
-                        "-p", "node_classifier:=lexical"),
-             start_node("hiviscont_concepts", "concept_server", "--ros-args", "-p", f"memory_path:={memory}",
-                        "-p", "model:=hull")]
+    session, plan = load(SESSION, tmp_path)
+    # a tiny memory ranks objects poorly: any object may do, this is about what moves
+    nodes = start_graph(start_node, tmp_path, [session.teach.object_type],
+                        ["choice_threshold:=0.0", "ask_margin:=0.0", "answer_timeout_s:=5.0",
+                         "correction_window_s:=0.5", "dialogue:=true", "node_classifier:=lexical"])
     logs = lambda: "\n".join(n.output()[-3000:] for n in nodes)  # noqa: E731
     driver = RosStudyGraph("revision_test")
     try:
         driver.wait_until_ready(180.0, model="hull")
-        driver.reset(session.seed)
-        driver.start_demonstration()
-        for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
-            driver.spawn([pose])
-            time.sleep(0.3)
-            driver.say(step.say)
-            driver.wait_scene_graph_nodes(index, 90.0)
-        driver.finish_demonstration()
-        driver.remove_all()
-        driver.spawn(plan.inventory)
-        time.sleep(0.3)
+        demonstrate(driver, session, plan)
+        lay_out_inventory(driver, plan)
         first = driver.request_build(session.request_say, 240.0)
         assert first.state == "succeeded", (first, logs())
         in_task = lambda: {p.name: p for p in driver.ground_truth()  # noqa: E731
@@ -73,8 +39,6 @@ def test_a_change_after_the_build_rebuilds_only_the_changed_node(start_node, tmp
         assert len(before) == 2, before
         floor = min(before.values(), key=lambda p: p.z)  # the tile: 1 cm tall against the block's 3 cm
         pillar = next(p for p in before.values() if p.name != floor.name)
-        from hiviscont.study.session import InventoryItem
-
         # a free spot of the pick area, away from where the removed tile will be put back
         cx, cy = DEFAULT_WORKCELL.pick_area.centre_xy
         spots = [(cx + dx, cy + dy) for dx in (-0.09, 0.09) for dy in (-0.1, 0.1)]

@@ -109,6 +109,7 @@ class SegmenterConfig:
     chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
     min_split_piece_m2: float = 4.0e-4
     max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
+    min_split_piece_width_m: float = 0.015  # half the narrowest block: thinner pieces are side faces
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -424,7 +425,8 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
 
 
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
-                    min_piece_cells: int, max_overlap: float) -> tuple[int, np.ndarray]:
+                    min_piece_cells: int, max_overlap: float, min_piece_width_cells: float = 0.0
+                    ) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
     pieces (at least min_piece_cells occupied cells) are grouped when their cells overlap by more
     than max_overlap of the smaller (parts of one object seen apart, e.g. under an arch); with two
@@ -434,12 +436,18 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     shape = labels.shape
     flat_cells = grid_ij[:, 1] * shape[1] + grid_ij[:, 0]
     cells_of: dict[int, np.ndarray] = {}
-    for piece in np.unique(pieces):
-        if piece == 0:
+    order = np.argsort(pieces, kind="stable")
+    bounds = np.searchsorted(pieces[order], np.arange(pieces.max() + 2))
+    for piece in range(1, int(pieces.max()) + 1):
+        cells = np.unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
+        if cells.size < min_piece_cells:
             continue
-        cells = np.unique(flat_cells[pieces == piece])
-        if cells.size >= min_piece_cells:
-            cells_of[int(piece)] = cells
+        # a strip (the side face of a block seen obliquely, its top's edge lost to the sensor) is
+        # part of an object, not one: objects are wider than min_piece_width_cells
+        rows, cols = np.divmod(cells, shape[1])
+        (_, _), (w, h), _ = cv2.minAreaRect(np.stack([cols, rows], axis=1).astype(np.float32))
+        if min(w, h) + 1 >= min_piece_width_cells:
+            cells_of[piece] = cells
     by_component: dict[int, list[int]] = {}
     for piece, cells in cells_of.items():
         component = int(np.bincount(labels.reshape(-1)[cells]).argmax())
@@ -627,7 +635,7 @@ class TableSegmenter:
                                   config.chroma_step).reshape(-1)[seed_index]
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
                                                  int(round(config.min_split_piece_m2 / (cell * cell))),
-                                                 config.max_piece_overlap)
+                                                 config.max_piece_overlap, config.min_split_piece_width_m / cell)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
