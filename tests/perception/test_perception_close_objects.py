@@ -1,5 +1,6 @@
-"""Objects set closer than the instance grid's dilation: the optional image-piece split
-(SegmenterConfig.split_close_objects) parts them by colour edges and depth jumps."""
+"""Objects set closer than the instance grid's dilation: the grid alone merges them; the
+image-piece split (SegmenterConfig.split_close_objects, on by default) parts them by colour edges
+and depth jumps."""
 
 from __future__ import annotations
 
@@ -21,7 +22,7 @@ def test_close_objects_merge_on_the_grid_and_split_in_pieces():
     cam = intrinsics()
     for pose, boxes in ((pick_camera_pose(), _scene(0.46, -0.25)), (task_camera_pose(), _scene(0.42, 0.2))):
         rgb, depth, _ = render(boxes, pose, cam)
-        merged = TableSegmenter(SegmenterConfig()).segment(rgb, depth, cam, pose)
+        merged = TableSegmenter(SegmenterConfig(split_close_objects=False)).segment(rgb, depth, cam, pose)
         split = TableSegmenter(SegmenterConfig(split_close_objects=True)).segment(rgb, depth, cam, pose)
         assert len(merged) < 3
         assert len(split) == 3, [d.centroid_base for d in split]

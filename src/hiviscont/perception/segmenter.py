@@ -104,12 +104,11 @@ class SegmenterConfig:
     # Objects set closer than the grid dilation bridges: a component that holds two pieces each
     # connected in the image (cut at depth jumps, where one object hides another), each of at
     # least min_split_piece_m2 and apart from the top, is split between them.
-    split_close_objects: bool = False     # on: close scenes split (see perception README), off: as measured in the study
+    split_close_objects: bool = True
     depth_jump_m: float = 0.003
     chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
     min_split_piece_m2: float = 4.0e-4
     max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
-    min_split_piece_width_m: float = 0.015  # half the narrowest block: thinner pieces are side faces
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -425,8 +424,7 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
 
 
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
-                    min_piece_cells: int, max_overlap: float, min_piece_width_cells: float = 0.0
-                    ) -> tuple[int, np.ndarray]:
+                    min_piece_cells: int, max_overlap: float) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
     pieces (at least min_piece_cells occupied cells) are grouped when their cells overlap by more
     than max_overlap of the smaller (parts of one object seen apart, e.g. under an arch); with two
@@ -440,13 +438,7 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     bounds = np.searchsorted(pieces[order], np.arange(pieces.max() + 2))
     for piece in range(1, int(pieces.max()) + 1):
         cells = np.unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
-        if cells.size < min_piece_cells:
-            continue
-        # a strip (the side face of a block seen obliquely, its top's edge lost to the sensor) is
-        # part of an object, not one: objects are wider than min_piece_width_cells
-        rows, cols = np.divmod(cells, shape[1])
-        (_, _), (w, h), _ = cv2.minAreaRect(np.stack([cols, rows], axis=1).astype(np.float32))
-        if min(w, h) + 1 >= min_piece_width_cells:
+        if cells.size >= min_piece_cells:
             cells_of[piece] = cells
     by_component: dict[int, list[int]] = {}
     for piece, cells in cells_of.items():
@@ -635,7 +627,7 @@ class TableSegmenter:
                                   config.chroma_step).reshape(-1)[seed_index]
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
                                                  int(round(config.min_split_piece_m2 / (cell * cell))),
-                                                 config.max_piece_overlap, config.min_split_piece_width_m / cell)
+                                                 config.max_piece_overlap)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
