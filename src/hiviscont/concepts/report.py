@@ -318,7 +318,9 @@ def render_report(runs: list[Run], results_dir: Path) -> tuple[str, dict[str, Gr
              "ones in the headline tables; fold seeds >= 100 are development partitions (for choosing anything), "
              "reported apart. F1 on balanced yes/no questions per concept; std is over folds (ddof 0); paired "
              "t-tests pair folds (scipy.stats.ttest_rel). Paper figures: hiviscont-aaai2024 Tables 1, 3 and 4 "
-             "(five folds; its Table 2 is CUB, which is not reproduced here).", ""]
+             "(five folds; its Table 2 is CUB, which is not reproduced here).", "",
+             "Sensors: the images are the renderer's, without the RGB-D sensor model (hiviscont.robot.sensor_model); "
+             "the study replays say which sensors they ran with (study.json `sensors`).", ""]
     duplicates = [k for k in _ordered((r.domain, r.config, r.fold_seed) for r in runs)
                   if sum((r.domain, r.config, r.fold_seed) == k for r in runs) > 1]
     if duplicates:
