@@ -358,8 +358,15 @@ class Harness:
                      "error": outcome.get("error", "no error within 60 s"), "restarted": restarted,
                      "lost_acknowledged": 0}
             if node == "concept_server":
-                listed, _, _ = self.call("/concepts/list", ListConcepts.Request(), timeout_s=30.0)
-                names = [c.name for c in listed.concepts] if listed else []
+                # a server just restarted may miss the first call while discovery settles: ask again
+                listed = None
+                for _ in range(5):
+                    listed, _, _ = self.call("/concepts/list", ListConcepts.Request(), timeout_s=30.0)
+                    if listed is not None and listed.success:
+                        break
+                    time.sleep(2.0)
+                entry["listed_after_restart"] = bool(listed is not None and listed.success)
+                names = [c.name for c in listed.concepts] if entry["listed_after_restart"] else []
                 entry["lost_acknowledged"] = int(acknowledged and "fault_probe_block" not in names)
             results[node] = entry
         return results

@@ -27,4 +27,5 @@ def test_quick_reliability_bench(tmp_path):
     for node in ("sim_robot", "perception", "concept_server", "task_node"):
         assert faults[node]["restarted"], (node, faults[node])
         assert faults[node]["lost_acknowledged"] == 0, (node, faults[node])
-        assert faults[node]["error_after_s"] < 5.0  # not the 30 s call timeout, (node, faults[node])
+        assert faults[node]["error_after_s"] < 5.0, (node, faults[node])  # not the 30 s call timeout
+    assert faults["concept_server"]["listed_after_restart"], faults["concept_server"]
