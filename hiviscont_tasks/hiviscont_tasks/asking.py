@@ -14,6 +14,7 @@ from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 from hiviscont_msgs.msg import Detection, Question
+from rclpy.duration import Duration
 
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.tasks.dialogue import Answer, parse_answer
@@ -110,7 +111,5 @@ class QuestionAsker:
         msg = Question(id=question_id, attempt=attempt, kind=kind, text=text, node_index=int(node_index),
                        candidates=[light_copy(d) for d in candidates], choices=list(choices), answers=list(answers))
         msg.header.stamp = now.to_msg()
-        from rclpy.duration import Duration
-
         msg.deadline = (now + Duration(seconds=max(0.0, left_s))).to_msg()
         self._publisher.publish(msg)

@@ -33,6 +33,19 @@ EXCLUDED_RADIUS_M = 0.02  # a detection this close to where a rejected object wa
 MAX_OFFERED = 3  # objects a "which" question names
 
 
+def pick_place_request(pick_xyz, pick_footprint, place_xyz, place_yaw: float, camera: str) -> PickPlace.Request:
+    """Pick the object at pick_xyz (base frame, its footprint message giving size and heading) and
+    set it down at place_xyz turned to place_yaw; the robot retries on its own (max_attempts 0)."""
+    yaw = float(pick_footprint.yaw)
+    pick_pose = Pose()
+    pick_pose.position = Point(x=float(pick_xyz[0]), y=float(pick_xyz[1]), z=float(pick_xyz[2]))
+    pick_pose.orientation.w = math.cos(yaw / 2)
+    pick_pose.orientation.z = math.sin(yaw / 2)
+    return PickPlace.Request(pick_pose=pick_pose, pick_yaw=yaw, pick_footprint=pick_footprint, keep_heading=False,
+                             place_position=Point(x=float(place_xyz[0]), y=float(place_xyz[1]), z=float(place_xyz[2])),
+                             place_yaw=float(place_yaw), max_attempts=0, camera=camera)
+
+
 @dataclass(frozen=True)
 class PlacedObject:
     detection_id: str
@@ -182,17 +195,10 @@ class RepairsMixin:
         """Take a rejected object from the structure back to where it was picked."""
         x, y = self.workcell.task_to_base(*placed.seen_task)
         footprint = placed.source_footprint
-        pick_pose = Pose()
-        pick_pose.position = Point(x=float(x), y=float(y), z=float(footprint.height / 2))
-        pick_pose.orientation.w = math.cos(placed.footprint.yaw / 2)
-        pick_pose.orientation.z = math.sin(placed.footprint.yaw / 2)
         picked_as = type(footprint)(length=footprint.length, width=footprint.width, height=footprint.height,
                                     yaw=float(placed.footprint.yaw))
-        request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(placed.footprint.yaw),
-                                    pick_footprint=picked_as, keep_heading=False,
-                                    place_position=Point(x=float(placed.source_xy[0]), y=float(placed.source_xy[1]),
-                                                         z=float(footprint.height / 2)),
-                                    place_yaw=float(footprint.yaw), max_attempts=0, camera="task_camera")
+        request = pick_place_request((x, y, footprint.height / 2), picked_as,
+                                     (*placed.source_xy, footprint.height / 2), footprint.yaw, "task_camera")
         self.status("building", f"node {node.index}: putting {placed.detection_id} back where it was",
                     node.index, count, node.concepts, placed.detection_id)
         try:
@@ -214,6 +220,18 @@ class RepairsMixin:
                               max_rephrasings=int(self.get_parameter("max_rephrasings").value),
                               cancelled=cancelled or self.cancel_event.is_set, **fields)
 
+    def _stop_if_told(self, decided) -> None:
+        if decided == "stop":
+            self.cancel_event.set()
+            self.check_cancel()
+
+    @staticmethod
+    def _best_alike(selection, by_id, ranking, facts) -> str | None:
+        """The robot's best-ranked of the objects an answer points at, when they all look alike."""
+        if not selection.ids or len({describe(by_id[i], (), facts) for i in selection.ids if i in by_id}) != 1:
+            return None
+        return next((i for i, _ in ranking if i in selection.ids), selection.ids[0])
+
     def confirm_change(self, request: str):
         """infer_goal_graph's confirm: ask whether a node changes when the classifier is unsure."""
         margin = float(self.get_parameter("change_margin").value)
@@ -234,9 +252,7 @@ class RepairsMixin:
                 return Rephrase(f"Sorry, yes or no: should node {node.index} (the {shown}) become {wanted}?")
 
             decided = self._ask("change", text, interpret, node_index=node.index, answers=["yes", "no", "stop"])
-            if decided == "stop":
-                self.cancel_event.set()
-                self.check_cancel()
+            self._stop_if_told(decided)
             if decided is NO_ANSWER:
                 self.status("planning", f"no answer about node {node.index}: I follow the classifier "
                             f"(P(change) = {prediction.p_changed:.2f})", node.index)
@@ -274,9 +290,8 @@ class RepairsMixin:
             except ServiceCallError:
                 candidates = []
             selection = resolve_selection(remembered, candidates, self.facts, (), self.workcell)
-            by_id = {c.id: c for c in candidates}
-            if selection.ids and len({describe(by_id[i], (), self.facts) for i in selection.ids}) == 1:
-                best = next((i for i, _ in ranking if i in selection.ids), selection.ids[0])
+            best = self._best_alike(selection, {c.id: c for c in candidates}, ranking, self.facts)
+            if best is not None:
                 return (best, f"chose {best}: {selection.reason}, as you said before")
         if none_qualified:
             offered = [i for i, _ in ranking[:MAX_OFFERED]]
@@ -324,12 +339,10 @@ class RepairsMixin:
                     return Accept((selection.ids[0], f"chose {selection.ids[0]}: {selection.reason}, as you said"))
                 if not selection.ids:
                     return Rephrase(f"I do not see {selection.reason or 'that'} here. Which one: {listed}?")
-                matching = [by_id[i] for i in selection.ids if i in by_id]
-                looks = {describe(c, (), self.facts) for c in matching}
-                if len(looks) == 1:
-                    best = next(i for i, _ in ranking if i in selection.ids) if any(
-                        i in selection.ids for i, _ in ranking) else selection.ids[0]
+                best = self._best_alike(selection, by_id, ranking, self.facts)
+                if best is not None:
                     return Accept((best, f"chose {best}: {selection.reason}, as you said"))
+                matching = [by_id[i] for i in selection.ids if i in by_id]
                 named = [describe(c, matching, self.facts) for c in matching[:MAX_OFFERED]]
                 return Rephrase(f"Which {selection.reason} one: {', '.join(named[:-1])} or {named[-1]}?")
             return Rephrase(f"Sorry, I did not get that. For node {node.index}, which one: {listed}? "
@@ -338,9 +351,7 @@ class RepairsMixin:
         decided = self._ask("which", text, interpret, node_index=node.index,
                             candidates=[d for d in detections if d.id in offered], choices=choices,
                             answers=["any of them", "skip it", "stop"] if not none_qualified else ["skip it", "stop"])
-        if decided == "stop":
-            self.cancel_event.set()
-            self.check_cancel()
+        self._stop_if_told(decided)
         if decided is NO_ANSWER:
             if self.cancel_event.is_set():
                 self.check_cancel()

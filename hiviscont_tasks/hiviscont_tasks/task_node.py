@@ -26,7 +26,6 @@ from pathlib import Path
 import numpy as np
 import rclpy
 from rclpy.time import Time
-from geometry_msgs.msg import Point, Pose
 from hiviscont_msgs.msg import BuildStatus, Question
 from hiviscont_msgs.msg import SceneGraph as SceneGraphMsg
 from hiviscont_msgs.srv import ClassifyDetections, ListConcepts, PickPlace, SegmentView, TeachConcept
@@ -51,7 +50,7 @@ from hiviscont.workcell import DEFAULT_WORKCELL
 from hiviscont_tasks.asking import QuestionAsker
 from hiviscont_tasks.conversions import footprint_from_msg, scene_graph_to_msg
 from hiviscont_tasks.repairs import (EXCLUDED_RADIUS_M, LATE_CORRECTION, SKIPPED, BuildCancelled, BuiltStructure,
-                                     PlacedObject, RepairsMixin)
+                                     PlacedObject, RepairsMixin, pick_place_request)
 from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 
@@ -577,6 +576,14 @@ class TaskNode(RepairsMixin, Node):
         self.last_build = BuiltStructure(goal, placements, placed_task, placed_footprints)
         self.status("succeeded", f"built all {count} nodes", count, count)
 
+    def target_task(self, node, footprint: Footprint, placed_task: dict[int, tuple[float, float]],
+                    placed_footprints: dict[int, Footprint]) -> tuple[float, float]:
+        """Where a node's object goes (task frame): its relation to where its reference really is."""
+        ref = placed_task[node.reference]
+        ref_extents = (0.0, 0.0) if node.reference == 0 else placed_footprints[node.reference].task_extents(self.workcell)
+        ox, oy = offset(node.relation, ref_extents, footprint.task_extents(self.workcell))
+        return ref[0] + ox, ref[1] + oy
+
     def build_node(self, goal: SceneGraph, position: int, placed_task: dict[int, tuple[float, float]],
                    placed_footprints: dict[int, Footprint], excluded: list[tuple[float, float]]):
         """Build one node: a PlacedObject, SKIPPED (the person said so), or None (stopped, status said)."""
@@ -647,11 +654,7 @@ class TaskNode(RepairsMixin, Node):
                 if decided is SKIPPED:
                     self.status("building", f"node {node.index} skipped, as you said", node.index, count,
                                 node.concepts)
-                    ref = placed_task.get(node.reference, (0.0, 0.0))
-                    ref_fp = placed_footprints.get(node.reference)
-                    ref_extents = (0.0, 0.0) if ref_fp is None else ref_fp.task_extents(self.workcell)
-                    ox, oy = offset(node.relation, ref_extents, node.footprint.task_extents(self.workcell))
-                    placed_task[node.index] = (ref[0] + ox, ref[1] + oy)
+                    placed_task[node.index] = self.target_task(node, node.footprint, placed_task, placed_footprints)
                     placed_footprints[node.index] = node.footprint
                     return SKIPPED
                 if decided is not None:
@@ -662,23 +665,15 @@ class TaskNode(RepairsMixin, Node):
             detection = by_id[chosen_id]
             chosen_fp = footprint_from_msg(detection.footprint)
             place_fp = node.footprint.with_size_of(chosen_fp)
-            ref = placed_task[node.reference]
-            ref_extents = (0.0, 0.0) if node.reference == 0 else placed_footprints[node.reference].task_extents(self.workcell)
-            ox, oy = offset(node.relation, ref_extents, place_fp.task_extents(self.workcell))
-            target_task = (ref[0] + ox, ref[1] + oy)
+            target_task = self.target_task(node, place_fp, placed_task, placed_footprints)
             x, y = self.workcell.task_to_base(*target_task)
             self.status("building", f"node {node.index}: {message}; placing it {node.relation} of node "
                         f"{node.reference}", node.index, count, node.concepts, chosen_id, attempts)
             if self.get_parameter("dialogue").value and self.correction_heard():
                 return LATE_CORRECTION  # about the node placed before this one, which must come back first
-            pick_pose = Pose()
-            pick_pose.position = Point(x=detection.centroid.x, y=detection.centroid.y, z=detection.centroid.z)
-            pick_pose.orientation.w = math.cos(detection.footprint.yaw / 2)
-            pick_pose.orientation.z = math.sin(detection.footprint.yaw / 2)
-            request = PickPlace.Request(pick_pose=pick_pose, pick_yaw=float(detection.footprint.yaw),
-                                        pick_footprint=detection.footprint, keep_heading=False,
-                                        place_position=Point(x=float(x), y=float(y), z=float(chosen_fp.height / 2)),
-                                        place_yaw=float(node.footprint.yaw), max_attempts=0, camera="pick_camera")
+            request = pick_place_request((detection.centroid.x, detection.centroid.y, detection.centroid.z),
+                                         detection.footprint, (x, y, chosen_fp.height / 2), node.footprint.yaw,
+                                         "pick_camera")
             try:
                 result = call_service(self.pick_place_client, request, self.get_parameter("pick_place_timeout_s").value)
             except ServiceCallError as error:

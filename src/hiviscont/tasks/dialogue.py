@@ -59,6 +59,7 @@ _POSITIONS = {
     "bottom": "bottom", "lower": "bottom", "front": "bottom",
     "middle": "middle", "center": "middle", "centre": "middle", "central": "middle",
 }
+_POSITION_PHRASES = sorted(_POSITIONS, key=len, reverse=True)
 _ORDINALS = {"first": 0, "1st": 0, "second": 1, "2nd": 1, "third": 2, "3rd": 2, "fourth": 3, "4th": 3,
              "last": -1}
 
@@ -94,14 +95,15 @@ def parse_answer(text: str, facts: DomainFacts) -> Answer:
     skip = _contains(flat, _SKIP)
     any_ = _contains(flat, _ANY)
     position = None
-    for phrase in sorted(_POSITIONS, key=len, reverse=True):
+    for phrase in _POSITION_PHRASES:
         if _contains(flat, (phrase,)):
             position = _POSITIONS[phrase]
             flat = re.sub(rf"(^| ){re.escape(phrase)}($| )", " ", flat).strip()
             break
-    ordinal = next((_ORDINALS[t] for t in flat.split() if t in _ORDINALS), None)
-    _, mentions = lexicon(facts).find(flat.split())
-    negated_from = next((i for i, t in enumerate(flat.split()) if t in _NEGATIONS
+    rest = flat.split()
+    ordinal = next((_ORDINALS[t] for t in rest if t in _ORDINALS), None)
+    _, mentions = lexicon(facts).find(rest)
+    negated_from = next((i for i, t in enumerate(rest) if t in _NEGATIONS
                          and any(m.end <= i for m in mentions)), None)
     if negated_from is not None:
         mentions = [m for m in mentions if m.start < negated_from]
@@ -170,9 +172,6 @@ def shape_of_footprint(footprint: Footprint, facts: DomainFacts) -> str | None:
     return fits[0] if len(fits) == 1 else None
 
 
-def _shape_of(candidate: Candidate, facts: DomainFacts) -> str | None:
-    return shape_of_footprint(candidate.footprint, facts)
-
 
 def _relative_place(candidate: Candidate, others: Sequence[Candidate]) -> str:
     """Where a candidate is among the others, in words of the task camera's image."""
@@ -193,7 +192,7 @@ def _relative_place(candidate: Candidate, others: Sequence[Candidate]) -> str:
 
 def describe(candidate: Candidate, others: Sequence[Candidate], facts: DomainFacts) -> str:
     """"the green curve block on the left": colour and shape as perceived, and where it is."""
-    colour, shape = _colour_of(candidate, facts), _shape_of(candidate, facts)
+    colour, shape = _colour_of(candidate, facts), shape_of_footprint(candidate.footprint, facts)
     name = " ".join(x for x in (colour, words(shape) if shape else "one") if x)
     place = _relative_place(candidate, others)
     return f"the {name}{' ' + place if place else ''}"
