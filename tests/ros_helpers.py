@@ -87,7 +87,16 @@ def start_real_time_robot(start_node, ros_context, ros_executor, probe_name: str
         item.pose.position = Point(x=x, y=y, z=0.0)
         item.pose.orientation.w = 1.0
         objects.append(item)
-    future = spawn.call_async(SpawnObjects.Request(objects=objects))
-    wait_until(future.done, 30.0, what="spawn")
-    assert future.result().success, future.result().message
+    # The first call to a service just discovered can lose its response (the server's reply
+    # writer not yet matched to this client); ask again, and "already exists" then means done.
+    for attempt in range(3):
+        future = spawn.call_async(SpawnObjects.Request(objects=objects))
+        try:
+            wait_until(future.done, 10.0, what="spawn")
+            break
+        except AssertionError:
+            if attempt == 2:
+                raise
+    answer = future.result()
+    assert answer.success or "already exists" in answer.message, answer.message
     return robot, node
