@@ -8,6 +8,8 @@ from pathlib import Path
 
 import yaml
 
+from hiviscont.study.runner import RunnerTimeouts
+from hiviscont.study.runner import demonstrate as run_demonstration
 from hiviscont.study.session import Session, SessionPlan, load_sessions, plan_session
 
 
@@ -52,15 +54,10 @@ def start_graph(start_node, directory: Path, held_out: list[str], task_parameter
 
 
 def demonstrate(driver, session: Session, plan: SessionPlan, node_timeout_s: float = 90.0) -> None:
-    """The session's demonstration, object by object, as the study runner does it."""
+    """The session's demonstration as the study runner does it (a sentence said again when its node
+    is not recorded)."""
     driver.reset(session.seed)
-    driver.start_demonstration()
-    for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
-        driver.spawn([pose])
-        time.sleep(0.3)
-        driver.say(step.say)
-        driver.wait_scene_graph_nodes(index, node_timeout_s)
-    driver.finish_demonstration()
+    run_demonstration(driver, plan, RunnerTimeouts(scene_node_s=node_timeout_s), log=lambda _line: None)
 
 
 def lay_out_inventory(driver, plan: SessionPlan) -> None:

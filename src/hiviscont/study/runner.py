@@ -137,6 +137,41 @@ def _participant_listener(graph: StudyGraph, participant: ScriptedParticipant, s
     return listener
 
 
+@dataclass
+class Demonstrated:
+    scene_graph: dict | None = None  # as recorded so far
+    repeats: int = 0  # sentences said again because their node was not recorded
+
+
+def demonstrate(graph: StudyGraph, plan: SessionPlan, timeouts: RunnerTimeouts,
+                log: Callable[[str], None] = print, progress: Demonstrated | None = None) -> Demonstrated:
+    """The session's demonstration through the graph, object by object. Raises GraphError when a
+    node is not recorded; `progress` then holds what was recorded before."""
+    session = plan.session
+    progress = progress if progress is not None else Demonstrated()
+    graph.start_demonstration()
+    for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
+        graph.spawn([pose])
+        time.sleep(timeouts.settle_s)
+        for attempt in range(timeouts.demonstration_repeats + 1):
+            graph.say(step.say)
+            try:
+                progress.scene_graph = graph.wait_scene_graph_nodes(index, timeouts.scene_node_s)
+                break
+            except GraphError as failure:
+                if attempt == timeouts.demonstration_repeats:
+                    raise
+                progress.repeats += 1
+                _phase(log, session.id, f"  node {index}: {failure}; saying it again")
+                time.sleep(timeouts.settle_s)
+        node = _scene_node(progress.scene_graph, index)
+        _phase(log, session.id, f"  node {index}: placed {step.object_type}, said {step.say!r} -> "
+               f"recorded {node.get('object_type', '?')} {node.get('relation', '')} of "
+               f"{node.get('reference', '?')}")
+    graph.finish_demonstration()
+    return progress
+
+
 def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: RunnerTimeouts,
                 log: Callable[[str], None] = print, workcell: Workcell = DEFAULT_WORKCELL,
                 participant: ScriptedParticipant | None = None) -> SessionRun:
@@ -149,10 +184,10 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     started = time.monotonic()
     phases: dict[str, float] = {}
     error = ""
-    scene_graph = goal = None
+    demonstrated = Demonstrated()
+    goal = None
     teach_message = ""
     build = None
-    repeats = 0
     reached_request = False
     mark = time.monotonic()
 
@@ -166,26 +201,7 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
         graph.reset(session.seed)
         lap("reset")
         _phase(log, session.id, f"demonstration: {session.node_count} nodes")
-        graph.start_demonstration()
-        for index, (pose, step) in enumerate(zip(plan.demonstration, session.demonstration), start=1):
-            graph.spawn([pose])
-            time.sleep(timeouts.settle_s)
-            for attempt in range(timeouts.demonstration_repeats + 1):
-                graph.say(step.say)
-                try:
-                    scene_graph = graph.wait_scene_graph_nodes(index, timeouts.scene_node_s)
-                    break
-                except GraphError as failure:
-                    if attempt == timeouts.demonstration_repeats:
-                        raise
-                    repeats += 1
-                    _phase(log, session.id, f"  node {index}: {failure}; saying it again")
-                    time.sleep(timeouts.settle_s)
-            node = _scene_node(scene_graph, index)
-            _phase(log, session.id, f"  node {index}: placed {step.object_type}, said {step.say!r} -> "
-                   f"recorded {node.get('object_type', '?')} {node.get('relation', '')} of "
-                   f"{node.get('reference', '?')}")
-        graph.finish_demonstration()
+        demonstrate(graph, plan, timeouts, log, demonstrated)
         lap("demonstration")
 
         graph.remove_all()
@@ -240,7 +256,8 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
     record = record_from_score(score, error=error, wall_s=round(time.monotonic() - started, 2))
     _phase(log, session.id, f"{model}: {'SUCCESS' if record.success else 'failure'}, node accuracy "
            f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
-    run = SessionRun(record, placed, scene_graph, goal, teach_message, build, phases, repeats)
+    run = SessionRun(record, placed, demonstrated.scene_graph, goal, teach_message, build, phases,
+                     demonstrated.repeats)
     if participant is not None:
         run.dialogue = [{"event": t.event, "node_index": t.node_index, "said": t.said} for t in participant.turns]
         run.questions = participant.questions
