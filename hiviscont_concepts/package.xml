@@ -13,6 +13,8 @@
   <exec_depend>sensor_msgs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>hiviscont_msgs</exec_depend>
+  <exec_depend>hiviscont_perception</exec_depend>
+  <exec_depend>hiviscont_tasks</exec_depend>
 
   <export>
     <build_type>ament_python</build_type>

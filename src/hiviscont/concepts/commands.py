@@ -1,5 +1,6 @@
 """`hiviscont vqa`: the paper's VQA evaluation of the concept learners; `hiviscont report`: the
-results report (docs/results/) from stored vqa.json runs."""
+results report (docs/results/) from stored vqa.json runs; `hiviscont capture`: labelled crops of
+the object in view of the running graph (the ROS side is hiviscont_concepts.capture_client)."""
 
 from __future__ import annotations
 
@@ -50,7 +51,29 @@ def _run_report(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_capture(args: argparse.Namespace) -> int:
+    import sys
+
+    try:
+        from hiviscont_concepts.capture_client import run_capture
+    except ImportError as error:
+        print(f"capture: the ROS workspace is not available ({error}); source scripts/env.sh", file=sys.stderr)
+        return 3
+    return run_capture(args)
+
+
 def register(subparsers: argparse._SubParsersAction) -> None:
+    capture = subparsers.add_parser("capture", help="store labelled crops of the one object in view of the "
+                                    "running graph (for `hiviscont train --images`)")
+    capture.add_argument("--name", required=True, help="what the object is, e.g. red_short_rectangular_block")
+    capture.add_argument("--out", required=True, help="capture folder (views are added to it)")
+    capture.add_argument("--count", type=int, default=1, help="views to take of this object (default 1)")
+    capture.add_argument("--interval", type=float, default=2.0,
+                         help="seconds between views, to turn the object (default 2)")
+    capture.add_argument("--camera", default="pick_camera", help="camera to take the views with")
+    capture.add_argument("--timeout", type=float, default=30.0,
+                         help="seconds to wait for exactly one object in view, per view (default 30)")
+    capture.set_defaults(handler=_run_capture)
     vqa = subparsers.add_parser("vqa", help="VQA evaluation of concept learners (F1 by concept group)")
     vqa.add_argument("--domain", choices=("house", "zoo"), default="house")
     vqa.add_argument("--models", default="hiviscont,falcon", help=f"comma-separated, of {','.join(MODEL_NAMES)}")

@@ -14,7 +14,8 @@ from pathlib import Path
 
 import yaml
 
-from hiviscont.concepts.data import Fold, load_domain_data
+from hiviscont.concepts.captured import captured_domain_data, uncovered_concepts
+from hiviscont.concepts.data import DomainData, Fold, load_domain_data
 from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
                                          pretrain_encoder, save_model, stage_images,
@@ -36,9 +37,12 @@ def study_novel(domain: str = "house") -> list[str]:
 
 
 def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_dir: Path,
-                 held_out: list[str], progress: bool = True) -> dict[str, Path]:
-    data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf, config.workcell_views)
+                 held_out: list[str], progress: bool = True, data: DomainData | None = None) -> dict[str, Path]:
+    """One memory per model on every concept but `held_out`; `data` (default: config's source) gives
+    the training images."""
+    if data is None:
+        data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
+                                config.images_per_leaf, config.workcell_views)
     graph = data.graph
     train_concepts = [c for c in graph.concepts if c not in set(held_out)]
     fold = Fold(train_concepts, [c for c in graph.concepts if c in set(held_out)])
@@ -66,6 +70,26 @@ def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_
                          sorted(history["round_seconds"])[len(history["round_seconds"]) // 2]})
         memory.save(directory)
         paths[model] = directory
+    return paths
+
+
+def train_memory_from_images(domain: str, models: tuple[str, ...], config: TrainConfig, out_dir: Path,
+                             image_dirs: list[Path], with_renders: bool = False, held_out: list[str] = (),
+                             progress: bool = True) -> dict[str, Path]:
+    """Memories trained on captured views (`hiviscont capture`), with the renders too if asked.
+    Concepts no captured or rendered object stands for are left out of the memory (teach them later)."""
+    renders = None
+    if with_renders:
+        renders = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
+                                   config.images_per_leaf, config.workcell_views)
+    data = captured_domain_data(domain, config.encoder.image_size, [Path(d) for d in image_dirs], renders)
+    left_out = sorted(set(held_out) | set(uncovered_concepts(data.graph, set(data.train.leaves))))
+    paths = train_memory(domain, models, config, out_dir, left_out, progress, data=data)
+    manifest = {"domain": domain, "config": config.to_dict(), "config_hash": config.digest(),
+                "data_source": data.source, "image_dirs": [str(d) for d in image_dirs],
+                "views_per_name": {leaf: data.train.leaves.count(leaf) for leaf in sorted(set(data.train.leaves))},
+                "left_out": left_out}
+    (Path(out_dir) / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
     return paths
 
 

@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
-from hiviscont.concepts.box import membership_probabilities, object_box
+from hiviscont.concepts.box import log_containment, object_box
 from hiviscont.concepts.executor import ProgramExecutor, parse_description_relations, parse_question
 from hiviscont.concepts.learners import examples_absorbed
 from hiviscont.concepts.memory import READ_ERRORS, ConceptMemory, ConceptRecord, MemoryLock
@@ -88,9 +88,14 @@ class ConceptService:
             raise QueryError(f"crops must be (N, 6, S, S), got {images.shape}")
         return self.encoder(torch.from_numpy(images))
 
-    @torch.no_grad()
     def classify(self, images: np.ndarray, concepts: list[str] | None = None) -> tuple[list[str], np.ndarray]:
         """P(object i is concept j) for the crops (N, 6, S, S): (names, (N, M) array)."""
+        names, log_p = self.classify_log(images, concepts)
+        return names, np.exp(log_p)
+
+    @torch.no_grad()
+    def classify_log(self, images: np.ndarray, concepts: list[str] | None = None) -> tuple[list[str], np.ndarray]:
+        """log P(object i is concept j): ranks concepts even where every probability underflows."""
         with self._lock:
             names = list(concepts) if concepts else self.memory.names()
             unknown = [n for n in names if n not in self.memory.records]
@@ -100,7 +105,7 @@ class ConceptService:
         if len(images) == 0:
             return names, np.zeros((0, len(names)), np.float32)
         objects = object_box(self.encode(images))
-        return names, membership_probabilities(objects, boxes).numpy()
+        return names, log_containment(objects, boxes).numpy()
 
     def query(self, images: np.ndarray, question: str = "", program: Program | None = None
               ) -> tuple[str, float, Program]:

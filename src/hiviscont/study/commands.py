@@ -178,7 +178,42 @@ def _ensure_node_classifier(domain: str, force: bool) -> int | None:
     return code
 
 
+def _run_train_on_images(args: argparse.Namespace) -> int:
+    """`train --images DIR`: memories from captured views (and the renders with --with-renders)."""
+    from hiviscont.concepts.captured import CaptureError
+    from hiviscont.concepts.memories import study_config, study_novel, train_memory_from_images
+    from hiviscont.concepts.names import TeachingRefused
+
+    if not args.out:
+        print("train: --images needs --out DIR, the folder the memories go to (one per model)", file=sys.stderr)
+        return 2
+    import torch
+
+    torch.set_num_threads(max(1, args.threads))
+    config = study_config(args.config)
+    held_out = study_novel(args.domain) if args.split == "study" else []
+    started = time.monotonic()
+    try:
+        paths = train_memory_from_images(args.domain, tuple(args.models), config, Path(args.out),
+                                         [Path(d) for d in args.images], args.with_renders, held_out)
+    except (CaptureError, TeachingRefused) as error:
+        print(f"train: {error}", file=sys.stderr)
+        return 2
+    manifest = json.loads((Path(args.out) / "manifest.json").read_text())
+    views = manifest["views_per_name"]
+    print(f"train: {sum(views.values())} captured views of {len(views)} objects"
+          f"{' with the renders' if args.with_renders else ''}, {args.config} configuration, "
+          f"{time.monotonic() - started:.0f} s")
+    for model, path in paths.items():
+        print(f"train: {model} memory {path} (serve it: concept_server -p memory_path:={path} -p model:={model})")
+    if manifest["left_out"]:
+        print(f"train: not in the memories (no image stands for them): {', '.join(manifest['left_out'])}")
+    return 0
+
+
 def _run_train(args: argparse.Namespace) -> int:
+    if args.images:
+        return _run_train_on_images(args)
     if args.split != "study":
         print(f"train: only --split study is handled here (got {args.split!r}); the concepts area trains "
               f"the VQA folds (`hiviscont vqa`)", file=sys.stderr)
@@ -256,9 +291,17 @@ def register(subparsers: argparse._SubParsersAction) -> None:
         return
     train = subparsers.add_parser("train", help="train the study-split concept memories and the node classifier")
     train.add_argument("--domain", default="house")
-    train.add_argument("--split", default="study")
+    train.add_argument("--split", default="study",
+                       help="study (default): leave out the study's novel concepts, which are taught in the "
+                            "session; with --images any other value keeps every concept")
     train.add_argument("--models", type=_models, default=_models(DEFAULT_MODELS))
     train.add_argument("--config", default="fast", help="fast (minutes) or paper (the full protocol)")
     train.add_argument("--force", action="store_true", help="retrain even when cached")
     train.add_argument("--threads", type=int, default=2, help="torch CPU threads (default 2)")
+    train.add_argument("--images", action="append", metavar="DIR",
+                       help="train on views captured with `hiviscont capture` (repeatable) instead of renders; "
+                            "needs --out")
+    train.add_argument("--with-renders", action="store_true",
+                       help="with --images: the renders too, as one source among others")
+    train.add_argument("--out", default=None, help="with --images: where the memories go (one folder per model)")
     train.set_defaults(handler=_run_train)
