@@ -16,5 +16,6 @@ setup(
     maintainer_email="maintainers@hiviscont.org",
     description="Task node: scene graph from a demonstration, goal graph from a request, and the build loop.",
     license="Apache-2.0",
-    entry_points={"console_scripts": ["task_node = hiviscont_tasks.task_node:main"]},
+    entry_points={"console_scripts": ["task_node = hiviscont_tasks.task_node:main",
+                                    "bag_record = hiviscont_tasks.bag:main"]},
 )

@@ -240,6 +240,24 @@ class RosStudyGraph:
             time.sleep(0.5)
         raise GraphError(f"the concept server is not ready within {timeout_s:.0f} s: {last}")
 
+    def wait_for_recorder(self, timeout_s: float, node_name: str = "bag_recorder",
+                          topics: Sequence[str] = ("/utterance", "/task/build_status",
+                                                   *(f"/{camera}/image_raw" for camera in CAMERAS))) -> None:
+        """Until the recorder node subscribes to `topics` (it subscribes as it discovers them), so
+        that a session recorded from here on misses nothing."""
+        deadline = time.monotonic() + timeout_s
+        missing = list(topics)
+        while missing:
+            missing = [topic for topic in missing
+                       if not any(info.node_name == node_name
+                                  for info in self._node.get_subscriptions_info_by_topic(topic))]
+            if not missing:
+                return
+            if time.monotonic() > deadline:
+                raise GraphError(f"the recorder ({node_name}) does not subscribe to {', '.join(missing)} "
+                                 f"within {timeout_s:.0f} s")
+            time.sleep(0.2)
+
     # -------------------------------------------------------------------------- StudyGraph
     def reset(self, seed: int) -> None:
         self._call("/sim/reset", self._types["ResetSimulation"].Request(seed=int(seed)))

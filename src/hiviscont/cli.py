@@ -23,6 +23,7 @@ COMMAND_MODULES = (
     "hiviscont.language.commands",
     "hiviscont.tasks.commands",
     "hiviscont.study.commands",
+    "hiviscont.recording.commands",
 )
 BENCH_AREAS = ("robot", "perception", "domains", "concepts", "tasks", "reliability")
 

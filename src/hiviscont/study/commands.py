@@ -94,7 +94,8 @@ def _run_study(args: argparse.Namespace) -> int:
                          timeouts=RunnerTimeouts(build_s=args.timeout, ready_s=args.ready_timeout),
                          real_time_factor=args.real_time_factor, memory_paths=memories,
                          node_parameters=_with_sensors(_node_parameters(args.param), args.sensors),
-                         dialogue=args.dialogue == "on")
+                         dialogue=args.dialogue == "on",
+                         record_dir=Path(args.record) if args.record else None)
     started = time.monotonic()
     # SIGTERM (kill, a CI timeout) unwinds like Ctrl-C, so the nodes the study started are stopped
     signal.signal(signal.SIGTERM, lambda _signum, _frame: sys.exit(143))
@@ -108,6 +109,8 @@ def _run_study(args: argparse.Namespace) -> int:
                   f"{session['wall_s']:6.1f} s {session['error']}")
     print(f"study: wrote {out_dir / 'study.json'}, {out_dir / 'study_table.md'} and {out_dir / 'figures'} "
           f"in {time.monotonic() - started:.0f} s")
+    if args.record:
+        print(f"study: recordings in {args.record}/<model>/<session>.mcap (`hiviscont bag info FILE`)")
     return 0
 
 
@@ -286,6 +289,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--dialogue", choices=("on", "off"), default="off",
                        help="on: the robot asks when unsure and takes corrections, a scripted participant "
                             "answers (sim_assets/study_repairs/FORMAT.md); off (default): the paper's protocol")
+    study.add_argument("--record", metavar="DIR", default=None,
+                       help="record each session's topics (images at the camera rate) to a ROS 2 bag, "
+                            "DIR/<model>/<session>.mcap; see `hiviscont bag info|play`")
     study.set_defaults(handler=_run_study)
     if "train" in subparsers.choices:  # another area owns a `train` command; do not shadow it
         return

@@ -14,7 +14,9 @@ Per session (shared/study/FORMAT.md "Running one session"):
  4. request: clear the table, spawn the inventory on its seeded grid, say the request and wait
     for the build to end (timeout: cancel and record the error);
  5. score the simulator's ground truth.
-A session whose graph call fails is recorded with the error and the run goes on.
+A session whose graph call fails is recorded with the error and the run goes on. With
+``StudyConfig.record_dir`` a recorder node writes each session's topics to a ROS 2 bag
+(``session_recorder``).
 """
 
 from __future__ import annotations
@@ -27,6 +29,7 @@ import subprocess
 import tempfile
 import time
 from collections.abc import Callable, Sequence
+from contextlib import AbstractContextManager, contextmanager, nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Protocol
@@ -112,6 +115,7 @@ class SessionRun:
     demonstration_repeats: int = 0
     dialogue: list[dict] | None = None  # what the participant said, when the dialogue ran
     questions: int = 0  # distinct questions the robot asked
+    recording: str = ""  # the session's ROS 2 bag, when the study was recorded
 
 
 def _phase(log: Callable[[str], None], session_id: str, text: str) -> None:
@@ -422,6 +426,8 @@ class StudyConfig:
     # The repair dialogue: the task node asks and takes corrections, a scripted participant answers
     # (the session's own, else one with the default phrasings).
     dialogue: bool = False
+    # Record every session's topics to DIR/<model>/<session>.mcap (a ROS 2 bag), None: not recorded.
+    record_dir: Path | None = None
 
 
 def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL):
@@ -478,7 +484,7 @@ def _session_json(run: SessionRun) -> dict:
             "wall_s": record.wall_s, "phases_s": run.phases_s,
             "demonstration_repeats": run.demonstration_repeats, "figure": record.figure,
             "teach_message": run.teach_message,
-            "questions": run.questions, "dialogue": run.dialogue,
+            "questions": run.questions, "dialogue": run.dialogue, "recording": run.recording,
             "build_state": run.build.state if run.build else None,
             "build_message": run.build.message if run.build else None,
             "scene_graph": run.scene_graph, "goal_graph": run.goal_graph,
@@ -517,10 +523,14 @@ def picture(run: SessionRun, plan: SessionPlan, model: str, out_dir: Path,
 
 def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], plans: list[SessionPlan],
                    invalid: list[dict], config: StudyConfig, log: Callable[[str], None] = print,
-                   workcell: Workcell = DEFAULT_WORKCELL) -> dict:
+                   workcell: Workcell = DEFAULT_WORKCELL,
+                   around_session: Callable[[str, SessionPlan], AbstractContextManager] | None = None) -> dict:
     """Every plan for every model; `graph_for_model(model, plan)` prepares the graph for a session.
 
-    Results are written after every session, so an interrupted study keeps what it measured.
+    `around_session(model, plan)`, when given, is a context entered before the graph is prepared and
+    left when the session has run (the recorder runs in it); what it yields, if a path, is the
+    session's recording. Results are written after every session, so an interrupted study keeps
+    what it measured.
     """
     runs: dict[str, list[SessionRun]] = {model: [] for model in config.models}
     started = time.monotonic()
@@ -530,11 +540,15 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
             log(f"=== {model} / {plan.session.id} ===")
             preparing = time.monotonic()
             try:
-                graph = graph_for_model(model, plan)
-                ready_s = time.monotonic() - preparing
-                participant = (ScriptedParticipant(plan.session, plan.session.participant, workcell)
-                               if config.dialogue else None)
-                run = run_session(graph, plan, model, config.timeouts, log, workcell, participant)
+                with around_session(model, plan) if around_session else nullcontext() as recording:
+                    graph = graph_for_model(model, plan)
+                    ready_s = time.monotonic() - preparing
+                    participant = (ScriptedParticipant(plan.session, plan.session.participant, workcell)
+                                   if config.dialogue else None)
+                    run = run_session(graph, plan, model, config.timeouts, log, workcell, participant)
+                if recording:
+                    run.recording = str(recording)
+                    log(f"[{plan.session.id}] recorded to {recording}")
             except (GraphError, OSError) as failure:
                 log(f"[{plan.session.id}] could not prepare the graph: {failure}")
                 score = score_build(plan.session, [], workcell)
@@ -559,6 +573,31 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
 # rest after a spawn or a placement), so it allows 5 s; --param perception:max_stamp_skew_s=... overrides.
 LIVE_NODES = (NodeSpec("hiviscont_perception", "perception", {"max_stamp_skew_s": "5.0"}),
               NodeSpec("hiviscont_tasks", "task_node"))
+
+
+RECORDER = NodeSpec("hiviscont_tasks", "bag_record")
+RECORDER_READY_S = 30.0
+
+
+def session_recorder(processes: GraphProcesses, record_dir: Path,
+                     wait_until_recording: Callable[[float], None]) -> Callable[[str, SessionPlan], AbstractContextManager]:
+    """`around_session` for run_study_with: the recorder node (its own process) writes the session's
+    topics to record_dir/<model>/<session>.mcap from before the graph is prepared until the session
+    has run. `wait_until_recording(timeout_s)` returns once the recorder subscribes (GraphError if not)."""
+
+    @contextmanager
+    def recording(model: str, plan: SessionPlan):
+        path = (Path(record_dir) / model / f"{plan.session.id}.mcap").resolve()
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.unlink(missing_ok=True)  # a rerun of the session replaces its recording
+        processes.start(NodeSpec(RECORDER.package, RECORDER.executable, {"output": str(path)}))
+        try:
+            wait_until_recording(RECORDER_READY_S)
+            yield path
+        finally:
+            processes.stop(RECORDER.executable)  # SIGINT: the recorder finishes the file
+
+    return recording
 
 
 # The scripted participant answers at once; a question it leaves unanswered (turns used up)
@@ -617,8 +656,10 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
         log(f"[{plan.session.id}] graph ready in {time.monotonic() - started:.1f} s ({ready})")
         return driver
 
+    around = (session_recorder(processes, config.record_dir, driver.wait_for_recorder)
+              if config.record_dir is not None else None)
     try:
-        return run_study_with(graph_for, plans, invalid, config, log, workcell)
+        return run_study_with(graph_for, plans, invalid, config, log, workcell, around)
     finally:
         driver.close()
         processes.stop_all()
