@@ -34,7 +34,7 @@ TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height
            "colour_chroma_distance", "colour_brightness_ratio", "colour_noise_floor_m", "rim_radius_px",
            "grid_cell_m", "grid_dilation_cells", "separation_m", "min_footprint_area_m2", "min_area_px",
            "table_prior_band_m", "plane_inlier_m", "height_quantile", "rect_fill_min", "crop_size",
-           "crop_padding")
+           "crop_padding", "top_median_px")
 
 
 @dataclass
@@ -109,9 +109,10 @@ class PerceptionNode(Node):
         for name in TUNABLE:
             value = self.get_parameter(name).value
             values[name] = int(value) if types[name] in ("int", int) else float(value)
-        if values["min_object_height_m"] <= 0 or values["min_area_px"] < 1 or values["crop_size"] < 4:
+        if (values["min_object_height_m"] <= 0 or values["min_area_px"] < 1 or values["crop_size"] < 4
+                or values["top_median_px"] not in (0, 3, 5)):
             raise SegmentationError("perception parameters out of range: min_object_height_m must be > 0, "
-                                    "min_area_px >= 1 and crop_size >= 4")
+                                    "min_area_px >= 1, crop_size >= 4 and top_median_px 0, 3 or 5")
         return SegmenterConfig(**values)
 
     def _on_segment(self, request: SegmentView.Request, response: SegmentView.Response) -> SegmentView.Response:

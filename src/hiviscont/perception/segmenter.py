@@ -122,6 +122,9 @@ class SegmenterConfig:
     roi_min_xy: tuple[float, float] | None = None
     roi_max_xy: tuple[float, float] | None = None
     height_quantile: float = 1.0          # 1.0 = max height; lower it for noisy sensors
+    # The top is read from the height image median-filtered over this many pixels (0: unfiltered):
+    # the maximum of raw noisy depth is the noise's upper tail, a median keeps a flat top's level.
+    top_median_px: int = 3
     rect_fill_min: float = 0.9            # hull/rectangle below this: irregular, principal axis
     crop_size: int = 64
     crop_padding: float = 0.15
@@ -482,6 +485,8 @@ class TableSegmenter:
 
     def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None):
         self.config = config or SegmenterConfig()
+        if self.config.top_median_px not in (0, 3, 5):
+            raise ValueError(f"top_median_px must be 0 (off), 3 or 5, not {self.config.top_median_px}")
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
@@ -668,7 +673,11 @@ class TableSegmenter:
         index = index[order]
         bounds = np.searchsorted(flat_labels[index], np.arange(1, count + 2))
         origin, e1, e2 = table.in_plane_axes()
-        flat_height = height.reshape(-1)
+        if config.top_median_px:
+            filled = np.nan_to_num(height, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+            flat_height = cv2.medianBlur(filled, int(config.top_median_px)).reshape(-1)
+        else:
+            flat_height = height.reshape(-1)
         width = labels.shape[1]
         min_height, _ = self._thresholds(table)
 
