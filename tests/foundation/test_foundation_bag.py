@@ -153,6 +153,9 @@ def test_record_info_and_play_round_trip(ros_context, ros_executor, start_node, 
     node.destroy_publisher(chatter_pub)
     node.destroy_publisher(status_pub)
     node.destroy_publisher(latched_pub)
+    # else the latched original, not yet gone from the graph, reaches the new subscription as well
+    wait_until(lambda: not any(node.count_publishers(t) for t in (chatter, status_topic, latched_topic)), 10.0,
+               what="this test's publishers leaving the graph")
     received: list[tuple[float, str, tuple]] = []
     lock = threading.Lock()
 

@@ -113,7 +113,7 @@ def test_a_recorded_session_replays_its_build_status_sequence(start_node, ros_co
 
     node.create_subscription(BuildStatus, "/task/build_status", on_status, 50)
     ros_executor.add_node(node)
-    assert node.count_publishers("/task/build_status") == 0  # no task node on the graph
+    wait_until(lambda: node.count_publishers("/task/build_status") == 0, 10.0, what="no task node on the graph")
     play = hiviscont("bag", "play", str(path), "--topics", "/task/build_status", "--rate", "4", "--delay", "2.0")
     assert play.returncode == 0, play.stderr + play.stdout
     wait_until(lambda: len(replayed) >= len(statuses), 10.0, what="the replayed build statuses")
