@@ -17,5 +17,6 @@ setup(
     description="Task node: scene graph from a demonstration, goal graph from a request, and the build loop.",
     license="Apache-2.0",
     entry_points={"console_scripts": ["task_node = hiviscont_tasks.task_node:main",
-                                    "bag_record = hiviscont_tasks.bag:main"]},
+                                    "bag_record = hiviscont_tasks.bag:main",
+                                    "live_view = hiviscont_tasks.live_view_node:main"]},
 )

@@ -5,13 +5,15 @@
 #
 #   ./scripts/run_nodes.sh [--model hull|hiviscont|falcon] [--memory PATH] [--real-time-factor X]
 #                          [--no-sim] [--nodes sim_robot,perception,concept_server,task_node] [--respawn]
-#                          [--record FILE.mcap]
+#                          [--record FILE.mcap] [--live-view HOST]
 #
 # --memory defaults to the study-split memory that `hiviscont train` writes for the model.
 # --respawn restarts a node that exits (as launch's respawn does) and reports it on /rosout;
 # without it, the graph stops as soon as any node exits, so failures are not hidden.
 # --record FILE also runs the recorder (hiviscont_tasks bag_record): every topic to a ROS 2 bag
 # (MCAP), finished when the graph stops; `hiviscont bag info FILE`, `hiviscont bag play FILE`.
+# --live-view HOST also runs the live view (hiviscont_tasks live_view) for the Foxglove app on
+# ws://HOST:8765: 127.0.0.1 for this machine only, 0.0.0.0 for every machine of the network.
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck disable=SC1091
@@ -23,6 +25,7 @@ RTF=1.0
 NODES="sim_robot,perception,concept_server,task_node"
 RESPAWN=0
 RECORD=""
+LIVE_VIEW=""
 STOP_TIMEOUT_S="${STOP_TIMEOUT_S:-10}"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -33,7 +36,8 @@ while [ $# -gt 0 ]; do
     --nodes) NODES="$2"; shift 2 ;;
     --respawn) RESPAWN=1; shift ;;
     --record) RECORD="$2"; shift 2 ;;
-    -h|--help) sed -n '2,14p' "$0"; exit 0 ;;
+    --live-view) LIVE_VIEW="$2"; shift 2 ;;
+    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
     *) echo "run_nodes.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -135,6 +139,7 @@ if [ -n "$RECORD" ]; then
   # an existing FILE is kept: the recorder then writes FILE's stem.1.mcap (and so on)
   start recorder hiviscont_tasks bag_record --ros-args -p output:="$(cd "$(dirname "$RECORD")" && pwd)/$(basename "$RECORD")"
 fi
+[ -n "$LIVE_VIEW" ] && start live_view hiviscont_tasks live_view --ros-args -p host:="$LIVE_VIEW"
 [ "$RESPAWN" = 1 ] && respawning=", restarting nodes that exit" || respawning=""
 echo "[run_nodes] graph running (model $MODEL$respawning; node pids in $RUN_DIR); Ctrl-C to stop" >&2
 # Without --respawn a supervisor exits when its node does: stop the rest.
