@@ -74,26 +74,29 @@ def concept_folds(graph: ConceptGraph, count: int = 5, seed: int = 0) -> list[Fo
     return folds
 
 
-def rendered_available(domain: str, images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0) -> bool:
+def rendered_available(domain: str, images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0,
+                       sensor_colour: bool = False) -> bool:
     """True when the rendered dataset is importable and already in the cache (no render needed)."""
     try:
         from hiviscont.domains.dataset import DatasetConfig, dataset_dir
     except ImportError:
         return False
-    return (dataset_dir(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views))
+    return (dataset_dir(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views,
+                                      sensor_colour=sensor_colour))
             / "index.json").exists()
 
 
 def rendered_data(domain: str, image_size: int, seed: int = 0, progress: bool = True,
                   images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0,
-                  fold_seed: int = 0) -> DomainData:
+                  fold_seed: int = 0, sensor_colour: bool = False) -> DomainData:
     """The MuJoCo renders of hiviscont.domains.dataset (rendered on first use, then cached), with the
     domains engineer's image splits (70/30 per leaf) and hierarchy-respecting concept folds drawn
     with `fold_seed` (the renders and their split do not depend on either seed)."""
     from hiviscont.domains.dataset import DatasetConfig, build_dataset, object_input
     from hiviscont.domains.splits import concept_folds as domain_folds
 
-    dataset = build_dataset(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views),
+    dataset = build_dataset(DatasetConfig(domain, images_per_leaf=images_per_leaf, workcell_views=workcell_views,
+                                          sensor_colour=sensor_colour),
                             progress=progress)
     graph = load_graph(domain)
     parts: dict[str, tuple[list[np.ndarray], list[str]]] = {"train": ([], []), "test": ([], [])}
@@ -122,16 +125,17 @@ def synthetic_data(domain: str, image_size: int, seed: int = 0, per_leaf: int = 
 
 def load_domain_data(domain: str, image_size: int, seed: int = 0, source: str = "auto",
                      images_per_leaf: int = IMAGES_PER_LEAF, workcell_views: float = 0.0,
-                     fold_seed: int = 0) -> DomainData:
+                     fold_seed: int = 0, sensor_colour: bool = False) -> DomainData:
     """auto: the rendered dataset when it is already cached, else the synthetic stand-in.
 
     seed is the training seed (synthetic images); fold_seed chooses the concept partition.
 
     images_per_leaf applies to the renders (split 70/30 per leaf); the synthetic stand-in keeps its
     fixed 10 (7 train / 3 test) because it only serves tests."""
-    if source == "rendered" or (source == "auto" and rendered_available(domain, images_per_leaf, workcell_views)):
+    if source == "rendered" or (source == "auto" and rendered_available(domain, images_per_leaf, workcell_views,
+                                                                         sensor_colour)):
         return rendered_data(domain, image_size, seed, images_per_leaf=images_per_leaf, workcell_views=workcell_views,
-                             fold_seed=fold_seed)
+                             fold_seed=fold_seed, sensor_colour=sensor_colour)
     if source not in ("auto", "synthetic"):
         raise ValueError(f"unknown data source {source!r}; expected auto, rendered or synthetic")
     return synthetic_data(domain, image_size, seed, fold_seed=fold_seed)

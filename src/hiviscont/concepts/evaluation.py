@@ -154,7 +154,8 @@ def evaluate_fold(data: DomainData, fold_index: int, models: list[str], config: 
 def load_fold_data(domain: str, config: TrainConfig, fold_seed: int = 0) -> DomainData:
     """The domain's images (config.seed, config.data_source) and the concept folds of `fold_seed`."""
     return load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                            config.images_per_leaf, config.workcell_views, fold_seed=fold_seed)
+                            config.images_per_leaf, config.workcell_views, fold_seed=fold_seed,
+                            sensor_colour=config.sensor_colour)
 
 
 def fold_record(result: FoldResult, data: DomainData, fold_index: int) -> dict:

@@ -42,7 +42,7 @@ def train_memory(domain: str, models: tuple[str, ...], config: TrainConfig, out_
     the training images."""
     if data is None:
         data = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                                config.images_per_leaf, config.workcell_views)
+                                config.images_per_leaf, config.workcell_views, sensor_colour=config.sensor_colour)
     graph = data.graph
     train_concepts = [c for c in graph.concepts if c not in set(held_out)]
     fold = Fold(train_concepts, [c for c in graph.concepts if c in set(held_out)])
@@ -81,7 +81,7 @@ def train_memory_from_images(domain: str, models: tuple[str, ...], config: Train
     renders = None
     if with_renders:
         renders = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
-                                   config.images_per_leaf, config.workcell_views)
+                                   config.images_per_leaf, config.workcell_views, sensor_colour=config.sensor_colour)
     data = captured_domain_data(domain, config.encoder.image_size, [Path(d) for d in image_dirs], renders)
     left_out = sorted(set(held_out) | set(uncovered_concepts(data.graph, set(data.train.leaves))))
     paths = train_memory(domain, models, config, out_dir, left_out, progress, data=data)
@@ -95,8 +95,9 @@ def train_memory_from_images(domain: str, models: tuple[str, ...], config: Train
 
 def study_config(config: str = "fast") -> TrainConfig:
     """The training configuration of the study memories: `config` on the renders (rendered when
-    needed), since the study's robot sees the simulator's blocks."""
-    train_config = load_config(config)
+    needed), since the study's robot sees the simulator's blocks, with the colour the work cell's
+    simulated camera delivers (noise, exposure, white balance)."""
+    train_config = replace(load_config(config), sensor_colour=True)
     if train_config.data_source == "auto":
         train_config = replace(train_config, data_source="rendered" if rendered_importable() else "synthetic")
     return train_config

@@ -135,7 +135,7 @@ class RoundsConfig:
 
 # (section of TrainConfig.to_dict() or "" for the top level, field, default) of every field added
 # after memories were first cached; TrainConfig.digest leaves each out at its default
-FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "memory_support_candidates", 1),
+FIELDS_ADDED_LATER = (("", "workcell_views", 0.0), ("", "sensor_colour", False), ("", "memory_support_candidates", 1),
                       ("rounds", "ancestor_positives", "all"), ("rounds", "unseen_images", 0.0),
                       ("pretrain", "reconstruction", 0.0), ("pretrain", "recolour", 0.0),
                       ("learner", "argnn_move", 1.0), ("encoder", "colour_statistics", 0.0),
@@ -158,6 +158,8 @@ class TrainConfig:
     images_per_leaf: int = IMAGES_PER_LEAF
     # fraction of the renders seen as the work cell's pick camera sees its inventory (DatasetConfig)
     workcell_views: float = 0.0
+    # renders with the simulated camera's colour noise, exposure and white balance (DatasetConfig)
+    sensor_colour: bool = False
     # deployed memories (concept server, study) only: examples tried per known concept, the best
     # kept (build_concept_table)
     memory_support_candidates: int = 1
@@ -212,6 +214,7 @@ def config_from_dict(raw: dict) -> TrainConfig:
         name=str(raw["name"]), seed=int(raw.get("seed", 0)), data_source=str(raw.get("data_source", "auto")),
         images_per_leaf=int(raw.get("images_per_leaf", IMAGES_PER_LEAF)),
         workcell_views=float(raw.get("workcell_views", 0.0)),
+        sensor_colour=bool(raw.get("sensor_colour", False)),
         memory_support_candidates=int(raw.get("memory_support_candidates", 1)),
         evaluation_support_candidates=int(raw.get("evaluation_support_candidates", 1)),
         support_score=str(raw.get("support_score", "own")),

@@ -67,6 +67,9 @@ class DatasetConfig:
     # turns every object by 0 or 90 degrees), so that a curve block is often seen end-on as
     # a striped box. Random views alone rarely show that, and the study's recognition failed on it.
     workcell_views: float = 0.0
+    # Colour as the work cell's simulated RGB-D camera delivers it (robot.sensor_model): per-image
+    # exposure and white balance, shot and read noise. The masks stay the renderer's.
+    sensor_colour: bool = False
 
     def to_json(self) -> dict:
         data = asdict(self)
@@ -94,8 +97,9 @@ class DatasetConfig:
         """Config + renderer version + every object's MJCF: a new hash when anything visible changes."""
         digest = hashlib.sha256()
         described = self.to_json()
-        if not described["workcell_views"]:
-            del described["workcell_views"]  # caches rendered before the field existed stay valid
+        for key in ("workcell_views", "sensor_colour"):
+            if not described[key]:
+                del described[key]  # caches rendered before the field existed stay valid
         digest.update(json.dumps(described, sort_keys=True).encode())
         digest.update(f"render-v{RENDER_VERSION}".encode())
         for leaf in load_domain(self.domain).leaves:
@@ -353,6 +357,13 @@ def _train_indices(rng: np.random.Generator, n: int, fraction: float) -> set[int
 
 
 # ------------------------------------------------------------------ build / load
+def _sensor_colour(rgb: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    from hiviscont.robot.sensor_model import ColourNoise, SceneCamera, noisy_colour
+
+    model = ColourNoise()
+    return noisy_colour(rgb, model, SceneCamera.draw(model, rng), rng)
+
+
 def dataset_dir(config: DatasetConfig, cache_root: Path | None = None) -> Path:
     root = cache_root if cache_root is not None else data_dir() / "datasets"
     return root / config.domain / config.config_hash()
@@ -405,6 +416,8 @@ def build_dataset(config: DatasetConfig, cache_root: Path | None = None, progres
             rgb, masks, placed, view, lighting = _render_scene_image(config, k, leaves, context)
             record_id, kind = f"scene_{k:04d}", SCENE_KIND
             split = TRAIN if k in scene_train else TEST
+        if config.sensor_colour:
+            rgb = _sensor_colour(rgb, np.random.default_rng([config.seed, zlib.crc32(record_id.encode()), 29]))
         image_path = staging / "images" / f"{record_id}.png"
         mask_path = staging / "masks" / f"{record_id}.npz"
         _write_png(image_path, rgb)
