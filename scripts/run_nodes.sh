@@ -5,8 +5,10 @@
 #
 #   ./scripts/run_nodes.sh [--model hull|hiviscont|falcon] [--memory PATH] [--real-time-factor X]
 #                          [--no-sim] [--nodes sim_robot,perception,concept_server,task_node] [--respawn]
-#                          [--record FILE.mcap] [--live-view HOST]
+#                          [--record FILE.mcap] [--live-view HOST] [--sensors realistic|clean]
 #
+# --sensors: the simulated cameras with the RGB-D sensor model and per-scene lighting (realistic,
+# the default) or as perfect renders (clean).
 # --memory defaults to the study-split memory that `hiviscont train` writes for the model.
 # --respawn restarts a node that exits (as launch's respawn does) and reports it on /rosout;
 # without it, the graph stops as soon as any node exits, so failures are not hidden.
@@ -26,6 +28,7 @@ NODES="sim_robot,perception,concept_server,task_node"
 RESPAWN=0
 RECORD=""
 LIVE_VIEW=""
+SENSORS=realistic
 STOP_TIMEOUT_S="${STOP_TIMEOUT_S:-10}"
 while [ $# -gt 0 ]; do
   case "$1" in
@@ -37,11 +40,13 @@ while [ $# -gt 0 ]; do
     --respawn) RESPAWN=1; shift ;;
     --record) RECORD="$2"; shift 2 ;;
     --live-view) LIVE_VIEW="$2"; shift 2 ;;
-    -h|--help) sed -n '2,16p' "$0"; exit 0 ;;
+    --sensors) SENSORS="$2"; shift 2 ;;
+    -h|--help) sed -n '2,19p' "$0"; exit 0 ;;
     *) echo "run_nodes.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
 case "$MODEL" in hiviscont|falcon|hull) ;; *) echo "run_nodes.sh: --model must be hiviscont, falcon or hull" >&2; exit 2 ;; esac
+case "$SENSORS" in realistic|clean) ;; *) echo "run_nodes.sh: --sensors must be realistic or clean" >&2; exit 2 ;; esac
 if [ -z "$MEMORY" ]; then
   MEMORY="$HIVISCONT_DATA/memories/study-house-$MODEL"
 fi
@@ -126,7 +131,7 @@ trap stop_all INT TERM EXIT
 
 for node in ${NODES//,/ }; do
   case "$node" in
-    sim_robot) start sim_robot hiviscont_robot sim_robot --ros-args -p real_time_factor:="$RTF" ;;
+    sim_robot) start sim_robot hiviscont_robot sim_robot --ros-args -p real_time_factor:="$RTF" -p sensors:="$SENSORS" ;;
     perception) start perception hiviscont_perception perception ;;
     concept_server) start concept_server hiviscont_concepts concept_server --ros-args -p model:="$MODEL" \
                       -p memory_path:="$MEMORY" ;;

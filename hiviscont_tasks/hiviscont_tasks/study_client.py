@@ -140,6 +140,31 @@ class RosStudyGraph:
             self._frames[camera] += 1
             self._lock.notify_all()
 
+    def camera_image(self, camera: str, timeout_s: float = FRESH_FRAME_TIMEOUT_S):
+        """The next colour frame of `camera` as an (H, W, 3) uint8 array, None if none came in time."""
+        from rclpy.qos import qos_profile_sensor_data
+        from sensor_msgs.msg import Image
+
+        from hiviscont_perception.image_conversion import colour_from_msg
+
+        arrived: list = []
+        done = threading.Event()
+
+        def keep(message) -> None:
+            if not arrived:
+                arrived.append(message)
+                done.set()
+
+        subscription = self._node.create_subscription(Image, f"/{camera}/image_raw", keep, qos_profile_sensor_data)
+        try:
+            if not done.wait(timeout_s):
+                return None
+            return colour_from_msg(arrived[0])
+        except ValueError:  # an image the converter refuses: no picture, not a failed session
+            return None
+        finally:
+            self._node.destroy_subscription(subscription)
+
     def wait_fresh_frames(self, frames: int = FRESH_FRAMES, timeout_s: float = FRESH_FRAME_TIMEOUT_S) -> bool:
         """Wait until every camera has published `frames` more frames (False: a camera is silent).
 

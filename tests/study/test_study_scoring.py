@@ -5,6 +5,7 @@ from __future__ import annotations
 import dataclasses
 import math
 
+import numpy as np
 import pytest
 
 from hiviscont.paths import sim_assets_dir
@@ -154,3 +155,21 @@ def test_record_and_picture(pub01, tmp_path):
                         tmp_path / "pub-01_hiviscont.png")
     assert path.exists() and path.stat().st_size > 10_000
     assert path.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_picture_with_the_task_camera_frame(pub01, tmp_path):
+    """With the camera's frame the figure gets a third panel: wider, and the frame's pixels in it."""
+    import cv2
+
+    build = perfect_build(pub01)
+    score = score_build(pub01, build)
+    photo = np.zeros((480, 640, 3), np.uint8)
+    photo[100:380, 200:440] = (255, 0, 255)  # a magenta patch no schematic colour has
+    plain = draw_session(pub01, nominal_layout(pub01), to_task_objects(pub01, build), score, "hull",
+                         tmp_path / "plain.png")
+    framed = draw_session(pub01, nominal_layout(pub01), to_task_objects(pub01, build), score, "hull",
+                          tmp_path / "framed.png", photo=photo)
+    plain_image, framed_image = cv2.imread(str(plain)), cv2.imread(str(framed))
+    assert framed_image.shape[1] > 1.3 * plain_image.shape[1]
+    magenta = (framed_image[:, :, 0] > 200) & (framed_image[:, :, 1] < 60) & (framed_image[:, :, 2] > 200)
+    assert magenta[:, 2 * framed_image.shape[1] // 3:].sum() > 10_000 and not magenta[:, :framed_image.shape[1] // 2].any()

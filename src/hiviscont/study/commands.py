@@ -283,9 +283,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--param", action="append", metavar="EXECUTABLE:NAME=VALUE",
                        help="an extra ROS parameter for one node, e.g. perception:max_stamp_skew_s=2.0")
     study.add_argument("--check-only", action="store_true", help="validate the sessions and stop")
-    study.add_argument("--sensors", choices=("clean", "realistic"), default="clean",
-                       help="the simulated cameras: perfect renders (default) or with the RGB-D sensor model "
-                            "and per-session lighting (hiviscont.robot.sensor_model)")
+    study.add_argument("--sensors", choices=("clean", "realistic"), default="realistic",
+                       help="the simulated cameras: with the RGB-D sensor model and per-session lighting "
+                            "(hiviscont.robot.sensor_model; default) or perfect renders (clean)")
     study.add_argument("--dialogue", choices=("on", "off"), default="off",
                        help="on: the robot asks when unsure and takes corrections, a scripted participant "
                             "answers (sim_assets/study_repairs/FORMAT.md); off (default): the paper's protocol")

@@ -7,6 +7,7 @@ import textwrap
 from pathlib import Path
 
 import matplotlib
+import numpy as np
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
@@ -57,13 +58,24 @@ def _frame(axes, title: str) -> None:
 
 
 def draw_session(session: Session, nodes: list[NominalNode], placed: list[TaskObject],
-                 score: SessionScore | None, model: str, path: Path, error: str = "") -> Path:
-    """Write a PNG: demonstration (nominal layout) on the left, the model's build on the right.
+                 score: SessionScore | None, model: str, path: Path, error: str = "",
+                 photo: np.ndarray | None = None) -> Path:
+    """Write a PNG: demonstration (nominal layout) on the left, the model's build in the middle and,
+    when `photo` (the task camera's colour frame after the build) is given, that picture on the right.
 
-    On the right, dashed outlines mark where each node belongs relative to its reference as built;
+    In the middle, dashed outlines mark where each node belongs relative to its reference as built;
     objects of a wrong type or position have a red edge.
     """
-    figure, (left, right) = plt.subplots(1, 2, figsize=(10, 5.6), sharex=True, sharey=True)
+    if photo is None:
+        figure, (left, right) = plt.subplots(1, 2, figsize=(10, 5.6), sharex=True, sharey=True)
+    else:
+        figure = plt.figure(figsize=(15, 5.6))
+        left = figure.add_subplot(1, 3, 1)
+        right = figure.add_subplot(1, 3, 2, sharex=left, sharey=left)
+        camera = figure.add_subplot(1, 3, 3)
+        camera.imshow(photo)
+        camera.set_title("task camera after the build", fontsize=10)
+        camera.set_axis_off()
     for node in nodes[1:]:
         _draw_footprint(left, node.footprint, node.object_type, f"{node.index}\n{_label(node.object_type)}")
     _frame(left, f"{session.id}: demonstration")

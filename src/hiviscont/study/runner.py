@@ -89,6 +89,8 @@ class StudyGraph(Protocol):
     def goal_graph(self) -> dict | None: ...
     # dialogue runs only: listener(kind, payload) for every question and build status
     def listen(self, listener: Callable[[str, dict], None] | None) -> None: ...
+    # optional: the next colour frame of a camera, (H, W, 3) uint8, or None (pictures only)
+    def camera_image(self, camera: str): ...
 
 
 @dataclass(frozen=True)
@@ -116,6 +118,7 @@ class SessionRun:
     dialogue: list[dict] | None = None  # what the participant said, when the dialogue ran
     questions: int = 0  # distinct questions the robot asked
     recording: str = ""  # the session's ROS 2 bag, when the study was recorded
+    photo: object = None  # the task camera's colour frame after the build (figures only, not saved)
 
 
 def _phase(log: Callable[[str], None], session_id: str, text: str) -> None:
@@ -249,11 +252,14 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
             graph.listen(None)
 
     placed: list[PlacedObject] = []
+    photo = None
     if reached_request:  # before the request the task area holds the demonstration, not a build
         try:
             placed = graph.ground_truth()
         except GraphError as failure:
             error = _join(error, f"ground truth unavailable: {failure}")
+        if hasattr(graph, "camera_image"):
+            photo = graph.camera_image("task_camera")
     # Only inventory objects can have been built with; anything else is not the robot's doing.
     inventory_names = {item.name for item in plan.inventory}
     score = score_build(session, [item for item in placed if item.name in inventory_names], workcell)
@@ -262,6 +268,7 @@ def run_session(graph: StudyGraph, plan: SessionPlan, model: str, timeouts: Runn
            f"{record.node_accuracy * 100:.1f}%, built {record.built} ({record.wall_s:.0f} s)")
     run = SessionRun(record, placed, demonstrated.scene_graph, goal, teach_message, build, phases,
                      demonstrated.repeats)
+    run.photo = photo
     if participant is not None:
         run.dialogue = [{"event": t.event, "node_index": t.node_index, "said": t.said} for t in participant.turns]
         run.questions = participant.questions
@@ -516,7 +523,7 @@ def picture(run: SessionRun, plan: SessionPlan, model: str, out_dir: Path,
                              [tuple(item) for item in data["overlaps"]], data["unmatched_placed"])
     path = out_dir / "figures" / f"{session.id}_{model}.png"
     draw_session(session, plan.nodes, to_task_objects(session, run.placed, workcell), score, model, path,
-                 error=run.record.error)
+                 error=run.record.error, photo=run.photo)
     run.record.figure = str(path.relative_to(out_dir))
     return path
 
