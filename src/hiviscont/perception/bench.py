@@ -164,8 +164,10 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
     from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
     from hiviscont.robot.simulation import SpawnRequest, object_size
 
+    from hiviscont.domains.props import prop_types
+
     types = _house_types() if domain == "house" else _zoo_types()
-    sizes = {t: tuple(float(v) for v in object_size(t)) for t in types}
+    sizes = {t: tuple(float(v) for v in object_size(t)) for t in [*types, *prop_types()]}
     most = config.max_objects if domain == "house" else config.max_figurines
     example = None
     for scene in range(scenes):
@@ -177,6 +179,9 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
         for camera, area in CAMERA_AREAS.items():
             count = int(rng.integers(config.min_objects, most + 1))
             chosen = [types[i] for i in rng.integers(0, len(types), size=count)]
+            if sensor is not None:  # a lab table's clutter: up to two props of no domain per area
+                clutter = np.random.default_rng([config.seed, seed_offset, scene, 3, len(requests)])
+                chosen += [str(t) for t in clutter.choice(prop_types(), size=int(clutter.integers(0, 3)))]
             # realistic scenes: every other one laid out close (sides 2.5-5 mm apart; the simulator
             # spawns objects at least 2 mm apart)
             layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=0.0025)
@@ -289,7 +294,9 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     realistic_house = realistic["house"].metrics()
     result["realistic"] = {
         "description": "the same scenes with the RGB-D sensor model (hiviscont.robot.sensor_model) and per-scene "
-                       "lighting and table colour; every other scene laid out close (sides 2.5-5 mm apart)",
+                       "lighting and table colour, up to two clutter props of no domain per area "
+                       "(hiviscont.domains.props, scored as objects); every other scene laid out close "
+                       "(sides 2.5-5 mm apart)",
         **realistic_house, "goals": _goals(realistic_house),
         "by_camera": {name.split("/")[1]: c.metrics() for name, c in realistic.items() if name.startswith("house/")},
     }

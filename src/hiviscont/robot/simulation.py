@@ -21,7 +21,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from hiviscont.domains import blocks
+from hiviscont.domains import blocks, props
 from hiviscont.perception.camera import CameraIntrinsics  # one camera model for the simulator and perception
 from hiviscont.robot.world import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR,
                                    TCP_SITE, WorldConfig, world_xml)
@@ -80,9 +80,12 @@ def quat_to_yaw(quat_wxyz) -> float:
 
 
 def object_size(object_type: str) -> tuple[float, float, float]:
-    """(length, width, height) of an object type, blocks from blocks.py, others from domains.objects."""
+    """(length, width, height) of an object type, blocks from blocks.py, clutter props from props.py,
+    others from domains.objects."""
     if blocks.is_block(object_type):
         return blocks.block_geometry(object_type).size_xyz
+    if props.is_prop(object_type):
+        return props.prop(object_type).size_xyz
     objects = _objects_module()
     return tuple(float(v) for v in objects.object_footprint("zoo", object_type))
 
@@ -90,6 +93,8 @@ def object_size(object_type: str) -> tuple[float, float, float]:
 def object_body_xml(object_type: str, name: str, pos, quat) -> str:
     if blocks.is_block(object_type):
         return blocks.block_body_xml(object_type, name, pos, quat)
+    if props.is_prop(object_type):
+        return props.prop_body_xml(object_type, name, pos, quat)
     return _objects_module().object_body_xml("zoo", object_type, name, pos, quat)
 
 
@@ -106,7 +111,7 @@ def _objects_module():
 
 
 def _known_type(object_type: str) -> bool:
-    if blocks.is_block(object_type):
+    if blocks.is_block(object_type) or props.is_prop(object_type):
         return True
     try:
         module = _objects_module()
@@ -353,7 +358,7 @@ class Simulation:
                 raise SimulationError(f"{request.name or request.object_type}: position/yaw must be finite numbers")
             if not request.object_type or not _known_type(request.object_type):
                 raise SimulationError(f"unknown object type {request.object_type[:64]!r} (house blocks are "
-                                      f"<color>_<shape>, e.g. red_square_block)")
+                                      f"<color>_<shape>, e.g. red_square_block; clutter props: {', '.join(props.prop_types())})")
             if request.name and (request.name in self._objects or request.name in seen_names):
                 raise SimulationError(f"an object named {request.name!r} already exists")
             if request.name and not all(ch.isalnum() or ch in "_-." for ch in request.name):

@@ -110,8 +110,13 @@ def leaf_size(domain: str, leaf: str) -> tuple[float, float, float]:
     """(length, width, height) of a leaf's object in metres.
 
     House blocks come from the spec's sizes (the same numbers the simulator's blocks are built
-    from); other domains ask the domains area's object catalogue.
+    from); other domains ask the domains area's object catalogue; clutter props (of no domain,
+    inventory distractors only) their own.
     """
+    from hiviscont.domains.props import is_prop, prop
+
+    if is_prop(leaf):
+        return tuple(float(v) for v in prop(leaf).size_xyz)
     if domain == "house":
         if leaf not in domain_leaves("house"):
             raise KeyError(f"unknown house leaf {leaf!r}")

@@ -38,6 +38,7 @@ from hiviscont.study.geometry import (
     overlap_depth,
     rotated_extent,
 )
+from hiviscont.domains.props import prop_types
 from hiviscont.workcell import DEFAULT_WORKCELL, Workcell
 
 # Unit direction (x, y) of each relation in the task frame (x right, y top).
@@ -536,8 +537,8 @@ def check_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> Se
     elif "study_novel" in spec and teach not in spec["study_novel"]:
         problems.append(f"teach: {teach} is not a study_novel concept of {session.domain} "
                         f"({', '.join(spec['study_novel'])})")
-    for leaf in sorted(set(session.inventory) - leaves):
-        problems.append(f"inventory: unknown {session.domain} leaf {leaf!r}")
+    for leaf in sorted(set(session.inventory) - leaves - set(prop_types())):
+        problems.append(f"inventory: unknown {session.domain} leaf {leaf!r} (nor a clutter prop)")
     for leaf in sorted(set(session.expected) - leaves):
         problems.append(f"expected: unknown {session.domain} leaf {leaf!r}")
     if len(session.expected) != session.node_count:
