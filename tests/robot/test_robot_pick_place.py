@@ -8,6 +8,7 @@ import math
 import numpy as np
 import pytest
 
+from hiviscont.domains.blocks import is_block
 from hiviscont.robot.bench import PerceptionBench, make_trials, run_trial
 from hiviscont.robot.controller import ArmController
 from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, PickPlaceRequest, PickPlaceSkill
@@ -172,3 +173,23 @@ def test_moves_stay_within_the_fr3_limits_and_lines_stay_straight(bench):
                   for q in controller.log.joint_path[line_start:]]
     assert max(deviations) < 0.001
     assert np.linalg.norm(sim.tcp_pose()[0] - goal[:3, 3]) < 0.001
+
+
+def test_trials_with_the_sensor_model_see_noisy_frames_and_still_place(bench):
+    """The benchmark's realistic trials: the skill works from frames with the sensor model's noise
+    (a trial's lighting and camera automatics drawn from its index), and a house block is placed."""
+    from hiviscont.robot.sensor_model import SensorModel
+
+    realistic = PerceptionBench(bench.sim, bench.controller, sensor_model=SensorModel())
+    try:
+        trials = [t for t in make_trials(8, seed=5, controller=bench.controller,
+                                         workcell=bench.sim.config.world.workcell) if is_block(t.object_type)][:2]
+        for trial in trials:
+            result = run_trial(realistic, trial)
+            assert result.success, (trial, result.message, result.position_error_m)
+            assert result.position_error_m < 0.005
+        clean_depth = bench.sim.render_rgbd("pick_camera")[1]
+        noisy_depth = realistic.frames("pick_camera").depth
+        assert np.nanmean(np.abs(noisy_depth - clean_depth)) > 1e-4
+    finally:
+        bench.sim.set_appearance(None)

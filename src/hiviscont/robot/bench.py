@@ -29,6 +29,7 @@ from hiviscont.robot.pick_place import (PickPlaceRequest, PickPlaceSkill, is_squ
                                         wrap_angle)
 from hiviscont.robot.sensing import (depth_occupancy, estimate_from_footprint, segmenter_perceiver,
                                      simulated_cameras)
+from hiviscont.robot.sensor_model import SensorModel
 from hiviscont.robot.simulation import Simulation, SpawnRequest, object_size
 
 AREA_MARGIN = 0.05
@@ -94,9 +95,14 @@ def _sample_in(rng, area) -> tuple[float, float]:
 class PerceptionBench:
     """The skill wired to camera frames only, as the sim_robot node wires it."""
 
-    def __init__(self, sim: Simulation, controller: ArmController, camera: str = "pick_camera"):
+    def __init__(self, sim: Simulation, controller: ArmController, camera: str = "pick_camera",
+                 sensor_model=None):
         self.sim, self.controller, self.camera = sim, controller, camera
-        self.frames = simulated_cameras(sim)
+        # realistic sensors (a robot.sensor_model.SensorModel): each trial's lighting, table and camera
+        # automatics drawn from its index, fresh noise in every frame
+        self.sensor_model = sensor_model
+        self.sensors: dict = {}
+        self.frames = simulated_cameras(sim, self.sensors.get)
         self.segmenter = make_segmenter("table")
         self.skill = PickPlaceSkill(sim, controller, segmenter_perceiver(self.frames, self.segmenter, camera),
                                     depth_occupancy(self.frames, sim.camera_names))
@@ -111,9 +117,22 @@ class PerceptionBench:
         return estimate_from_footprint(best.centroid_base, best.footprint)
 
 
+    def new_scene(self, seed: int) -> None:
+        if self.sensor_model is None:
+            return
+        from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
+
+        self.sim.set_appearance(SceneAppearance.draw(np.random.default_rng([seed, 1])))
+        self.sensors.clear()
+        for number, camera in enumerate(self.sim.camera_names):
+            self.sensors[camera] = SimulatedCamera.for_scene(self.sensor_model, self.sim.camera_intrinsics(camera),
+                                                             [seed, 2, number])
+
+
 def run_trial(bench: PerceptionBench, trial: Trial) -> TrialResult:
     sim = bench.sim
     sim.reset()
+    bench.new_scene(trial.index)
     bench.controller.sync()
     (name,) = sim.spawn([SpawnRequest("", trial.object_type, (*trial.pick_xy, 0.0), trial.pick_yaw)])
     sim.step(0.2)
@@ -183,6 +202,37 @@ def real_time_factor(bench: PerceptionBench, cameras_on: bool, trials: list[Tria
     return sim_total / max(wall_total, 1e-9)
 
 
+def summarise(results: list[TrialResult]) -> dict:
+    """Success, accuracy and failures of a set of trials (the pick_place section of robot.json)."""
+    ok = [r for r in results if r.success]
+    placed = [r for r in results if r.failure_reason == ""]
+    timed = [r for r in results if r.failure_reason == "" and r.time_optimal_s > 0]
+    return {
+        "trials": len(results),
+        "estimate_source": "perception",
+        "object_types": sorted({r.trial.object_type for r in results}),
+        "success_rate": len(ok) / len(results),
+        "first_attempt_rate": sum(1 for r in ok if r.attempts == 1) / len(results),
+        "position_error_m": _percentiles([r.position_error_m for r in placed], ("median", 50), ("p95", 95)),
+        "yaw_error_deg": _percentiles([r.yaw_error_deg for r in placed], ("median", 50), ("p95", 95)),
+        "position_error_m_by_kind": {
+            kind: _percentiles([r.position_error_m for r in placed if is_block(r.trial.object_type) == block],
+                               ("median", 50), ("p95", 95))
+            for kind, block in (("blocks", True), ("figurines", False))},
+        "estimate_error_m": _percentiles([r.estimate_error_m for r in results], ("median", 50), ("p95", 95)),
+        "cycle_time_s": {"sim_median": float(np.median([r.sim_time_s for r in results])),
+                         "wall_median": float(np.median([r.wall_time_s for r in results]))},
+        "cycle_time_lower_bound_s": float(np.median([r.time_optimal_s for r in timed])) if timed else None,
+        "attempts_mean": float(np.mean([r.attempts for r in results])),
+        "success_rule": f"placed, centre within {SUCCESS_POSITION_M * 1000:.0f} mm and yaw within "
+                        f"{SUCCESS_YAW_DEG:.0f} degrees of the target (mod 180, mod 90 for square blocks; "
+                        "not scored for figurines with a square footprint, which have no axis)",
+        "failures": [{"trial": asdict(r.trial), "reason": r.failure_reason, "message": r.message,
+                      "position_error_m": r.position_error_m, "yaw_error_deg": r.yaw_error_deg}
+                     for r in results if not r.success],
+    }
+
+
 def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int = 2024) -> dict:
     from tqdm import tqdm
 
@@ -199,35 +249,14 @@ def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int
     speed_trials = plan[:4 if quick else 10]
     rtf_off = real_time_factor(bench, False, speed_trials)
     rtf_on = real_time_factor(bench, True, speed_trials)
-    ok = [r for r in results if r.success]
-    placed = [r for r in results if r.failure_reason == ""]
     timed = [r for r in results if r.failure_reason == "" and r.time_optimal_s > 0]
     ratios = [r.sim_time_s / r.time_optimal_s for r in timed]
+    realistic_bench = PerceptionBench(sim, controller, sensor_model=SensorModel())
+    realistic = [run_trial(realistic_bench, trial) for trial in tqdm(plan, desc="robot bench (realistic sensors)",
+                                                                        unit="trial")]
+    sim.set_appearance(None)
     payload = {
-        "pick_place": {
-            "trials": len(results),
-            "estimate_source": "perception",
-            "object_types": sorted({r.trial.object_type for r in results}),
-            "success_rate": len(ok) / len(results),
-            "first_attempt_rate": sum(1 for r in ok if r.attempts == 1) / len(results),
-            "position_error_m": _percentiles([r.position_error_m for r in placed], ("median", 50), ("p95", 95)),
-            "yaw_error_deg": _percentiles([r.yaw_error_deg for r in placed], ("median", 50), ("p95", 95)),
-            "position_error_m_by_kind": {
-                kind: _percentiles([r.position_error_m for r in placed if is_block(r.trial.object_type) == block],
-                                   ("median", 50), ("p95", 95))
-                for kind, block in (("blocks", True), ("figurines", False))},
-            "estimate_error_m": _percentiles([r.estimate_error_m for r in results], ("median", 50), ("p95", 95)),
-            "cycle_time_s": {"sim_median": float(np.median([r.sim_time_s for r in results])),
-                             "wall_median": float(np.median([r.wall_time_s for r in results]))},
-            "cycle_time_lower_bound_s": float(np.median([r.time_optimal_s for r in timed])) if timed else None,
-            "attempts_mean": float(np.mean([r.attempts for r in results])),
-            "success_rule": f"placed, centre within {SUCCESS_POSITION_M * 1000:.0f} mm and yaw within "
-                            f"{SUCCESS_YAW_DEG:.0f} degrees of the target (mod 180, mod 90 for square blocks; "
-                            "not scored for figurines with a square footprint, which have no axis)",
-            "failures": [{"trial": asdict(r.trial), "reason": r.failure_reason, "message": r.message,
-                          "position_error_m": r.position_error_m, "yaw_error_deg": r.yaw_error_deg}
-                         for r in results if not r.success],
-        },
+        "pick_place": summarise(results),
         "cycle": {
             "sim_s": {"median": float(np.median([r.sim_time_s for r in timed])) if timed else None},
             "time_optimal_s": {"median": float(np.median([r.time_optimal_s for r in timed])) if timed else None},
@@ -243,6 +272,11 @@ def run(out_dir: Path, quick: bool = False, trials: int | None = None, seed: int
                 "camera_setup": "both cameras RGB-D 640x480 at 10 Hz of wall time, on a second thread",
                 "physics_timestep_s": sim.timestep, "control_hz": controller.config.control_hz},
         "real_time_factor": {"cameras_off": rtf_off, "cameras_on": rtf_on},
+        # the same trials with the RGB-D sensor model: each trial's lighting, table and camera automatics
+        "realistic": {"description": "the same trials with the RGB-D sensor model (robot.sensor_model): "
+                                     "lighting, table colour and camera automatics drawn per trial, fresh "
+                                     "depth and colour noise in every frame",
+                      **summarise(realistic)},
         "config": {"seed": seed, "quick": quick},
     }
     _plot(results, out_dir / "robot_errors.png")
