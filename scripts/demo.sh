@@ -26,23 +26,8 @@ phase "setup"
 . "$ROOT/scripts/env.sh"
 cd "$ROOT"
 
-phase "models: the node classifier and study memories shipped in sim_assets/models seed the cache"
-# These checkpoints were trained by this project's own commands (see sim_assets/models/README.md);
-# they spare a fresh clone the ~20 minutes of classifier training. Remove them from the cache, or
-# pass --force to `hiviscont train`, to retrain everything here.
-mkdir -p "$HIVISCONT_DATA/memories"
-if [ ! -f "$HIVISCONT_DATA/node_classifier/config.json" ] && [ -f sim_assets/models/node_classifier/config.json ]; then
-  cp -r sim_assets/models/node_classifier "$HIVISCONT_DATA/node_classifier"
-  echo "node classifier: from sim_assets/models/node_classifier"
-fi
-for model in hull hiviscont falcon; do
-  shipped="sim_assets/models/memories/study-house-$model"
-  if [ ! -f "$HIVISCONT_DATA/memories/study-house-$model/memory.json" ] && [ -f "$shipped/memory.json" ]; then
-    cp -r "$shipped" "$HIVISCONT_DATA/memories/study-house-$model"
-    echo "$model study memory: from $shipped"
-  fi
-done
-
+# setup seeded the cache with the study memories shipped in sim_assets/models (the node classifier is
+# read from there too), so this trains only what a changed configuration needs.
 phase "train what is still missing (fast configuration; cached after the first run)"
 hiviscont train --domain house --split study --models hull,hiviscont,falcon --config "$CONFIG"
 

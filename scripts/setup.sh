@@ -130,9 +130,23 @@ else
   STEP_NOTE="already done"
 fi
 
-step "check the environment"
+step "seed the cache with the shipped study memories (sim_assets/models)"
 # shellcheck disable=SC1091
 . scripts/env.sh
+# Trained by `hiviscont train` (sim_assets/models/README.md): every command works right after setup,
+# and a first demo does not train. A cached memory is never overwritten; `hiviscont train --force` retrains.
+mkdir -p "$HIVISCONT_DATA/memories"
+seeded=()
+for shipped in sim_assets/models/memories/study-house-*; do
+  [ -f "$shipped/memory.json" ] || continue
+  target="$HIVISCONT_DATA/memories/$(basename "$shipped")"
+  if [ ! -f "$target/memory.json" ]; then
+    rm -rf "$target" && cp -r "$shipped" "$target" && seeded+=("$(basename "$shipped")")
+  fi
+done
+STEP_NOTE="${seeded[*]:-already there}"
+
+step "check the environment"
 python - <<'PY' || fail "import check"
 import rclpy, mujoco, mink, torch, transformers, cv2, hiviscont  # noqa: F401
 from hiviscont_msgs.srv import TeachConcept  # noqa: F401
