@@ -319,7 +319,8 @@ def test_no_arr_and_no_str(conv):
     assert data["data"] == "<sequence type: uint8, length: 3>"
     assert data["encoding"] == "<string length: <4>>"
     info = yaml.safe_load(conv.message_to_yaml(fill("sensor_msgs/CameraInfo", "{}"), no_arr=True))
-    assert info["k"] == "<array type: float64[9]>"
+    assert info["k"] == "<array type: double[9]>"  # rosidl_runtime_py's labels use IDL names
+    assert info["d"] == "<sequence type: double, length: 0>"
 
 
 def test_yaml_round_trip_of_our_messages(conv):

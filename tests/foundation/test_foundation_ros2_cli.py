@@ -69,7 +69,8 @@ def test_run_passes_arguments_and_exit_status(tmp_path):
                                                 "not_executable.txt": ""})
     (prefix / "lib" / "demo_pkg" / "not_executable.txt").chmod(0o644)
     result = ros2("run", "demo_pkg", "show_args", "--ros-args", "-p", "x:=1", env=env_with_prefix(prefix))
-    assert result.stdout.strip() == "args:--ros-args -p x:=1"
+    # ros2cli runs the executable as a child and reports a failing exit status on its own line
+    assert result.stdout.splitlines() == ["args:--ros-args -p x:=1", "[ros2run]: Process exited with failure 3"]
     assert result.returncode == 3
     assert ros2("run", "demo_pkg", "not_executable.txt", env=env_with_prefix(prefix)).returncode == 1
 
@@ -184,8 +185,9 @@ def test_topic_pub_once_without_subscribers():
 
 
 def test_topic_echo_times_out_without_publisher():
+    # as jazzy's ros2cli: the timeout ends the echo with exit 0 even when nothing came
     result = run_ros2("topic", "echo", "/nobody_publishes_xyz", "std_msgs/msg/String", "--timeout", "1")
-    assert result.returncode == 1 and "no message received on '/nobody_publishes_xyz'" in result.stderr
+    assert result.returncode == 0 and result.stdout == "" and result.stderr == ""
     untyped = run_ros2("topic", "echo", "/nobody_publishes_xyz", "--timeout", "1")
     assert untyped.returncode == 1 and "Could not determine the type" in untyped.stderr
 
@@ -216,6 +218,10 @@ def test_parameter_values_are_typed_as_yaml_reads_them():
     assert value("0.5").type == ParameterType.PARAMETER_DOUBLE and value("0.5").double_value == 0.5
     assert value("house").string_value == "house" and value("'3'").string_value == "3"
     assert list(value("[1, 2]").integer_array_value) == [1, 2]
-    assert list(value("[1, 2.5]").double_array_value) == [1.0, 2.5]
+    assert list(value("[1.5, 2.5]").double_array_value) == [1.5, 2.5]
     assert list(value("[a, b]").string_array_value) == ["a", "b"]
+    # jazzy's guessing (rclpy.parameter.get_parameter_value): a mixed list stays text, [] is bool[]
+    assert value("[1, 2.5]").type == ParameterType.PARAMETER_STRING and value("[1, 2.5]").string_value == "[1, 2.5]"
+    assert value("[]").type == ParameterType.PARAMETER_BOOL_ARRAY
     assert value("{a: 1}").type == ParameterType.PARAMETER_STRING  # no mapping parameters
+    assert value("{a: 1}").string_value == "{a: 1}" and value("a: b: c").string_value == "a: b: c"

@@ -139,5 +139,5 @@ def test_graph_lists_see_the_running_node(start_node, ros_context):
     assert rc_list == 0 and "  domain" in params.splitlines()
     assert rc_get == 0 and domain.strip() == "String value is: house"
     assert rc_set == 0 and set_out.strip() == "Set parameter successful"
-    assert rc_wrong == 1 and "Setting parameter failed" in wrong
+    assert rc_wrong == 0 and "Setting parameter failed" in wrong  # ros2cli: on stderr, exit 0
     assert run_ros2("param", "get", "/task_node", "choice_threshold").stdout.strip() == "Double value is: 0.5"

@@ -35,10 +35,24 @@ def _add_graph_options(parser: argparse.ArgumentParser) -> None:
                         help="seconds to wait for discovery before reading the graph (default %(default)s)")
     # accepted for compatibility with ros2cli scripts; there is no daemon here
     parser.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
-    parser.add_argument("--use-sim-time", action="store_true", help=argparse.SUPPRESS)
 
 
-def _add_qos_options(parser: argparse.ArgumentParser) -> None:
+def _add_sim_time(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("-s", "--use-sim-time", action="store_true",
+                        help="Enable ROS simulation time (the command's node reads /clock)")
+
+
+def _add_values(parser: argparse.ArgumentParser, what: str) -> None:
+    parser.add_argument("values", nargs="?", default=None,
+                        help=f"Values to fill the {what} with in YAML (default: {{}})")
+    parser.add_argument("--stdin", action="store_true", help=f"Read the {what}'s YAML values from standard input")
+
+
+def _add_qos_options(parser: argparse.ArgumentParser, default_profile: str) -> None:
+    from hiviscont_ros2.topic import QOS_PRESETS
+
+    parser.add_argument("--qos-profile", choices=QOS_PRESETS, default=None,
+                        help=f"Quality of service preset profile (default: {default_profile})")
     parser.add_argument("--qos-reliability", choices=["reliable", "best_effort"], default=None)
     parser.add_argument("--qos-durability", choices=["transient_local", "volatile"], default=None)
     parser.add_argument("--qos-depth", type=_non_negative_int, default=None)
@@ -62,13 +76,14 @@ def build_parser() -> argparse.ArgumentParser:
     call = service_verbs.add_parser("call", help="Call a service")
     call.add_argument("service_name")
     call.add_argument("service_type", help="Type of the service (e.g. std_srvs/srv/Empty)")
-    call.add_argument("values", nargs="?", default="{}", help="Values to fill the request with in YAML")
+    _add_values(call, "request")
     call.add_argument("-r", "--rate", type=_positive_float, default=None, help="Repeat the call at N Hz")
     call.add_argument("--timeout", type=_positive_float, default=None,
                       help="seconds to wait for the service to appear (default: forever); "
                            "exit 1 when it does not")
     call.add_argument("--response-timeout", type=_positive_float, default=None,
                       help="seconds to wait for the response (default: forever); exit 1 when none comes")
+    _add_sim_time(call)
     call.set_defaults(handler=_service_call)
     service_list = service_verbs.add_parser("list", help="Output a list of available services")
     service_list.add_argument("-t", "--show-types", action="store_true")
@@ -80,6 +95,30 @@ def build_parser() -> argparse.ArgumentParser:
     service_type.add_argument("service_name")
     _add_graph_options(service_type)
     service_type.set_defaults(handler=_service_type)
+    service_find = service_verbs.add_parser("find", help="Output a list of available services of a given type")
+    service_find.add_argument("service_type")
+    service_find.add_argument("-c", "--count-services", action="store_true")
+    service_find.add_argument("--include-hidden-services", action="store_true")
+    _add_graph_options(service_find)
+    service_find.set_defaults(handler=_service_find)
+    service_info = service_verbs.add_parser("info", help="Print information about a service")
+    service_info.add_argument("service_name")
+    _add_graph_options(service_info)
+    service_info.set_defaults(handler=_service_info)
+    service_echo = service_verbs.add_parser("echo", help="Echo a service's requests and responses "
+                                            "(needs service introspection enabled on its server or clients)")
+    service_echo.add_argument("service_name")
+    service_echo.add_argument("service_type", nargs="?", default=None)
+    service_echo.add_argument("--once", action="store_true")
+    service_echo.add_argument("--timeout", type=_positive_float, default=None,
+                              help="Stop after this many seconds (exit 0)")
+    service_echo.add_argument("-f", "--full-length", action="store_true")
+    service_echo.add_argument("-l", "--truncate-length", type=_non_negative_int, default=DEFAULT_TRUNCATE_LENGTH)
+    service_echo.add_argument("--no-arr", action="store_true")
+    service_echo.add_argument("--no-str", action="store_true")
+    service_echo.add_argument("--flow-style", action="store_true")
+    _add_graph_options(service_echo)
+    service_echo.set_defaults(handler=_service_echo)
     service.set_defaults(handler=_missing_subcommand(service))
 
     topic = verbs.add_parser("topic", help="Various topic related sub-commands")
@@ -87,8 +126,9 @@ def build_parser() -> argparse.ArgumentParser:
     pub = topic_verbs.add_parser("pub", help="Publish a message to a topic")
     pub.add_argument("topic_name")
     pub.add_argument("message_type", help="Type of the message (e.g. std_msgs/msg/String)")
-    pub.add_argument("values", nargs="?", default="{}", help="Values to fill the message with in YAML")
-    pub.add_argument("-r", "--rate", type=float, default=1.0, help="Publishing rate in Hz (default 1)")
+    _add_values(pub, "message")
+    # ros2cli rejects -r 0 (and negative rates) as the argument's error
+    pub.add_argument("-r", "--rate", type=_positive_float, default=1.0, help="Publishing rate in Hz (default 1)")
     pub.add_argument("-p", "--print", dest="print_nth", type=_non_negative_int, default=1,
                      help="Only print every N-th published message (0 prints none)")
     mode = pub.add_mutually_exclusive_group()
@@ -101,7 +141,8 @@ def build_parser() -> argparse.ArgumentParser:
     pub.add_argument("--keep-alive", type=float, default=0.5,
                      help="Seconds to keep the publisher up after the last message (default %(default)s)")
     pub.add_argument("-n", "--node-name", default=None)
-    _add_qos_options(pub)
+    _add_qos_options(pub, "default")
+    _add_sim_time(pub)
     pub.set_defaults(handler=_topic_pub)
 
     echo = topic_verbs.add_parser("echo", help="Output messages from a topic")
@@ -110,16 +151,23 @@ def build_parser() -> argparse.ArgumentParser:
                       help="Type of the message (inferred from the graph when not given)")
     echo.add_argument("--once", action="store_true", help="Print the first message received and exit")
     echo.add_argument("--timeout", type=_positive_float, default=None,
-                      help="Stop after this many seconds; exit 1 when no message came")
+                      help="Stop after this many seconds (exit 0, also when no message came)")
     echo.add_argument("-f", "--full-length", action="store_true", help="Output all elements of arrays")
     echo.add_argument("-l", "--truncate-length", type=_non_negative_int, default=DEFAULT_TRUNCATE_LENGTH)
     echo.add_argument("--no-arr", action="store_true", help="Don't print array fields of messages")
     echo.add_argument("--no-str", action="store_true", help="Don't print string fields of messages")
     echo.add_argument("--flow-style", action="store_true", help="Print collections in flow style")
     echo.add_argument("--field", default=None, help="Echo a selected field (e.g. header.stamp)")
+    echo.add_argument("--csv", action="store_true", help="Output all recursive fields separated by commas")
+    echo.add_argument("--filter", dest="filter_expr", default=None,
+                      help="Python expression of m (the message) that selects the messages printed")
+    echo.add_argument("-i", "--include-message-info", action="store_true", help="Show the message info too")
+    echo.add_argument("--raw", action="store_true", help="Echo the serialized bytes")
+    echo.add_argument("--no-lost-messages", action="store_true", help=argparse.SUPPRESS)
     echo.add_argument("--discovery-wait", type=_positive_float, default=5.0,
                       help="Seconds to wait for a publisher to infer the type/QoS (default %(default)s)")
-    _add_qos_options(echo)
+    _add_qos_options(echo, "sensor_data")
+    _add_sim_time(echo)
     echo.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
     echo.set_defaults(handler=_topic_echo)
 
@@ -127,6 +175,8 @@ def build_parser() -> argparse.ArgumentParser:
     topic_list.add_argument("-t", "--show-types", action="store_true")
     topic_list.add_argument("-c", "--count-topics", action="store_true")
     topic_list.add_argument("--include-hidden-topics", action="store_true")
+    topic_list.add_argument("-v", "--verbose", action="store_true",
+                            help="List the published and the subscribed topics with endpoint counts")
     _add_graph_options(topic_list)
     topic_list.set_defaults(handler=_topic_list)
     info = topic_verbs.add_parser("info", help="Print information about a topic")
@@ -142,8 +192,26 @@ def build_parser() -> argparse.ArgumentParser:
     hz.add_argument("--timeout", type=_positive_float, default=None,
                     help="Stop after this many seconds; exit 1 when fewer than two messages came")
     hz.add_argument("--discovery-wait", type=_positive_float, default=5.0)
-    _add_qos_options(hz)
+    _add_qos_options(hz, "sensor_data")
+    _add_sim_time(hz)
     hz.set_defaults(handler=_topic_hz)
+    for verb, helptext, window in (("bw", "Display bandwidth used by topic", 100),
+                                   ("delay", "Display delay of topic from timestamp in header", 10000)):
+        sub = topic_verbs.add_parser(verb, help=helptext)
+        sub.add_argument("topic_name")
+        sub.add_argument("-w", "--window", type=_non_negative_int, default=window,
+                         help="Window size, in # of messages (default %(default)s)")
+        sub.add_argument("--timeout", type=_positive_float, default=None, help="Stop after this many seconds")
+        sub.add_argument("--discovery-wait", type=_positive_float, default=5.0)
+        _add_qos_options(sub, "sensor_data")
+        _add_sim_time(sub)
+        sub.set_defaults(handler=_topic_bw if verb == "bw" else _topic_delay)
+    topic_find = topic_verbs.add_parser("find", help="Output a list of available topics of a given type")
+    topic_find.add_argument("topic_type")
+    topic_find.add_argument("-c", "--count-topics", action="store_true")
+    topic_find.add_argument("--include-hidden-topics", action="store_true")
+    _add_graph_options(topic_find)
+    topic_find.set_defaults(handler=_topic_find)
     topic_type = topic_verbs.add_parser("type", help="Print a topic's type")
     topic_type.add_argument("topic_name")
     _add_graph_options(topic_type)
@@ -157,6 +225,11 @@ def build_parser() -> argparse.ArgumentParser:
     node_list.add_argument("-c", "--count-nodes", action="store_true")
     _add_graph_options(node_list)
     node_list.set_defaults(handler=_node_list)
+    node_info = node_verbs.add_parser("info", help="Output information about a node")
+    node_info.add_argument("node_name")
+    node_info.add_argument("--include-hidden", action="store_true", help="Display hidden topics, services, actions")
+    _add_graph_options(node_info)
+    node_info.set_defaults(handler=_node_info)
     node.set_defaults(handler=_missing_subcommand(node))
 
     param = verbs.add_parser("param", help="Various param related sub-commands")
@@ -171,10 +244,26 @@ def build_parser() -> argparse.ArgumentParser:
     param_set.add_argument("node_name")
     param_set.add_argument("parameter_name")
     param_set.add_argument("value", help="Value of the parameter (YAML)")
-    for sub, handler in ((param_list, _param_list), (param_get, _param_get), (param_set, _param_set)):
+    param_describe = param_verbs.add_parser("describe", help="Show descriptive information about declared parameters")
+    param_describe.add_argument("node_name")
+    param_describe.add_argument("parameter_names", nargs="+")
+    param_dump = param_verbs.add_parser("dump", help="Show all of the parameters of a node in a YAML file format")
+    param_dump.add_argument("node_name")
+    param_load = param_verbs.add_parser("load", help="Load parameter file for a node")
+    param_load.add_argument("node_name")
+    param_load.add_argument("parameter_file")
+    param_load.add_argument("--no-use-wildcard", action="store_true", help="Do not load parameters in the '/**' "
+                            "namespace into the node")
+    param_delete = param_verbs.add_parser("delete", help="Delete parameter")
+    param_delete.add_argument("node_name")
+    param_delete.add_argument("parameter_name")
+    for sub, handler in ((param_list, _param_list), (param_get, _param_get), (param_set, _param_set),
+                         (param_describe, _param_describe), (param_dump, _param_dump), (param_load, _param_load),
+                         (param_delete, _param_delete)):
         sub.add_argument("--timeout", type=_positive_float, default=10.0,
                          help="Seconds to wait for the node's parameter services (default %(default)s)")
         sub.add_argument("--no-daemon", action="store_true", help=argparse.SUPPRESS)
+        _add_sim_time(sub)
         sub.set_defaults(handler=handler)
     param.set_defaults(handler=_missing_subcommand(param))
 
@@ -187,6 +276,12 @@ def build_parser() -> argparse.ArgumentParser:
     executables.add_argument("package_name", nargs="?", default=None)
     executables.add_argument("--full-path", action="store_true", help="Output the full path of executables")
     executables.set_defaults(handler=_pkg_executables)
+    pkg_list = pkg_verbs.add_parser("list", help="Output a list of available packages")
+    pkg_list.set_defaults(handler=_pkg_list)
+    pkg_xml = pkg_verbs.add_parser("xml", help="Output the XML of the package manifest or a specific tag")
+    pkg_xml.add_argument("package_name")
+    pkg_xml.add_argument("-t", "--tag", default=None, help="The XML tag to output (e.g. 'version')")
+    pkg_xml.set_defaults(handler=_pkg_xml)
     pkg.set_defaults(handler=_missing_subcommand(pkg))
 
     interface = verbs.add_parser("interface", help="Show information about ROS interfaces")
@@ -206,8 +301,41 @@ def build_parser() -> argparse.ArgumentParser:
     interface_list.add_argument("-s", "--only-srvs", action="store_true")
     interface_list.add_argument("-a", "--only-actions", action="store_true")
     interface_list.set_defaults(handler=_interface_list)
+    interface_packages = interface_verbs.add_parser("packages", help="Output a list of packages that provide "
+                                                    "interfaces")
+    interface_packages.add_argument("-m", "--only-msgs", action="store_true")
+    interface_packages.add_argument("-s", "--only-srvs", action="store_true")
+    interface_packages.add_argument("-a", "--only-actions", action="store_true")
+    interface_packages.set_defaults(handler=_interface_packages)
     interface.set_defaults(handler=_missing_subcommand(interface))
 
+    action = verbs.add_parser("action", help="Various action related sub-commands")
+    action_verbs = action.add_subparsers(dest="action_verb", metavar="<subcommand>")
+    action_list = action_verbs.add_parser("list", help="Output a list of action names")
+    action_list.add_argument("-t", "--show-types", action="store_true")
+    action_list.add_argument("-c", "--count-actions", action="store_true")
+    _add_graph_options(action_list)
+    action_list.set_defaults(handler=_action_list)
+    action_info = action_verbs.add_parser("info", help="Print information about an action")
+    action_info.add_argument("action_name")
+    action_info.add_argument("-t", "--show-types", action="store_true")
+    action_info.add_argument("-c", "--count", action="store_true")
+    _add_graph_options(action_info)
+    action_info.set_defaults(handler=_action_info)
+    send_goal = action_verbs.add_parser("send_goal", help="Send an action goal")
+    send_goal.add_argument("action_name")
+    send_goal.add_argument("action_type", help="e.g. hiviscont_msgs/action/Build")
+    send_goal.add_argument("goal", nargs="?", default="{}", help="Goal request values in YAML")
+    send_goal.add_argument("-f", "--feedback", action="store_true", help="Echo feedback messages for the goal")
+    send_goal.add_argument("--timeout", type=_positive_float, default=None,
+                           help="seconds to wait for the action server (default: forever); exit 1 when none")
+    _add_sim_time(send_goal)
+    send_goal.set_defaults(handler=_action_send_goal)
+    action.set_defaults(handler=_missing_subcommand(action))
+
+    for sub in (service_list, service_type, service_find, service_info, service_echo, topic_list, info, topic_type,
+                topic_find, node_list, node_info, action_list, action_info):
+        _add_sim_time(sub)
     parser.set_defaults(handler=_missing_subcommand(parser))
     return parser
 
@@ -220,11 +348,19 @@ def _missing_subcommand(parser: argparse.ArgumentParser):
 
 
 def _run(args) -> int:
-    from hiviscont_ros2.run import exec_executable, find_executable
+    from hiviscont_ros2.run import find_executable, run_executable
 
     path = find_executable(args.package_name, args.executable_name)
-    exec_executable(path, list(args.argv), args.prefix)
-    return 0  # not reached
+    return run_executable(path, list(args.argv), args.prefix)
+
+
+def _values(args) -> str:
+    """The YAML values: the positional argument, or standard input with --stdin (not both)."""
+    if args.stdin:
+        if args.values is not None:
+            raise RuntimeError("Cannot give values both as an argument and with --stdin")
+        return sys.stdin.read()
+    return "{}" if args.values is None else args.values
 
 
 def _param_list(args) -> int:
@@ -243,6 +379,119 @@ def _param_set(args) -> int:
     from hiviscont_ros2.param import set_parameter
 
     return set_parameter(args.node_name, args.parameter_name, args.value, args.timeout)
+
+
+def _param_describe(args) -> int:
+    from hiviscont_ros2.param import describe_parameters
+
+    return describe_parameters(args.node_name, args.parameter_names, args.timeout)
+
+
+def _param_dump(args) -> int:
+    from hiviscont_ros2.param import dump_parameters
+
+    return dump_parameters(args.node_name, args.timeout)
+
+
+def _param_load(args) -> int:
+    from hiviscont_ros2.param import load_parameters
+
+    return load_parameters(args.node_name, args.parameter_file, not args.no_use_wildcard, args.timeout)
+
+
+def _param_delete(args) -> int:
+    from hiviscont_ros2.param import delete_parameter
+
+    return delete_parameter(args.node_name, args.parameter_name, args.timeout)
+
+
+def _pkg_list(_args) -> int:
+    from hiviscont_ros2.run import package_names
+
+    print(*package_names(), sep="\n")
+    return 0
+
+
+def _pkg_xml(args) -> int:
+    from hiviscont_ros2.run import package_xml
+
+    print(package_xml(args.package_name, args.tag))
+    return 0
+
+
+def _service_find(args) -> int:
+    from hiviscont_ros2.service import find_services
+
+    return find_services(args.service_type, args.count_services, args.include_hidden_services, args.spin_time)
+
+
+def _service_info(args) -> int:
+    from hiviscont_ros2.service import service_info
+
+    return service_info(args.service_name, args.spin_time)
+
+
+def _service_echo(args) -> int:
+    from hiviscont_ros2.service import service_echo
+
+    return service_echo(args.service_name, args.service_type, once=args.once, timeout=args.timeout,
+                        truncate_length=None if args.full_length else args.truncate_length, no_arr=args.no_arr,
+                        no_str=args.no_str, flow_style=args.flow_style, spin_time=args.spin_time)
+
+
+def _topic_find(args) -> int:
+    from hiviscont_ros2.topic import find_topics
+
+    return find_topics(args.topic_type, args.count_topics, args.include_hidden_topics, args.spin_time)
+
+
+def _topic_bw(args) -> int:
+    from hiviscont_ros2.topic import topic_bw
+
+    return topic_bw(args.topic_name, window=args.window, timeout=args.timeout, discovery_wait=args.discovery_wait,
+                    qos=_qos(args))
+
+
+def _topic_delay(args) -> int:
+    from hiviscont_ros2.topic import topic_delay
+
+    return topic_delay(args.topic_name, window=args.window, timeout=args.timeout,
+                       discovery_wait=args.discovery_wait, qos=_qos(args))
+
+
+def _node_info(args) -> int:
+    from hiviscont_ros2.node import node_info
+
+    return node_info(args.node_name, args.include_hidden, args.spin_time)
+
+
+def _interface_packages(args) -> int:
+    from hiviscont_ros2.interfaces import interface_packages
+
+    kinds = [kind for kind, flag in (("msg", args.only_msgs), ("srv", args.only_srvs),
+                                     ("action", args.only_actions)) if flag] or ["msg", "srv", "action"]
+    names = interface_packages(kinds)
+    if names:
+        print(*names, sep="\n")
+    return 0
+
+
+def _action_list(args) -> int:
+    from hiviscont_ros2.action import list_actions
+
+    return list_actions(args.show_types, args.count_actions, args.spin_time)
+
+
+def _action_info(args) -> int:
+    from hiviscont_ros2.action import action_info
+
+    return action_info(args.action_name, args.show_types, args.count, args.spin_time)
+
+
+def _action_send_goal(args) -> int:
+    from hiviscont_ros2.action import send_goal
+
+    return send_goal(args.action_name, args.action_type, args.goal, args.feedback, args.timeout)
 
 
 def _pkg_prefix(args) -> int:
@@ -266,7 +515,7 @@ def _pkg_executables(args) -> int:
 def _service_call(args) -> int:
     from hiviscont_ros2.service import call
 
-    return call(args.service_name, args.service_type, args.values, args.rate, args.timeout,
+    return call(args.service_name, args.service_type, _values(args), args.rate, args.timeout,
                 args.response_timeout)
 
 
@@ -279,13 +528,13 @@ def _service_list(args) -> int:
 def _qos(args):
     from hiviscont_ros2.topic import QosChoice
 
-    return QosChoice(args.qos_reliability, args.qos_durability, args.qos_depth, args.qos_history)
+    return QosChoice(args.qos_reliability, args.qos_durability, args.qos_depth, args.qos_history, args.qos_profile)
 
 
 def _topic_pub(args) -> int:
     from hiviscont_ros2.topic import publish
 
-    return publish(args.topic_name, args.message_type, args.values, rate=args.rate, once=args.once,
+    return publish(args.topic_name, args.message_type, _values(args), rate=args.rate, once=args.once,
                    times=args.times, wait_matching=args.wait_matching_subscriptions,
                    max_wait=args.max_wait_time_secs, keep_alive=args.keep_alive, print_nth=args.print_nth,
                    node_name=args.node_name, qos=_qos(args))
@@ -297,13 +546,14 @@ def _topic_echo(args) -> int:
     return echo(args.topic_name, args.message_type, once=args.once, timeout=args.timeout,
                 full_length=args.full_length, truncate_length=args.truncate_length, no_arr=args.no_arr,
                 no_str=args.no_str, flow_style=args.flow_style, field=args.field,
-                discovery_wait=args.discovery_wait, qos=_qos(args))
+                discovery_wait=args.discovery_wait, qos=_qos(args), csv=args.csv, filter_expr=args.filter_expr,
+                message_info=args.include_message_info, raw=args.raw)
 
 
 def _topic_list(args) -> int:
     from hiviscont_ros2.topic import list_topics
 
-    return list_topics(args.show_types, args.count_topics, args.include_hidden_topics, args.spin_time)
+    return list_topics(args.show_types, args.count_topics, args.include_hidden_topics, args.spin_time, args.verbose)
 
 
 def _topic_info(args) -> int:
@@ -377,10 +627,15 @@ def _interface_list(args) -> int:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    if getattr(args, "use_sim_time", False):
+        from hiviscont_ros2 import node
+
+        node.USE_SIM_TIME = True
     try:
         return args.handler(args)
     except MessageValueError as exc:
-        print(f"Failed to populate field: {exc}", file=sys.stderr)
+        # a value that is not a mapping at all is not a field's error
+        print(f"Failed to populate field: {exc}" if exc.path else exc.reason, file=sys.stderr)
     except InterfaceError as exc:
         print(str(exc), file=sys.stderr)
     except KeyboardInterrupt:

@@ -99,20 +99,27 @@ def _message_class(namespaced: NamespacedType):
 
 # --- YAML text -> values ----------------------------------------------------------------------
 
-def parse_values(text: str | None) -> dict:
-    """The YAML mapping given on a command line (`'{data: hello}'`); empty text is `{}`."""
+NOT_A_DICTIONARY = "The passed value needs to be a dictionary in YAML format"
+
+
+def parse_values(text: str | None, allow_empty: bool = True) -> dict:
+    """The YAML mapping given on a command line (`'{data: hello}'`); empty text is `{}` unless
+    allow_empty is False (`ros2 topic pub /t T ''` is an error in ros2cli: '' is no mapping)."""
     if text is None or not text.strip():
-        return {}
+        if allow_empty:
+            return {}
+        raise MessageValueError("", NOT_A_DICTIONARY)
     try:
         values = yaml.safe_load(text)
     except yaml.YAMLError as exc:
         detail = " ".join(str(exc).split())
         raise MessageValueError("", f"malformed YAML: {detail}") from None
     if values is None:
-        return {}
+        if allow_empty:
+            return {}
+        raise MessageValueError("", NOT_A_DICTIONARY)
     if not isinstance(values, dict):
-        raise MessageValueError("", "The passed value needs to be a dictionary in YAML format "
-                                    f"(got {_describe(values)})")
+        raise MessageValueError("", f"{NOT_A_DICTIONARY} (got {_describe(values)})")
     return values
 
 
@@ -328,8 +335,22 @@ def message_from_yaml(msg_class: type, text: str | None, *, stamp: Any = None) -
 
 # --- message -> YAML --------------------------------------------------------------------------
 
+def _idl_name(rosidl_type) -> str:
+    """The element name rosidl_runtime_py puts in --no-arr labels: IDL names (`double`, `octet`),
+    `string` for any string, `pkg/msg/Name` for messages."""
+    if isinstance(rosidl_type, BasicType):
+        return rosidl_type.typename
+    if isinstance(rosidl_type, AbstractWString):
+        return "wstring"
+    if isinstance(rosidl_type, AbstractString):
+        return "string"
+    if isinstance(rosidl_type, NamespacedType):
+        return "/".join(rosidl_type.namespaced_name())
+    return "unknown"
+
+
 def _abbreviate(value: Any, rosidl_type: AbstractNestedType) -> str:
-    element = type_label(rosidl_type.value_type)
+    element = _idl_name(rosidl_type.value_type)
     if isinstance(rosidl_type, Array):
         return f"<array type: {element}[{rosidl_type.size}]>"
     if isinstance(rosidl_type, BoundedSequence):
@@ -371,10 +392,15 @@ def _plain(value: Any, rosidl_type, truncate_length: int | None, no_arr: bool, n
     return value
 
 
+class MessageFields(dict):
+    """A message's fields in definition order; dumped as a block mapping even with --flow-style
+    (rosidl_runtime_py's mapping representer sets no flow style, so only lists follow the flag)."""
+
+
 def message_to_ordered(msg: Any, truncate_length: int | None = None, no_arr: bool = False,
                        no_str: bool = False) -> dict:
     """A dict of the message's fields in definition order, with plain Python values."""
-    result = {}
+    result = MessageFields()
     for name, rosidl_type in zip(msg.get_fields_and_field_types(), msg.SLOT_TYPES):
         result[name] = _plain(getattr(msg, name), rosidl_type, truncate_length, no_arr, no_str)
     return result
@@ -385,9 +411,22 @@ def value_to_plain(value: Any, truncate_length: int | None = None) -> Any:
     return _plain(value, None, truncate_length, False, False)
 
 
+class _EchoDumper(yaml.SafeDumper):
+    pass
+
+
+def _represent_fields(dumper, data):
+    # a mapping node with no flow style of its own: block at top level, flow inside a flow list
+    items = [(dumper.represent_data(k), dumper.represent_data(v)) for k, v in data.items()]
+    return yaml.nodes.MappingNode("tag:yaml.org,2002:map", items)
+
+
+_EchoDumper.add_representer(MessageFields, _represent_fields)
+
+
 def dump_yaml(data: Any, flow_style: bool = False) -> str:
-    return yaml.safe_dump(data, allow_unicode=True, width=sys.maxsize, default_flow_style=flow_style,
-                          sort_keys=False)
+    return yaml.dump(data, Dumper=_EchoDumper, allow_unicode=True, width=sys.maxsize,
+                     default_flow_style=flow_style, sort_keys=False)
 
 
 def message_to_yaml(msg: Any, truncate_length: int | None = None, no_arr: bool = False,
@@ -396,8 +435,41 @@ def message_to_yaml(msg: Any, truncate_length: int | None = None, no_arr: bool =
     return dump_yaml(message_to_ordered(msg, truncate_length, no_arr, no_str), flow_style)
 
 
+def message_to_csv(msg: Any, truncate_length: int | None = None, no_arr: bool = False,
+                   no_str: bool = False) -> str:
+    """One line of comma-separated values, every field recursively in definition order
+    (`ros2 topic echo --csv`, rosidl_runtime_py's message_to_csv rules)."""
+    def text(value: Any, rosidl_type=None) -> str:
+        if isinstance(value, (list, tuple, array.array, numpy.ndarray)):
+            if no_arr and rosidl_type is not None:
+                return _abbreviate(value, rosidl_type)
+            parts = []
+            for i, item in enumerate(value):
+                if truncate_length is not None and i >= truncate_length:
+                    parts.append("...")
+                    break
+                parts.append(text(item))
+            return ",".join(parts)
+        if isinstance(value, str):
+            if no_str:
+                return f"<string length: <{len(value)}>>"
+            if truncate_length is not None and len(value) > truncate_length:
+                return value[:truncate_length] + "..."
+            return value
+        if isinstance(value, bytes):
+            if truncate_length is not None and len(value) > truncate_length:
+                value = value[:truncate_length] + b"..."
+            return str(value)
+        if isinstance(value, (bool, int, float, numpy.number, numpy.bool_)):
+            return str(value)
+        return message_to_csv(value, truncate_length, no_arr, no_str)
+
+    return ",".join(text(getattr(msg, name), rosidl_type)
+                    for name, rosidl_type in zip(msg.get_fields_and_field_types(), msg.SLOT_TYPES))
+
+
 __all__ = [
     "DEFAULT_TRUNCATE_LENGTH", "MessageValueError", "dump_yaml", "fill_message", "message_from_yaml",
-    "message_to_ordered", "message_to_yaml", "parse_values", "type_label", "value_to_plain",
+    "message_to_csv", "message_to_ordered", "message_to_yaml", "parse_values", "type_label", "value_to_plain",
 ]
 

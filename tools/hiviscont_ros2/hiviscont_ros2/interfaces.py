@@ -147,7 +147,8 @@ def _expand(lines: list[str], package: str, depth: int, keep_comments: bool, out
                 text = find_definition_file(nested).read_text()
             except InterfaceError:
                 continue
-            _expand(text.splitlines(), nested.package, depth + 1, keep_comments=False, out=out)
+            # --all-comments keeps the comments of every nested level, not only the first
+            _expand(text.splitlines(), nested.package, depth + 1, keep_comments=keep_comments, out=out)
 
 
 def show_interface(type_name: str, all_comments: bool = False, no_comments: bool = False) -> str:
@@ -219,3 +220,25 @@ def all_interfaces() -> dict[str, list[str]]:
         for name in package_interfaces(package):
             found[name.split("/")[1]].append(name)
     return found
+
+
+def interface_packages(kinds: list[str]) -> list[str]:
+    """`ros2 interface packages [-m|-s|-a]`: packages that define interfaces of the given kinds."""
+    from ament_index_python.resources import get_resources
+
+    found = []
+    for package in sorted(get_resources("rosidl_interfaces")):
+        if any(name.split("/")[1] in kinds for name in package_interfaces(package)):
+            found.append(package)
+    return found
+
+
+def get_action_class(type_name: str):
+    """The generated class of an action type given as `pkg/action/Name` or `pkg/Name`."""
+    name = parse_interface_name(type_name, default_kind="action")
+    if name.kind != "action":
+        raise InterfaceError(f"'{type_name}' is not an action type")
+    cls = import_interface(name)
+    if not hasattr(cls, "Goal"):
+        raise InterfaceError(f"'{type_name}' is not an action type")
+    return cls

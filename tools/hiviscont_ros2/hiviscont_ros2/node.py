@@ -16,12 +16,20 @@ def default_node_name() -> str:
     return f"{NODE_NAME_PREFIX}_{os.getpid()}"
 
 
+# -s/--use-sim-time of the verb being run (cli.main sets it): the command's node reads /clock
+USE_SIM_TIME = False
+
+
 @contextmanager
-def cli_node(name: str | None = None) -> Iterator:
+def cli_node(name: str | None = None, use_sim_time: bool | None = None) -> Iterator:
     import rclpy
+    from rclpy.parameter import Parameter
 
     rclpy.init()
-    node = rclpy.create_node(name or default_node_name(), start_parameter_services=False)
+    sim = USE_SIM_TIME if use_sim_time is None else use_sim_time
+    overrides = [Parameter("use_sim_time", Parameter.Type.BOOL, True)] if sim else []
+    node = rclpy.create_node(name or default_node_name(), start_parameter_services=False,
+                             parameter_overrides=overrides)
     try:
         yield node
     finally:
@@ -90,4 +98,40 @@ def print_names_and_types(entries: list[tuple[str, list[str]]], show_types: bool
     for name, types in entries:
         print(f"{name} [{', '.join(types)}]" if show_types else name)
     sys.stdout.flush()
+    return 0
+
+
+def absolute_name(name: str) -> str:
+    return name if name.startswith("/") else "/" + name
+
+
+def node_info(node_name: str, include_hidden: bool, spin_time: float) -> int:
+    """`ros2 node info`: the endpoints of one node, in ros2cli's layout (an empty section prints an
+    empty line)."""
+    from rclpy.action import get_action_client_names_and_types_by_node, get_action_server_names_and_types_by_node
+
+    full = absolute_name(node_name)
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        matches = [(n, ns) for n, ns in node.get_node_names_and_namespaces()
+                   if ns.rstrip("/") + "/" + n == full]
+        if not matches:
+            raise RuntimeError(f"Unable to find node '{node_name}'")
+        if len(matches) > 1:
+            print(f'There are {len(matches)} nodes in the graph with the exact name "{full}". '
+                  "You are seeing information about only one of them.", file=sys.stderr)
+        name, namespace = matches[0]
+        sections = [
+            ("Subscribers", node.get_subscriber_names_and_types_by_node(name, namespace)),
+            ("Publishers", node.get_publisher_names_and_types_by_node(name, namespace)),
+            ("Service Servers", node.get_service_names_and_types_by_node(name, namespace)),
+            ("Service Clients", node.get_client_names_and_types_by_node(name, namespace)),
+            ("Action Servers", get_action_server_names_and_types_by_node(node, name, namespace)),
+            ("Action Clients", get_action_client_names_and_types_by_node(node, name, namespace)),
+        ]
+    print(full)
+    for title, entries in sections:
+        print(f"  {title}:")
+        shown = [f"    {n}: {', '.join(t)}" for n, t in entries if include_hidden or not is_hidden_name(n)]
+        print(*shown, sep="\n")
     return 0

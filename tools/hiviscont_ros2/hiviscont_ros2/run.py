@@ -38,18 +38,41 @@ def find_executable(package: str, executable: str) -> Path:
     return matches[0]
 
 
-def exec_executable(path: Path, argv: list[str], prefix: str | None = None) -> None:
-    """Replace this process by the executable, so signals (SIGINT to the process group, SIGTERM to
-    the pid) reach the node directly and its exit status is the command's."""
+RUN_MESSAGE_PREFIX = "[ros2run]:"
+
+
+def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> int:
+    """Run the executable as a child, as ros2cli does, and return its exit status; a failure is
+    reported as `[ros2run]: Process exited with failure N` (or the signal's name when killed).
+    SIGINT to the process group reaches the child directly; SIGTERM to this process is passed on
+    (ros2cli does not, which leaves the node running when only `ros2 run` is terminated)."""
     import shlex
+    import signal
+    import subprocess
     import sys
 
     command = [*(shlex.split(prefix) if prefix else []), str(path), *argv]
     sys.stdout.flush()
     sys.stderr.flush()
-    if prefix:
-        os.execvp(command[0], command)
-    os.execv(str(path), command)
+    try:
+        process = subprocess.Popen(command)
+    except OSError as exc:
+        raise RunError(f"Failed to run '{command[0]}': {exc.strerror}") from None
+
+    def forward(signum, _frame) -> None:
+        if process.poll() is None:
+            process.send_signal(signum)
+
+    signal.signal(signal.SIGTERM, forward)
+    # the child shares the terminal's process group and gets Ctrl-C itself: just wait for it
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    returncode = process.wait()
+    if returncode != 0:
+        if returncode < 0 and -returncode in signal.valid_signals():
+            print(RUN_MESSAGE_PREFIX, signal.strsignal(-returncode), flush=True)
+        else:
+            print(RUN_MESSAGE_PREFIX, f"Process exited with failure {returncode}", flush=True)
+    return returncode
 
 
 def package_prefix(package: str) -> Path:
@@ -74,3 +97,32 @@ def package_executables(package: str | None) -> list[tuple[str, str]]:
         for path in executable_paths(Path(packages[name]), name):
             pairs.append((name, str(path.relative_to(Path(packages[name]) / "lib" / name))))
     return sorted(pairs)
+
+
+def package_names() -> list[str]:
+    """`ros2 pkg list`: every package of the ament index, sorted."""
+    from ament_index_python.packages import get_packages_with_prefixes
+
+    return sorted(get_packages_with_prefixes())
+
+
+def package_xml(package: str, tag: str | None) -> str:
+    """`ros2 pkg xml <pkg> [-t TAG]`: the package manifest, or the text of each TAG element."""
+    import xml.etree.ElementTree as ElementTree
+
+    from ament_index_python.packages import PackageNotFoundError, get_package_share_directory
+
+    try:
+        share = Path(get_package_share_directory(package))
+    except (PackageNotFoundError, ValueError):
+        raise RunError("Package not found") from None
+    path = share / "package.xml"
+    if not path.is_file():
+        raise RunError(f"Could not find package.xml of package '{package}' ({path})")
+    text = path.read_text()
+    if tag is None:
+        return text.rstrip("\n")
+    values = [element.text or "" for element in ElementTree.fromstring(text).findall(tag)]
+    if not values:
+        raise RunError(f"No '{tag}' tag in package.xml of package '{package}'")
+    return "\n".join(values)

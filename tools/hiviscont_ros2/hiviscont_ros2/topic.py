@@ -6,7 +6,9 @@ import sys
 import time
 from dataclasses import dataclass
 
-from hiviscont_ros2.convert import dump_yaml, fill_message, message_to_yaml, parse_values, value_to_plain
+import yaml
+
+from hiviscont_ros2.convert import fill_message, message_to_csv, message_to_yaml, parse_values
 from hiviscont_ros2.interfaces import get_message_class
 from hiviscont_ros2.node import (cli_node, default_node_name, print_names_and_types, settle, settle_graph,
                                  topic_names_and_types)
@@ -24,22 +26,35 @@ class QosChoice:
     durability: str | None = None    # transient_local | volatile
     depth: int | None = None
     history: str | None = None       # keep_last | keep_all
+    profile: str | None = None       # a QoSPresetProfiles short key (--qos-profile)
 
 
-def _qos_profile(base_depth: int, reliable: bool, transient_local: bool, choice: QosChoice):
-    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+QOS_PRESETS = ("unknown", "default", "system_default", "sensor_data", "services_default", "parameters",
+               "parameter_events", "action_status_default", "best_available")
 
+
+def _qos_profile(preset: str, reliable: bool | None, transient_local: bool | None, choice: QosChoice,
+                 profile: str | None = None):
+    """The preset (--qos-profile, else the verb's default), adapted to the publishers where
+    reliable/transient_local are given, then the explicit --qos-* options on top."""
+    import copy
+
+    from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSPresetProfiles, ReliabilityPolicy
+
+    result = copy.copy(QoSPresetProfiles.get_from_short_key(profile or preset))
+    if reliable is not None:
+        result.reliability = ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT
+    if transient_local is not None:
+        result.durability = DurabilityPolicy.TRANSIENT_LOCAL if transient_local else DurabilityPolicy.VOLATILE
     if choice.reliability is not None:
-        reliable = choice.reliability == "reliable"
+        result.reliability = ReliabilityPolicy.get_from_short_key(choice.reliability)
     if choice.durability is not None:
-        transient_local = choice.durability == "transient_local"
-    history = HistoryPolicy.KEEP_ALL if choice.history == "keep_all" else HistoryPolicy.KEEP_LAST
-    return QoSProfile(
-        history=history,
-        depth=choice.depth if choice.depth is not None else base_depth,
-        reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT,
-        durability=DurabilityPolicy.TRANSIENT_LOCAL if transient_local else DurabilityPolicy.VOLATILE,
-    )
+        result.durability = DurabilityPolicy.get_from_short_key(choice.durability)
+    if choice.history is not None:
+        result.history = HistoryPolicy.get_from_short_key(choice.history)
+    if choice.depth is not None:
+        result.depth = choice.depth
+    return result
 
 
 # --- pub ----------------------------------------------------------------------------------------
@@ -51,7 +66,7 @@ def publish(topic: str, type_name: str, values: str, *, rate: float, once: bool,
     from rclpy.duration import Duration
 
     msg_class = get_message_class(type_name)
-    values_dict = parse_values(values)
+    values_dict = parse_values(values, allow_empty=False)
     if once:
         times = 1
     if wait_matching is None:
@@ -59,7 +74,7 @@ def publish(topic: str, type_name: str, values: str, *, rate: float, once: bool,
     # Validate the values before touching the graph (errors exit before anything is published).
     fill_message(msg_class(), values_dict, stamp=_zero_time())
     with cli_node(node_name or default_node_name()) as node:
-        profile = _qos_profile(10, reliable=True, transient_local=False, choice=qos)
+        profile = _qos_profile("default", None, None, qos, qos.profile)
         publisher = node.create_publisher(msg_class, topic, profile)
         started = time.monotonic()
         ticks = 0
@@ -151,7 +166,7 @@ def _publisher_qos(node, topic: str, choice: QosChoice, wait: float):
         settle(node, 0.1)
         infos = node.get_publishers_info_by_topic(topic)
     if not infos:
-        return _qos_profile(5, reliable=False, transient_local=False, choice=choice)
+        return _qos_profile("sensor_data", None, None, choice, choice.profile)
     reliable = all(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos)
     latched = all(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos)
     if not reliable and any(i.qos_profile.reliability == ReliabilityPolicy.RELIABLE for i in infos):
@@ -160,72 +175,132 @@ def _publisher_qos(node, topic: str, choice: QosChoice, wait: float):
     if not latched and any(i.qos_profile.durability == DurabilityPolicy.TRANSIENT_LOCAL for i in infos):
         print("Some, but not all, publishers are offering TRANSIENT_LOCAL durability. Falling back to "
               "VOLATILE as it will connect to all publishers.", file=sys.stderr)
-    return _qos_profile(5, reliable=reliable, transient_local=latched, choice=choice)
+    return _qos_profile("sensor_data", reliable, latched, choice, choice.profile)
 
 
 def _select_field(msg, field: str):
+    """The sub-field `a.b.c` of a message; ros2cli's error text when one part does not exist."""
+    parts = [p for p in field.split(".") if p]
     value = msg
-    for part in field.split("."):
+    for part in parts:
         if not hasattr(value, "get_fields_and_field_types") or part not in value.get_fields_and_field_types():
-            raise TopicError(f"Invalid field value '{field}'")
+            raise TopicError(f"Invalid field '{'.'.join(parts)}': '{type(value).__name__}' object has no "
+                             f"attribute '{part}'")
         value = getattr(value, part)
     return value
 
 
+def _filter_function(expression: str):
+    """`--filter EXPR`: a Python expression of `m` (the message, or the selected field)."""
+    try:
+        code = compile(expression, "<filter>", "eval")
+    except SyntaxError as exc:
+        raise TopicError(f"Invalid filter expression '{expression}': {exc.msg}") from None
+
+    def accept(m) -> bool:
+        try:
+            return bool(eval(code, {}, {"m": m}))  # noqa: S307 - the user's own expression, as ros2cli
+        except Exception as exc:  # a wrong expression is the user's error, not ours
+            raise TopicError(f"Filter expression '{expression}' failed: {exc!r}") from None
+
+    return accept
+
+
 def echo(topic: str, type_name: str | None, *, once: bool, timeout: float | None, full_length: bool,
          truncate_length: int, no_arr: bool, no_str: bool, flow_style: bool, field: str | None,
-         discovery_wait: float, qos: QosChoice) -> int:
+         discovery_wait: float, qos: QosChoice, csv: bool = False, filter_expr: str | None = None,
+         message_info: bool = False, raw: bool = False) -> int:
     import rclpy
 
+    if field is not None and not [p for p in field.split(".") if p]:
+        raise TopicError(f"Invalid field value '{field}'")
+    accept = _filter_function(filter_expr) if filter_expr else None
     with cli_node() as node:
         started = time.monotonic()
         msg_class, wait = _subscription_type(node, topic, type_name, discovery_wait, timeout)
         if qos.durability is None or qos.reliability is None:
             profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
         else:
-            profile = _qos_profile(5, reliable=True, transient_local=False, choice=qos)
+            profile = _qos_profile("sensor_data", None, None, qos, qos.profile)
         truncate = None if full_length else truncate_length
         received = 0
 
-        def on_message(msg) -> None:
+        def on_message(msg, info) -> None:
             nonlocal received
             if once and received:
                 return
+            value = msg if raw or field is None else _select_field(msg, field)
+            if accept is not None and not accept(value):
+                return
             received += 1
-            if field is not None:
-                value = _select_field(msg, field)
-                if hasattr(value, "get_fields_and_field_types"):
-                    text = message_to_yaml(value, truncate, no_arr, no_str, flow_style)
-                else:
-                    text = dump_yaml(value_to_plain(value, truncate), flow_style)
-                    if text.endswith("\n...\n"):  # PyYAML's end marker after a lone scalar
-                        text = text[:-4]
+            out = []
+            if not hasattr(value, "get_fields_and_field_types"):
+                # a plain field (or --raw bytes): the Python value, untruncated, as ros2cli prints it
+                if message_info:
+                    out.append(f"---Got new message, message info:---\n{info}\n---Message data:---\n")
+                out.append(f"{value}\n---\n")
+            elif csv:
+                line = message_to_csv(value, truncate, no_arr, no_str)
+                if message_info:
+                    line = ",".join(str(v) for v in info.values()) + "," + line
+                out.append(line + "\n")
             else:
-                text = message_to_yaml(msg, truncate, no_arr, no_str, flow_style)
-            sys.stdout.write(text + "---\n")
+                if message_info:
+                    out.append(yaml.safe_dump(dict(info)) + "---\n")
+                out.append(message_to_yaml(value, truncate, no_arr, no_str, flow_style) + "---\n")
+            sys.stdout.write("".join(out))
             sys.stdout.flush()
 
-        node.create_subscription(msg_class, topic, on_message, profile)
+        node.create_subscription(msg_class, topic, on_message, profile, raw=raw)
         while rclpy.ok() and not (once and received):
             if timeout is not None:
                 left = timeout - (time.monotonic() - started)
                 if left <= 0:
-                    break
+                    break  # ros2cli: the timeout ends the echo, exit 0 whether or not a message came
                 rclpy.spin_once(node, timeout_sec=min(0.1, left))
             else:
                 rclpy.spin_once(node, timeout_sec=0.1)
-    if timeout is not None and not received:
-        raise TopicError(f"no message received on '{topic}' within {timeout:g} s")
     return 0
 
 
 # --- list ---------------------------------------------------------------------------------------
 
-def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: float) -> int:
+def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: float,
+                verbose: bool = False) -> int:
     with cli_node() as node:
         settle_graph(node, spin_time)
         topics = topic_names_and_types(node, include_hidden)
-    return print_names_and_types(topics, show_types, count)
+        counts = {name: (node.count_publishers(name), node.count_subscribers(name)) for name, _ in topics}
+    if not verbose or count:
+        return print_names_and_types(topics, show_types, count)
+    # -v: the topics with publishers, then those with subscribers, each with its endpoint count
+    for title, index, noun in (("Published topics:", 0, "publisher"), ("Subscribed topics:", 1, "subscriber")):
+        print(title)
+        for name, types in topics:
+            n = counts[name][index]
+            if n:
+                print(f" * {name} [{', '.join(types)}] {n} {noun if n == 1 else noun + 's'}")
+        print()
+    return 0
+
+
+def normalized_type(type_name: str, kind: str) -> str:
+    """`pkg/Name` as the graph spells it (`pkg/msg/Name`); other text unchanged."""
+    parts = type_name.split("/")
+    return f"{parts[0]}/{kind}/{parts[1]}" if len(parts) == 2 else type_name
+
+
+def find_topics(type_name: str, count: bool, include_hidden: bool, spin_time: float) -> int:
+    """`ros2 topic find <type>`: the topics of that type."""
+    wanted = normalized_type(type_name, "msg")
+    with cli_node() as node:
+        settle_graph(node, spin_time)
+        names = [name for name, types in topic_names_and_types(node, include_hidden) if wanted in types]
+    if count:
+        print(len(names))
+    elif names:
+        print(*names, sep="\n")
+    return 0
 
 
 
@@ -301,4 +376,81 @@ def topic_hz(topic: str, type_name: str | None, *, window: int, timeout: float |
                           f"std dev: {deviation:.5f}s window: {len(gaps) + 1}", flush=True)
     if timeout is not None and received < 2:
         raise TopicError(f"fewer than two messages received on '{topic}' within {timeout:g} s")
+    return 0
+
+
+def _human_size(value: float, unit: str) -> str:
+    scale = {"B": 1.0, "KB": 1e3, "MB": 1e6}[unit]
+    return f"{value / scale:.2f} {unit}"
+
+
+def topic_bw(topic: str, *, window: int, timeout: float | None, discovery_wait: float, qos: QosChoice) -> int:
+    """`ros2 topic bw`: bytes per second of the serialized messages over the last `window`
+    messages, printed once a second in ros2cli's layout (one unit, chosen by the rate)."""
+    import rclpy
+
+    with cli_node() as node:
+        started = time.monotonic()
+        msg_class, wait = _subscription_type(node, topic, None, discovery_wait, timeout)
+        profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
+        samples: list[tuple[float, int]] = []
+
+        def on_message(raw) -> None:
+            samples.append((time.monotonic(), len(raw)))
+            del samples[:-window]
+
+        node.create_subscription(msg_class, topic, on_message, profile, raw=True)
+        print(f"Subscribed to [{topic}]", flush=True)
+        next_print = time.monotonic() + 1.0
+        while rclpy.ok() and (timeout is None or time.monotonic() - started < timeout):
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if time.monotonic() < next_print:
+                continue
+            next_print += 1.0
+            if len(samples) < 2:
+                continue
+            sizes = [size for _, size in samples]
+            span = time.monotonic() - samples[0][0]
+            rate = sum(sizes) / span if span > 0 else 0.0
+            unit = "B" if rate < 1e3 else "KB" if rate < 1e6 else "MB"
+            mean = sum(sizes) / len(sizes)
+            print(f"{_human_size(rate, unit)}/s from {len(sizes)} messages\n\tMessage size mean: "
+                  f"{_human_size(mean, unit)} min: {_human_size(min(sizes), unit)} "
+                  f"max: {_human_size(max(sizes), unit)}", flush=True)
+    return 0
+
+
+def topic_delay(topic: str, *, window: int, timeout: float | None, discovery_wait: float,
+                qos: QosChoice) -> int:
+    """`ros2 topic delay`: now minus header.stamp of each message, printed once a second."""
+    import statistics
+
+    import rclpy
+    from rclpy.time import Time
+
+    with cli_node() as node:
+        started = time.monotonic()
+        msg_class, wait = _subscription_type(node, topic, None, discovery_wait, timeout)
+        fields = msg_class.get_fields_and_field_types()
+        if fields.get("header") != "std_msgs/Header":
+            raise TopicError(f"msg does not have header: {topic} is {msg_class.__module__.split('.')[0]}/msg/"
+                             f"{msg_class.__name__}")
+        profile = _publisher_qos(node, topic, qos, wait=min(wait, 3.5))
+        delays: list[float] = []
+
+        def on_message(msg) -> None:
+            now = node.get_clock().now()
+            delays.append((now - Time.from_msg(msg.header.stamp, clock_type=now.clock_type)).nanoseconds * 1e-9)
+            del delays[:-window]
+
+        node.create_subscription(msg_class, topic, on_message, profile)
+        next_print = time.monotonic() + 1.0
+        while rclpy.ok() and (timeout is None or time.monotonic() - started < timeout):
+            rclpy.spin_once(node, timeout_sec=0.05)
+            if time.monotonic() >= next_print:
+                next_print += 1.0
+                if delays:
+                    print(f"average delay: {sum(delays) / len(delays):.3f}\n\tmin: {min(delays):.3f}s "
+                          f"max: {max(delays):.3f}s std dev: {statistics.pstdev(delays):.5f}s "
+                          f"window: {len(delays)}", flush=True)
     return 0
