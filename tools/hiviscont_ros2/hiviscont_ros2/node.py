@@ -135,3 +135,19 @@ def node_info(node_name: str, include_hidden: bool, spin_time: float) -> int:
         shown = [f"    {n}: {', '.join(t)}" for n, t in entries if include_hidden or not is_hidden_name(n)]
         print(*shown, sep="\n")
     return 0
+
+
+def find_by_type(names_and_types, type_name: str, kind: str, count: bool, include_hidden: bool,
+                 spin_time: float) -> int:
+    """`ros2 topic find` / `ros2 service find`: the names `names_and_types(node, include_hidden)`
+    lists with the type (`pkg/Name` read as `pkg/<kind>/Name`), or their count."""
+    parts = type_name.split("/")
+    wanted = f"{parts[0]}/{kind}/{parts[1]}" if len(parts) == 2 else type_name
+    with cli_node() as graph_node:
+        settle_graph(graph_node, spin_time)
+        names = [name for name, types in names_and_types(graph_node, include_hidden) if wanted in types]
+    if count:
+        print(len(names))
+    elif names:
+        print(*names, sep="\n")
+    return 0

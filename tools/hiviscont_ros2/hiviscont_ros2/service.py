@@ -6,8 +6,8 @@ import time
 
 from hiviscont_ros2.convert import fill_message, parse_values
 from hiviscont_ros2.interfaces import parse_interface_name
-from hiviscont_ros2.node import (NODE_NAME_PREFIX, cli_node, print_names_and_types, service_names_and_types, settle,
-                                 settle_graph)
+from hiviscont_ros2.node import (NODE_NAME_PREFIX, cli_node, find_by_type, print_names_and_types,
+                                 service_names_and_types, settle, settle_graph)
 
 
 SERVICE_MATCH_SETTLE_S = 0.5
@@ -71,16 +71,7 @@ def service_type(service_name: str, spin_time: float) -> int:
 
 def find_services(type_name: str, count: bool, include_hidden: bool, spin_time: float) -> int:
     """`ros2 service find <type>`: the services of that type."""
-    parts = type_name.split("/")
-    wanted = f"{parts[0]}/srv/{parts[1]}" if len(parts) == 2 else type_name
-    with cli_node() as node:
-        settle_graph(node, spin_time)
-        names = [name for name, types in service_names_and_types(node, include_hidden) if wanted in types]
-    if count:
-        print(len(names))
-    elif names:
-        print(*names, sep="\n")
-    return 0
+    return find_by_type(service_names_and_types, type_name, "srv", count, include_hidden, spin_time)
 
 
 def service_info(service_name: str, spin_time: float) -> int:

@@ -10,7 +10,7 @@ import yaml
 
 from hiviscont_ros2.convert import fill_message, message_to_csv, message_to_yaml, parse_values
 from hiviscont_ros2.interfaces import get_message_class
-from hiviscont_ros2.node import (cli_node, default_node_name, print_names_and_types, settle, settle_graph,
+from hiviscont_ros2.node import (cli_node, default_node_name, find_by_type, print_names_and_types, settle, settle_graph,
                                  topic_names_and_types)
 
 
@@ -284,23 +284,9 @@ def list_topics(show_types: bool, count: bool, include_hidden: bool, spin_time: 
     return 0
 
 
-def normalized_type(type_name: str, kind: str) -> str:
-    """`pkg/Name` as the graph spells it (`pkg/msg/Name`); other text unchanged."""
-    parts = type_name.split("/")
-    return f"{parts[0]}/{kind}/{parts[1]}" if len(parts) == 2 else type_name
-
-
 def find_topics(type_name: str, count: bool, include_hidden: bool, spin_time: float) -> int:
     """`ros2 topic find <type>`: the topics of that type."""
-    wanted = normalized_type(type_name, "msg")
-    with cli_node() as node:
-        settle_graph(node, spin_time)
-        names = [name for name, types in topic_names_and_types(node, include_hidden) if wanted in types]
-    if count:
-        print(len(names))
-    elif names:
-        print(*names, sep="\n")
-    return 0
+    return find_by_type(topic_names_and_types, type_name, "msg", count, include_hidden, spin_time)
 
 
 
