@@ -23,6 +23,7 @@ from hiviscont_tasks.service_calls import ServiceCallError, call_service
 
 SERVICE_CALL_TIMEOUT_S = 30.0
 CAMERAS = ("pick_camera", "task_camera")
+PHOTO_CAMERAS = ("task_camera",)  # what camera_image can give: the built structure for the figures
 FRESH_FRAMES = 2
 FRESH_FRAME_TIMEOUT_S = 5.0
 TEACH_TIMEOUT_S = 60.0
@@ -60,7 +61,7 @@ class RosStudyGraph:
         from rclpy.context import Context
         from rclpy.executors import MultiThreadedExecutor
         from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy, qos_profile_sensor_data
-        from sensor_msgs.msg import CameraInfo
+        from sensor_msgs.msg import CameraInfo, Image
         from std_msgs.msg import String
         from std_srvs.srv import Trigger
 
@@ -115,6 +116,13 @@ class RosStudyGraph:
         threading.Thread(target=self._deliver_events, daemon=True).start()
         # Frames published per camera, so that a spawn can wait for views that show its objects.
         self._frames = {camera: 0 for camera in CAMERAS}
+        # Colour frames asked for by camera_image (None: wanted, not come yet). The subscriptions live
+        # as long as the node: destroying one while the executor waits on it kills the spin thread.
+        self._photo_wanted: dict = {}
+        for camera in PHOTO_CAMERAS:
+            self._node.create_subscription(Image, f"/{camera}/image_raw",
+                                           lambda msg, camera=camera: self._on_image(camera, msg),
+                                           qos_profile_sensor_data, callback_group=group)
         for camera in CAMERAS:
             self._node.create_subscription(CameraInfo, f"/{camera}/camera_info",
                                            lambda _msg, camera=camera: self._on_frame(camera),
@@ -135,35 +143,38 @@ class RosStudyGraph:
             self._goal_graph = _graph_to_dict(message)
             self._lock.notify_all()
 
+    def _on_image(self, camera: str, message) -> None:
+        with self._lock:
+            if camera in self._photo_wanted and self._photo_wanted[camera] is None:
+                self._photo_wanted[camera] = message
+                self._lock.notify_all()
+
     def _on_frame(self, camera: str) -> None:
         with self._lock:
             self._frames[camera] += 1
             self._lock.notify_all()
 
     def camera_image(self, camera: str, timeout_s: float = FRESH_FRAME_TIMEOUT_S):
-        """The next colour frame of `camera` as an (H, W, 3) uint8 array, None if none came in time."""
-        from rclpy.qos import qos_profile_sensor_data
-        from sensor_msgs.msg import Image
-
+        """The next colour frame of `camera` (one of PHOTO_CAMERAS) as an (H, W, 3) uint8 array, None
+        if none came in time or it could not be read."""
         from hiviscont_perception.image_conversion import colour_from_msg
 
-        arrived: list = []
-        done = threading.Event()
-
-        def keep(message) -> None:
-            if not arrived:
-                arrived.append(message)
-                done.set()
-
-        subscription = self._node.create_subscription(Image, f"/{camera}/image_raw", keep, qos_profile_sensor_data)
+        if camera not in PHOTO_CAMERAS:
+            return None
+        with self._lock:
+            self._photo_wanted[camera] = None
+            deadline = time.monotonic() + timeout_s
+            while self._photo_wanted.get(camera) is None:
+                left = deadline - time.monotonic()
+                if left <= 0:
+                    self._photo_wanted.pop(camera, None)
+                    return None
+                self._lock.wait(timeout=min(left, 0.2))
+            message = self._photo_wanted.pop(camera)
         try:
-            if not done.wait(timeout_s):
-                return None
-            return colour_from_msg(arrived[0])
+            return colour_from_msg(message)
         except ValueError:  # an image the converter refuses: no picture, not a failed session
             return None
-        finally:
-            self._node.destroy_subscription(subscription)
 
     def wait_fresh_frames(self, frames: int = FRESH_FRAMES, timeout_s: float = FRESH_FRAME_TIMEOUT_S) -> bool:
         """Wait until every camera has published `frames` more frames (False: a camera is silent).

@@ -39,6 +39,12 @@ def test_driver_spawns_the_demonstration_and_reads_ground_truth(start_node):
                                                        + [i.name for i in plan.inventory])
         score = score_build(session, truth)
         assert all(node.position_error_m < 0.003 for node in score.nodes)
+        # the figures' picture of the task area, taken again and again without disturbing the graph
+        for _ in range(3):
+            photo = graph.camera_image("task_camera")
+            assert photo is not None and photo.shape == (480, 640, 3) and photo.std() > 5
+        assert graph.camera_image("pick_camera") is None  # only the task camera is kept for pictures
+        assert graph.wait_fresh_frames(frames=1, timeout_s=10.0)
         assert score.node_accuracy == pytest.approx(4 / 6)  # the demonstration, not yet the green roof
         graph.remove_all()
         assert graph.ground_truth() == []
