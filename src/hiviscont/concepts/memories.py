@@ -9,12 +9,13 @@ Results are cached by configuration hash under hiviscont.paths.data_dir().
 from __future__ import annotations
 
 import json
+from collections import Counter
 from dataclasses import replace
 from pathlib import Path
 
 import yaml
 
-from hiviscont.concepts.captured import captured_domain_data, uncovered_concepts
+from hiviscont.concepts.captured import captured_domain_data, list_views, uncovered_concepts
 from hiviscont.concepts.data import DomainData, Fold, load_domain_data
 from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
@@ -87,7 +88,8 @@ def train_memory_from_images(domain: str, models: tuple[str, ...], config: Train
     paths = train_memory(domain, models, config, out_dir, left_out, progress, data=data)
     manifest = {"domain": domain, "config": config.to_dict(), "config_hash": config.digest(),
                 "data_source": data.source, "image_dirs": [str(d) for d in image_dirs],
-                "views_per_name": {leaf: data.train.leaves.count(leaf) for leaf in sorted(set(data.train.leaves))},
+                "views_per_name": dict(sorted(Counter(view.name for d in image_dirs for view in list_views(Path(d))).items())),
+                "render_images": len(renders.train) if renders is not None else 0,
                 "left_out": left_out}
     (Path(out_dir) / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
     return paths
