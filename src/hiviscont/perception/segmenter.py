@@ -100,7 +100,7 @@ class SegmenterConfig:
     grid_cell_m: float = 0.002
     grid_dilation_cells: int = 2          # 4 mm: bridges sparse sampling, keeps 25 mm gaps open
     separation_m: float = 0.0254          # objects are at least one inch apart
-    min_footprint_area_m2: float = 1.5e-4
+    min_footprint_area_m2: float = 1.0e-4  # 1 cm^2: 1.5 dropped a thin figurine (seahorse) in noisy views
     # Objects set closer than the grid dilation bridges: a component that holds two pieces each
     # connected in the image (cut at depth jumps, where one object hides another), each of at
     # least min_split_piece_m2 and apart from the top, is split between them.
