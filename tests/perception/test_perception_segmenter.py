@@ -208,3 +208,21 @@ def test_other_objects_are_painted_out_of_the_context_crop_only():
     # painted with the surface colour around the object, never over the object itself
     assert np.abs(painted.context_rgb[16, -1].astype(int) - table).sum() < 6
     np.testing.assert_array_equal(painted.context_rgb[16, 16], red)
+
+
+def test_a_square_footprint_below_the_box_fill_keeps_its_rectangle_heading():
+    """A square outline that fills less of its rectangle than a box (corners cut, as a noisy view
+    leaves them) has no principal axis: its heading comes from the rectangle, not the moments."""
+    import math
+
+    from hiviscont.perception.segmenter import footprint_of_points
+
+    rng = np.random.default_rng(3)
+    local = rng.uniform(-0.015, 0.015, size=(4000, 2))
+    local = local[np.abs(local[:, 0]) + np.abs(local[:, 1]) < 0.022]  # an octagon: corners cut
+    yaw = math.radians(20.0)
+    rotation = np.array([[math.cos(yaw), -math.sin(yaw)], [math.sin(yaw), math.cos(yaw)]])
+    centre, length, width, found = footprint_of_points((local @ rotation.T + [0.4, -0.2]).astype(np.float32))
+    error = abs(((found - yaw) * 4 + math.pi) % (2 * math.pi) - math.pi) / 4
+    assert math.degrees(error) < 3.0
+    assert np.hypot(*(centre - [0.4, -0.2])) < 0.001 and abs(length - width) < 0.004

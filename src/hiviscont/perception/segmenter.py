@@ -282,6 +282,9 @@ def _row_extremes(plane_ab: np.ndarray, row_m: float = 0.00025) -> np.ndarray:
                                                 np.stack([high[occupied], y], axis=1)]), dtype=np.float32)
 
 
+ISOTROPIC_RATIO = 0.8  # footprint second moments this close: no principal axis
+
+
 def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: float = 0.9
                         ) -> tuple[np.ndarray, float, float, float]:
     """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis.
@@ -305,7 +308,11 @@ def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     # Cell centres weigh the area evenly, however densely the camera sampled each part.
     cell_centres = (np.stack([occupied // span, occupied % span], axis=1) + first + 0.5) * cell_m
     mean = cell_centres.mean(axis=0)
-    _, vectors = np.linalg.eigh(np.cov((cell_centres - mean).T))
+    values, vectors = np.linalg.eigh(np.cov((cell_centres - mean).T))
+    if values[0] >= ISOTROPIC_RATIO * values[1]:
+        # As long as it is wide (a square block whose noisy outline fills less of its rectangle):
+        # no principal axis to follow, the rectangle's sides are the better heading.
+        return centre, length, width, yaw
     axis = vectors[:, 1]
     principal = float(np.arctan2(axis[1], axis[0]))
     rotation = np.array([[np.cos(principal), -np.sin(principal)], [np.sin(principal), np.cos(principal)]])
