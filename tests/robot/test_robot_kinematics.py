@@ -5,7 +5,7 @@ from __future__ import annotations
 import mujoco
 import numpy as np
 
-from hiviscont.robot.ik import ArmIK
+from hiviscont.robot.ik import ArmIK, pose_matrix
 from hiviscont.robot.simulation import Simulation
 from hiviscont.robot.world import ARM_JOINTS
 
@@ -76,3 +76,34 @@ def test_ik_reaches_pick_pose_within_limits():
     assert ok
     assert np.all(q >= ik.lower) and np.all(q <= ik.upper)
     assert np.linalg.norm(ik.tcp_pose(q)[:3, 3] - target[:3, 3]) < 2e-3
+
+
+def test_free_moves_reach_poses_the_current_configuration_cannot_solve_for():
+    """Differential IK from a far-turned wrist can stop at the joint limit for some hand yaws; the
+    controller then solves again from home and home with the wrist turned, and the move happens."""
+    import math
+
+    from hiviscont.robot.controller import ArmController
+    from hiviscont.robot.pick_place import tcp_down_rotation
+
+    sim = Simulation()
+    try:
+        controller = ArmController(sim)
+        stuck = None
+        for start_turn in np.linspace(-3.0, 3.0, 13):
+            start = np.array(sim.config.home_q, float)
+            start[6] = np.clip(start[6] + start_turn, -3.0, 3.0)
+            for yaw in np.linspace(-math.pi, math.pi, 13):
+                goal = pose_matrix((0.399, 0.205, 0.120), tcp_down_rotation(yaw))
+                if not controller.ik.solve(goal, start, tolerance=(5e-4, 5e-3))[1]:
+                    stuck = start, goal
+                    break
+            if stuck:
+                break
+        assert stuck is not None, "no start configuration left the direct solve stuck: the test needs another"
+        start, goal = stuck
+        controller.move_joints(start)
+        reached = controller.move_to(goal)
+        assert np.allclose(controller.ik.tcp_pose(reached)[:3, 3], goal[:3, 3], atol=1e-3)
+    finally:
+        sim.close()

@@ -186,12 +186,28 @@ class ArmController:
     def move_to(self, goal: np.ndarray, gripper: float | None = None, fraction: float | None = None,
                 converge: bool = True) -> np.ndarray:
         """Free move of the TCP to goal (4x4) through joint space; returns the goal configuration."""
-        goal_q, ok = self.ik.solve(goal, self._q, tolerance=(5e-4, 5e-3))
+        tolerance = (5e-4, 5e-3)
+        goal_q, ok = self.ik.solve(goal, self._q, tolerance=tolerance)
+        # Differential IK from where the arm is can end against a joint limit (the wrist turned far
+        # for the hand's yaw); from home, or home with the wrist turned, it usually reaches.
+        for start in ([] if ok else self._restart_configurations()):
+            goal_q, ok = self.ik.solve(goal, start, tolerance=tolerance)
+            if ok:
+                break
         if not ok:
             p = goal[:3, 3]
             raise MotionError(f"no IK solution at ({p[0]:.3f}, {p[1]:.3f}, {p[2]:.3f})")
         self.move_joints(goal_q, gripper, fraction, converge)
         return goal_q
+
+    def _restart_configurations(self) -> list[np.ndarray]:
+        home = np.asarray(self.sim.config.home_q, dtype=float)
+        turned = []
+        for quarter in (0.5, -0.5, 1.0, -1.0):
+            q = home.copy()
+            q[6] = float(np.clip(q[6] + quarter * np.pi, -2.9, 2.9))  # the FR3 wrist turns +-3.0159 rad
+            turned.append(q)
+        return [home, *turned]
 
     def line_path(self, goal: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """(s samples in [0, 1], joint configurations) of the TCP's straight line to goal."""
