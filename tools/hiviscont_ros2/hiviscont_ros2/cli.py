@@ -30,6 +30,17 @@ def _non_negative_int(text: str) -> int:
     return value
 
 
+def _add_find_verb(verbs, noun: str, handler) -> argparse.ArgumentParser:
+    """`ros2 topic find` / `ros2 service find`: names of a given type."""
+    find = verbs.add_parser("find", help=f"Output a list of available {noun}s of a given type")
+    find.add_argument(f"{noun}_type")
+    find.add_argument("-c", f"--count-{noun}s", action="store_true")
+    find.add_argument(f"--include-hidden-{noun}s", action="store_true")
+    _add_graph_options(find)
+    find.set_defaults(handler=handler)
+    return find
+
+
 def _add_graph_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--spin-time", type=_positive_float, default=DEFAULT_SPIN_TIME,
                         help="seconds to wait for discovery before reading the graph (default %(default)s)")
@@ -95,12 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     service_type.add_argument("service_name")
     _add_graph_options(service_type)
     service_type.set_defaults(handler=_service_type)
-    service_find = service_verbs.add_parser("find", help="Output a list of available services of a given type")
-    service_find.add_argument("service_type")
-    service_find.add_argument("-c", "--count-services", action="store_true")
-    service_find.add_argument("--include-hidden-services", action="store_true")
-    _add_graph_options(service_find)
-    service_find.set_defaults(handler=_service_find)
+    service_find = _add_find_verb(service_verbs, "service", _service_find)
     service_info = service_verbs.add_parser("info", help="Print information about a service")
     service_info.add_argument("service_name")
     _add_graph_options(service_info)
@@ -206,12 +212,7 @@ def build_parser() -> argparse.ArgumentParser:
         _add_qos_options(sub, "sensor_data")
         _add_sim_time(sub)
         sub.set_defaults(handler=_topic_bw if verb == "bw" else _topic_delay)
-    topic_find = topic_verbs.add_parser("find", help="Output a list of available topics of a given type")
-    topic_find.add_argument("topic_type")
-    topic_find.add_argument("-c", "--count-topics", action="store_true")
-    topic_find.add_argument("--include-hidden-topics", action="store_true")
-    _add_graph_options(topic_find)
-    topic_find.set_defaults(handler=_topic_find)
+    topic_find = _add_find_verb(topic_verbs, "topic", _topic_find)
     topic_type = topic_verbs.add_parser("type", help="Print a topic's type")
     topic_type.add_argument("topic_name")
     _add_graph_options(topic_type)

@@ -60,26 +60,27 @@ def import_interface(name: InterfaceName):
         raise InterfaceError(f"package '{name.package}' has no {name.kind} named '{name.name}'") from None
 
 
+_KIND_WORDS = {"msg": "message", "srv": "service", "action": "action"}
+_KIND_PARTS = {"msg": ("get_fields_and_field_types",), "srv": ("Request", "Response"), "action": ("Goal",)}
+
+
+def _interface_class(type_name: str, kind: str):
+    """The generated class of a `pkg/<kind>/Name` (or `pkg/Name`) type, checked to be of that kind."""
+    name = parse_interface_name(type_name, default_kind=kind)
+    cls = import_interface(name) if name.kind == kind else None
+    if cls is None or not all(hasattr(cls, part) for part in _KIND_PARTS[kind]):
+        raise InterfaceError(f"'{type_name}' is not a {_KIND_WORDS[kind]} type")
+    return cls
+
+
 def get_message_class(type_name: str):
     """The generated class of a message type given as `pkg/msg/Name` or `pkg/Name`."""
-    name = parse_interface_name(type_name, default_kind="msg")
-    if name.kind != "msg":
-        raise InterfaceError(f"'{type_name}' is not a message type")
-    cls = import_interface(name)
-    if not hasattr(cls, "get_fields_and_field_types"):
-        raise InterfaceError(f"'{type_name}' is not a message type")
-    return cls
+    return _interface_class(type_name, "msg")
 
 
 def get_service_class(type_name: str):
     """The generated class of a service type given as `pkg/srv/Name` or `pkg/Name`."""
-    name = parse_interface_name(type_name, default_kind="srv")
-    if name.kind != "srv":
-        raise InterfaceError(f"'{type_name}' is not a service type")
-    cls = import_interface(name)
-    if not (hasattr(cls, "Request") and hasattr(cls, "Response")):
-        raise InterfaceError(f"'{type_name}' is not a service type")
-    return cls
+    return _interface_class(type_name, "srv")
 
 
 def message_type_name(msg_or_class) -> str:
@@ -235,10 +236,4 @@ def interface_packages(kinds: list[str]) -> list[str]:
 
 def get_action_class(type_name: str):
     """The generated class of an action type given as `pkg/action/Name` or `pkg/Name`."""
-    name = parse_interface_name(type_name, default_kind="action")
-    if name.kind != "action":
-        raise InterfaceError(f"'{type_name}' is not an action type")
-    cls = import_interface(name)
-    if not hasattr(cls, "Goal"):
-        raise InterfaceError(f"'{type_name}' is not an action type")
-    return cls
+    return _interface_class(type_name, "action")
