@@ -24,6 +24,7 @@ import numpy as np
 from hiviscont.concepts.data import DomainData, ObjectImages
 from hiviscont.concepts.graph import ConceptGraph, load_graph
 from hiviscont.concepts.names import TeachingRefused, concept_name, single_object_crop
+from hiviscont.perception.crops import CropPair
 
 CAPTURE_FORMAT = "hiviscont-capture-1"
 _VIEW = re.compile(r"^(\d{4,})_object\.png$")
@@ -121,10 +122,9 @@ def _read_rgb(path: Path, size: int) -> np.ndarray:
 
 
 def view_input(view: CapturedView, image_size: int) -> np.ndarray:
-    """(6, S, S) float32 in [0, 1], the learner's input (as CropPair.six_channel) at image_size."""
-    stacked = np.concatenate([_read_rgb(view.object_path, image_size), _read_rgb(view.context_path, image_size)],
-                             axis=2)
-    return np.ascontiguousarray(stacked.transpose(2, 0, 1), dtype=np.float32) / 255.0
+    """(6, S, S) float32 in [0, 1], the learner's input at image_size."""
+    return CropPair(_read_rgb(view.object_path, image_size), _read_rgb(view.context_path, image_size),
+                    (0, 0, image_size, image_size)).six_channel()
 
 
 def captured_images(directories: list[Path], image_size: int) -> ObjectImages:

@@ -15,7 +15,7 @@ from pathlib import Path
 
 import yaml
 
-from hiviscont.concepts.captured import captured_domain_data, list_views, uncovered_concepts
+from hiviscont.concepts.captured import captured_domain_data, uncovered_concepts
 from hiviscont.concepts.data import DomainData, Fold, load_domain_data
 from hiviscont.concepts.memory import ConceptMemory, ConceptRecord
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed, load_config,
@@ -84,12 +84,13 @@ def train_memory_from_images(domain: str, models: tuple[str, ...], config: Train
         renders = load_domain_data(domain, config.encoder.image_size, config.seed, config.data_source,
                                    config.images_per_leaf, config.workcell_views, sensor_colour=config.sensor_colour)
     data = captured_domain_data(domain, config.encoder.image_size, [Path(d) for d in image_dirs], renders)
+    render_count = len(renders.train) if renders is not None else 0  # the captured views follow the renders
     left_out = sorted(set(held_out) | set(uncovered_concepts(data.graph, set(data.train.leaves))))
     paths = train_memory(domain, models, config, out_dir, left_out, progress, data=data)
     manifest = {"domain": domain, "config": config.to_dict(), "config_hash": config.digest(),
                 "data_source": data.source, "image_dirs": [str(d) for d in image_dirs],
-                "views_per_name": dict(sorted(Counter(view.name for d in image_dirs for view in list_views(Path(d))).items())),
-                "render_images": len(renders.train) if renders is not None else 0,
+                "views_per_name": dict(sorted(Counter(data.train.leaves[render_count:]).items())),
+                "render_images": render_count,
                 "left_out": left_out}
     (Path(out_dir) / "manifest.json").write_text(json.dumps(manifest, indent=2) + "\n")
     return paths

@@ -29,7 +29,7 @@ from hiviscont.robot.pick_place import (PickPlaceRequest, PickPlaceSkill, is_squ
                                         wrap_angle)
 from hiviscont.robot.sensing import (depth_occupancy, estimate_from_footprint, segmenter_perceiver,
                                      simulated_cameras)
-from hiviscont.robot.sensor_model import SensorModel
+from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
 from hiviscont.robot.simulation import Simulation, SpawnRequest, object_size
 
 AREA_MARGIN = 0.05
@@ -120,8 +120,6 @@ class PerceptionBench:
     def new_scene(self, seed: int) -> None:
         if self.sensor_model is None:
             return
-        from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
-
         self.sim.set_appearance(SceneAppearance.draw(np.random.default_rng([seed, 1])))
         self.sensors.clear()
         for number, camera in enumerate(self.sim.camera_names):

@@ -358,6 +358,15 @@ def _abbreviate(value: Any, rosidl_type: AbstractNestedType) -> str:
     return f"<sequence type: {element}, length: {len(value)}>"
 
 
+def _string_field(value: str, truncate_length: int | None, no_str: bool) -> str:
+    """A string field as echo prints it: its length only (--no-str), or cut at truncate_length."""
+    if no_str:
+        return f"<string length: <{len(value)}>>"
+    if truncate_length is not None and len(value) > truncate_length:
+        return value[:truncate_length] + "..."
+    return value
+
+
 def _plain(value: Any, rosidl_type, truncate_length: int | None, no_arr: bool, no_str: bool) -> Any:
     if isinstance(value, bytes):
         text = "".join(chr(c) for c in value)
@@ -365,11 +374,7 @@ def _plain(value: Any, rosidl_type, truncate_length: int | None, no_arr: bool, n
             text = text[:truncate_length] + "..."
         return text
     if isinstance(value, str):
-        if no_str:
-            return f"<string length: <{len(value)}>>"
-        if truncate_length is not None and len(value) > truncate_length:
-            return value[:truncate_length] + "..."
-        return value
+        return _string_field(value, truncate_length, no_str)
     if isinstance(value, (array.array, list, tuple, numpy.ndarray)):
         if no_arr and isinstance(rosidl_type, AbstractNestedType):
             return _abbreviate(value, rosidl_type)
@@ -451,11 +456,7 @@ def message_to_csv(msg: Any, truncate_length: int | None = None, no_arr: bool = 
                 parts.append(text(item))
             return ",".join(parts)
         if isinstance(value, str):
-            if no_str:
-                return f"<string length: <{len(value)}>>"
-            if truncate_length is not None and len(value) > truncate_length:
-                return value[:truncate_length] + "..."
-            return value
+            return _string_field(value, truncate_length, no_str)
         if isinstance(value, bytes):
             if truncate_length is not None and len(value) > truncate_length:
                 value = value[:truncate_length] + b"..."
