@@ -39,23 +39,26 @@ def test_dataset_is_deterministic_and_labels_are_consistent(facts):
 
 def test_every_label_is_decidable_from_the_node_context(facts):
     """Each node is classified from its own context, so that context must carry what its label
-    depends on: a sided pillar says its side, and an unnamed object has an informative sentence."""
+    depends on: its place in the structure, a side its sentence says is its place's side, and an
+    unnamed object has an informative sentence."""
     from hiviscont.language.mentions import lexicon
 
     generator = HouseGenerator(facts, seed=5)
     sided = 0
     for _ in range(300):
         house = generator.house()
-        supports = [n for n in house if n.role == "supporting"]
-        # a pair of supports is sided together or not at all
-        assert len({n.side is None for n in supports}) == 1, [(n.side, n.description) for n in supports]
+        for row in {n.place.row for n in house}:
+            members = [n for n in house if n.place.row == row]
+            # a row's sentences say their sides together or not at all
+            assert len({n.side is None for n in members}) == 1, [(n.side, n.description) for n in members]
         for node in house:
             words = node.description.lower().replace(",", " ").replace(".", " ").split()
             if node.side:
                 sided += 1
-                assert node.side in node.description.lower(), node.description
-            else:
-                assert "left" not in words and "right" not in words, node.description
+                assert node.side == node.place.side and node.side in words, node.description
+            for side in ("left", "right"):
+                if side in words:
+                    assert node.place.side == side, (node.description, node.place)
     assert sided > 50
     unnamed = [e for e in generate(facts, 3000, seed=6) if e.context.startswith("an object.")]
     assert unnamed
@@ -67,11 +70,42 @@ def test_every_label_is_decidable_from_the_node_context(facts):
 def test_generator_covers_request_kinds(facts):
     generator = HouseGenerator(facts, seed=0)
     nodes = generator.house()
-    assert {n.role for n in nodes} == {"flooring", "supporting", "sheltering"}
+    assert {"flooring", "supporting"} <= {n.role for n in nodes}  # a roof is optional
     text, targets = generator.request_replace(nodes)
     assert targets and text
     text, targets = generator.request_none(nodes)
     assert not targets
+
+
+def test_generator_labels_the_four_request_kinds_from_the_structure(facts):
+    """Negation, reference by current colour, position words and colours taken from another part:
+    each kind's targets follow from the demonstrated structure, not from words of the request."""
+    generator = HouseGenerator(facts, seed=21)
+    seen = {"negation": 0, "attribute": 0, "position": 0, "relative": 0}
+    for _ in range(200):
+        nodes = generator.house()
+        colour = {i: facts.leaf_color[n.leaf] for i, n in enumerate(nodes)}
+        text, targets = generator.request_attribute(nodes)
+        old = {colour[i] for i in targets}
+        assert len(old) == 1 and set(targets) == {i for i in colour if colour[i] in old}, text
+        seen["attribute"] += 1
+        text, targets = generator.request_position(nodes)
+        assert len({nodes[i].place.row for i in targets}) == 1, text
+        seen["position"] += 1
+        text, targets = generator.request_negation(nodes)
+        assert targets and all(len(t) == 1 and "color" in t for t in targets.values()), text
+        seen["negation"] += 1
+        generator.relative_source = None
+        text, targets = generator.request_relative(nodes)
+        if generator.relative_source:
+            source = generator.role_nodes(nodes, generator.relative_source)
+            source_colours = {colour[i] for i in source}
+            assert len(source_colours) == 1 and {t["color"] for t in targets.values()} == source_colours, text
+            assert not set(source) & set(targets)
+            seen["relative"] += 1
+    assert min(seen.values()) > 100, seen
+    contexts = [e.context for e in generate(facts, 400, seed=22)]
+    assert all(" row " in c.split(" | ")[1] for c in contexts)  # every context says its place
 
 
 def test_few_training_steps_save_load_predict(tmp_path: Path, facts):

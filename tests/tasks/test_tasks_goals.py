@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from hiviscont.language.node_context import split
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.tasks.goals import (NodeNeed, NodePrediction, choose_object, infer_goal_graph, node_need, oracle_score,
                                    revise_goal)
@@ -18,7 +19,7 @@ class FixedClassifier:
         self.role_word, self.concepts = role_word, concepts
 
     def predict(self, contexts, request):
-        return [NodePrediction(True, 0.9, self.concepts) if self.role_word in c else NodePrediction(False, 0.1, {})
+        return [NodePrediction(True, 0.9, self.concepts) if self.role_word in split(c)[0] else NodePrediction(False, 0.1, {})
                 for c in contexts]
 
 
@@ -194,7 +195,8 @@ def test_an_unsure_classifier_defers_to_the_person():
 
     unsure = FixedClassifier("roof", {"color": "green", "affordance": "sheltering", "shape": None})
     unsure.predict = lambda contexts, request: [NodePrediction(False, 0.45, {"color": "green", "affordance": "sheltering"})
-                                                if "roof" in c else NodePrediction(False, 0.1, {}) for c in contexts]
+                                                if "roof" in split(c)[0] else NodePrediction(False, 0.1, {})
+                                                for c in contexts]
     goal = infer_goal_graph(house_graph(), "a green roof", unsure, facts, confirm=confirm)
     assert asked == [(3, ["green", "sheltering"])]
     assert goal.objects[2].changed and goal.objects[2].concepts == ["green", "sheltering"]

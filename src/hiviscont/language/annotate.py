@@ -36,6 +36,11 @@ SKELETON_WORDS = frozenset({
     "and", "but", "change", "make", "use", "swap", "exchange", "switch", "rather", "than", "place",
     "substitute", "trade", "rid", "put", "to", "only", "just", "again", "also", "plus", "exactly",
     "other", "everything", "else", "another", "second", "first", "more",
+    # negation, reference by what parts look like now, positions, colours taken from other parts
+    "except", "apart", "from", "but", "any", "anything", "whatever", "wherever", "every", "all", "there", "is",
+    "middle", "centre", "center", "row", "layer", "level", "part", "upper", "lower", "lowest", "highest",
+    "uppermost", "leftmost", "rightmost", "last", "hand", "side", "one", "ones", "piece", "pieces",
+    "match", "matching", "like", "look", "color", "colour", "take", "have", "had", "now", "currently",
 })
 
 

@@ -8,27 +8,60 @@ no colour, shape or object at all changes nothing ("build it one more time").
 
 from __future__ import annotations
 
+import re
+from collections.abc import Sequence
 from dataclasses import replace
 
-from hiviscont.language.mentions import lexicon
+from hiviscont.language.description import NEGATORS
+from hiviscont.language.mentions import Mention, lexicon
+from hiviscont.language.node_context import summary_colours
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.tasks.goals import NodePrediction
 
+CLAUSES = re.compile(r"[,.;!?]|\b(?:but|while|then|instead)\b")
+
+
+# A negator this many tokens before a colour, in one clause, marks the colour as not wanted
+# ("not a red one", "don't make the pillars red"); further off it negates something else.
+NEGATION_REACH = 5
+# Words that make a request take a colour from another part of the structure ("match the floor").
+RELATIVE_CUES = re.compile(r"\bmatch(?:es|ing|ed)?\b|\bsame colou?r\b|\bcolou?r of\b|\bcolou?red like\b|"
+                           r"\blike the\b|\bas the\b|\bsame as\b")
+
 
 def request_mentions(request: str, facts: DomainFacts) -> dict[str, set[str]]:
-    """Colours and shapes the request names (an object name names both)."""
-    _, mentions = lexicon(facts).find(request)
+    """Colours and shapes the request names and wants (an object name names both); a colour
+    named as not wanted ("a green roof, not a red one") is left out."""
     colors: set[str] = set()
     shapes: set[str] = set()
-    for mention in mentions:
-        if mention.kind == "color":
-            colors.add(mention.concept)
-        elif mention.kind == "shape":
-            shapes.add(mention.concept)
-        elif mention.kind == "object" and mention.concept in facts.leaf_color:
-            colors.add(facts.leaf_color[mention.concept])
-            shapes.add(facts.leaf_shape[mention.concept])
+    for clause in CLAUSES.split(request.lower()):
+        tokens, mentions = lexicon(facts).find(clause)
+        negators = [i for i, t in enumerate(tokens) if t in NEGATORS]
+        for mention in mentions:
+            if mention.kind in ("color", "object") and _negated(mention, negators, mentions):
+                continue
+            if mention.kind == "color":
+                colors.add(mention.concept)
+            elif mention.kind == "shape":
+                shapes.add(mention.concept)
+            elif mention.kind == "object" and mention.concept in facts.leaf_color:
+                colors.add(facts.leaf_color[mention.concept])
+                shapes.add(facts.leaf_shape[mention.concept])
     return {"color": colors, "shape": shapes}
+
+
+def _negated(mention: Mention, negators: list[int], mentions: list[Mention]) -> bool:
+    """A negator shortly before the mention, with no other colour or object named in between."""
+    for n in negators:
+        if 0 < mention.start - n <= NEGATION_REACH and not any(
+                m.kind in ("color", "object") and n < m.start < mention.start for m in mentions):
+            return True
+    return False
+
+
+def is_relative(request: str) -> bool:
+    """Whether the request takes an attribute from another part ("make the roof match the floor")."""
+    return bool(RELATIVE_CUES.search(request.lower()))
 
 
 def named_leaf(sentence: str, facts: DomainFacts) -> str | None:
@@ -53,15 +86,22 @@ def named_leaf(sentence: str, facts: DomainFacts) -> str | None:
     return None
 
 
-def ground_predictions(predictions: list[NodePrediction], request: str, facts: DomainFacts) -> list[NodePrediction]:
+def ground_predictions(predictions: list[NodePrediction], request: str, facts: DomainFacts,
+                       contexts: Sequence[str] = ()) -> list[NodePrediction]:
+    """Each changed node's colour and shape checked against what the request asks for; a request
+    that takes a colour from another part may ask for the colours the node's context names."""
     if not facts.colors:  # only the house vocabulary has colours and shapes to check
         return predictions
-    said = request_mentions(request, facts)
+    asked = request_mentions(request, facts)
+    relative = is_relative(request)
     out = []
-    for prediction in predictions:
+    for k, prediction in enumerate(predictions):
         if not prediction.changed:
             out.append(prediction)
             continue
+        said = asked
+        if relative and k < len(contexts):
+            said = {"color": asked["color"] | summary_colours(contexts[k], facts), "shape": asked["shape"]}
         if not said["color"] and not said["shape"]:
             out.append(replace(prediction, changed=False))
             continue

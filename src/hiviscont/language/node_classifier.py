@@ -104,7 +104,7 @@ class NodeClassifierModel(nn.Module):
 
             facts = DomainFacts.load(self.config.domain)
             form = annotate if self.config.input_form == "annotated" else skeleton
-            contexts = [form(c, facts) for c in contexts]
+            contexts = [_reduce_context(c, form, facts) for c in contexts]
             requests = [form(r, facts) for r in requests]
         return self.tokenizer(list(contexts), list(requests), padding=True, truncation=True,
                               max_length=self.config.max_length, return_tensors="pt")
@@ -151,6 +151,15 @@ class NodeClassifierModel(nn.Module):
             candidates = self.cand_proj(getattr(self, f"cand_{concept_type}")) + self.cand_free[concept_type]  # (C, H)
             scores[concept_type] = projected @ candidates.T / candidates.shape[1] ** 0.5  # (B, C)
         return change_logits, scores
+
+
+def _reduce_context(context: str, form, facts) -> str:
+    """The input form applied to a context's name and sentence; its structure part, already in
+    fixed words, is kept as it is."""
+    from hiviscont.language.node_context import STRUCTURE_SEPARATOR, split
+
+    head, structure = split(context)
+    return form(head, facts) + (STRUCTURE_SEPARATOR + structure if structure else "")
 
 
 def _layer_out(output):
@@ -336,7 +345,7 @@ class NodeClassifier:
         if self.ground and self.facts is not None:
             from hiviscont.language.grounding import ground_predictions
 
-            out = ground_predictions(out, request, self.facts)
+            out = ground_predictions(out, request, self.facts, contexts)
         return out
 
 

@@ -17,7 +17,8 @@ import random
 from dataclasses import asdict, dataclass
 
 from hiviscont.language.mentions import lexicon
-from hiviscont.language.vocabulary import DomainFacts, words
+from hiviscont.language.node_context import NodePlace, compose, places_from_layout, structure_summary
+from hiviscont.language.vocabulary import DomainFacts, tokenize, words
 
 ROLE_WORDS = {
     "flooring": ["floor", "base", "foundation", "bottom", "ground floor", "floor tile", "bottom row", "platform",
@@ -96,6 +97,66 @@ SHAPE_REQUESTS = [
 KEEP_CLAUSES = ["keep the {r} the same", "leave the {rs} as they are", "the {r} stays as it is",
                 "don't change the {r}", "the {r} can stay"]
 
+# Request kinds and how often each is sampled.
+REQUEST_KINDS = {"none": 12, "color": 26, "replace": 18, "shape": 6, "mixed": 8, "negation": 9, "attribute": 9,
+                 "position": 10, "relative": 9, "combined": 7}
+# Elliptic sentences for a piece like the one before ("same again, to the left").
+ELLIPTIC_AGAIN = ["Same again.", "same again, to the {d}", "one more of those", "And again.", "this one too",
+                  "the same thing on the {d}", "another of those, {d} side", "ditto", "and a copy of that one",
+                  "one more just like it", "same piece over on the {d}", "again the same"]
+# Sentences that say only what a piece does, not what it is.
+ROLE_ONLY = {
+    "flooring": ["This is what everything stands on.", "this goes underneath everything", "that's the ground part",
+                 "This lies flat at the bottom.", "everything else sits on this one", "this one is to stand on"],
+    "supporting": ["This holds the roof up.", "this keeps the top from falling", "that one carries the roof",
+                   "This stands up between the bottom and the top.", "this one props things up",
+                   "it bears the weight of the roof"],
+    "sheltering": ["This covers it all.", "this goes on top to keep the rain out", "that one shelters the house",
+                   "This closes it off at the top.", "this one keeps the weather off", "it goes over everything"],
+}
+# How people name a row of the structure (bottom first) and a place in a row.
+ROW_SAY = {
+    "bottom": ["bottom row", "lowest row", "bottom layer", "first row", "row at the bottom", "lower row",
+               "bottom part", "lowest layer", "bottom level"],
+    "middle": ["middle row", "middle layer", "second row", "row in the middle", "middle part", "middle level",
+               "centre row"],
+    "top": ["top row", "upper row", "highest row", "top layer", "last row", "upper part", "row at the top",
+            "top level", "uppermost row"],
+}
+SIDE_SAY = {"left": ["left", "leftmost", "left hand"], "right": ["right", "rightmost", "right hand"],
+            "centre": ["middle", "centre", "center"]}
+NEGATION_FORMS = [
+    "{a} {c} {r}, not {n}", "make the {r} {c}, not {n}", "I don't want {a} {n} {r}, make it {c}",
+    "no {n} {rs} this time, {c} ones", "the {r} should not be {n}, use {c}", "{c}, not {n}, for the {r}",
+    "don't use {n} for the {r}, {c} please", "{c} {rs} and no {n}", "not {n} but {c} for the {r}",
+    "the {r} in {c}, definitely not {n}", "I said {c} {r} not {n}", "change the {r} to {c} and never {n}",
+    "{a} {c} {r} instead, no {n} at all", "don't make the {r} {n}, make it {c}",
+]
+EXCEPT_FORMS = [
+    "make everything {c} except the {r}", "all of it {c} apart from the {r}", "paint every part {c} but not the {r}",
+    "everything in {c} except for the {rs}", "all the pieces {c}, only not the {r}",
+    "use {c} for every part other than the {r}",
+]
+ATTRIBUTE_FORMS = [
+    "swap the {o} pieces for {c} ones", "replace every {o} one with a {c} one", "make all the {o} parts {c}",
+    "everything that is {o} should be {c}", "turn the {o} blocks {c}", "the {o} ones become {c}",
+    "change whatever is {o} to {c}", "where there is {o}, put {c}", "all {o} pieces go {c}",
+    "exchange anything {o} for {c}", "use {c} wherever you used {o}", "the {o} stuff should be {c} now",
+    "I want {c} in place of all the {o}", "get rid of the {o}, use {c} instead",
+]
+POSITION_FORMS = [
+    "make the {p} {c}", "the {p} should be {c}", "I want the {p} in {c}", "use {c} for the {p}",
+    "change the {p} to {c}", "paint the {p} {c}", "{c} for the {p} please", "give the {p} a {c} colour",
+    "the pieces in the {p} should be {c}", "only the {p} changes, make it {c}",
+]
+RELATIVE_FORMS = [
+    "make the {r1} match the {r2}", "the {r1} should be the same colour as the {r2}", "paint the {r1} like the {r2}",
+    "give the {r1} the colour of the {r2}", "{r1} in the same colour as the {r2}", "colour the {r1} to match the {r2}",
+    "I want the {r1} to match the {r2}", "same colour for the {r1} as for the {r2}", "the {r1} matching the {r2}",
+    "let the {r1} take the colour of the {r2}", "make the {r1} look like the {r2}, colour wise",
+    "the {r1} should have the same colour as the {r2}",
+]
+
 
 @dataclass(frozen=True)
 class NodeExample:
@@ -111,8 +172,9 @@ class NodeExample:
 class _Node:
     leaf: str
     role: str  # affordance
-    side: str | None
+    side: str | None  # the side its sentence says, if any
     description: str
+    place: NodePlace | None = None  # its row and side in the layout
 
 
 def _plural(word: str) -> str:
@@ -138,6 +200,7 @@ class HouseGenerator:
         self.by_role: dict[str, list[str]] = {}
         for leaf in facts.leaves:
             self.by_role.setdefault(facts.leaf_affordance(leaf), []).append(leaf)
+        self.relative_source: str | None = None  # the role the last relative request took its colour from
         self.shapes_by_role: dict[str, list[str]] = {}
         for shape, affordance in facts.shapes.items():
             self.shapes_by_role.setdefault(affordance, []).append(shape)
@@ -153,7 +216,10 @@ class HouseGenerator:
             return f"{c} {self.rng.choice(GENERIC[:3])}"
         return s
 
-    def describe(self, leaf: str, role: str, side: str | None, first: bool, role_again: bool) -> str:
+    def describe(self, leaf: str, role: str, side: str | None, first: bool, role_again: bool,
+                 place_side: str | None = None) -> str:
+        """A demonstration sentence; `side` is the side it says, `place_side` the node's side in its
+        row (an elliptic "same again, to the left" may say it)."""
         rng = self.rng
         r = rng.choice(ROLE_WORDS[role])
         o = self.object_phrase(leaf)
@@ -161,10 +227,13 @@ class HouseGenerator:
         a = _article(o)
         purpose = rng.choice(PURPOSES[role])
         s = f"{side} " if side else ""
-        if role_again and rng.random() < 0.35:
+        if role_again and rng.random() < 0.45:
             templates = ["Another {o}.", "And one more {o}.", "a second {o}", "Then another {o} next to it.",
                          "Second {c} {r}.", "and the other {c} {r}", "One more {o} to finish the {r}.",
-                         "The same {o} again.", "and another one"]
+                         "The same {o} again.", "and another one",
+                         *(t for t in ELLIPTIC_AGAIN if place_side in SIDES or "{d}" not in t)]
+        elif rng.random() < 0.12:
+            templates = ROLE_ONLY[role]
         else:
             templates = [
                 "I start the {r} with {a} {o} {p}.", "{A} {o} for the {r}.", "This {o} is {ra} {s}{r}, {p}.",
@@ -185,8 +254,8 @@ class HouseGenerator:
         template = rng.choice(templates)
         # an unsided node's sentence names no side: "on the left" would make it answer to "the left pillar"
         text = template.format(o=o, r=r, c=c, a=a, A=a.capitalize(), p=purpose, ra=_article(r), s=s,
-                               side2=side or rng.choice(["table", "mat"]))
-        if side and side not in text.lower():
+                               side2=side or rng.choice(["table", "mat"]), d=side or place_side)
+        if side and side not in tokenize(text):
             # every node is classified from its own context alone: a sided node whose sentence does
             # not say its side could not be told from its twin ("make the right pillar red")
             text = rng.choice([f"On the {side} {text[:1].lower() + text[1:]}", f"{text.rstrip('.')} on the {side}."])
@@ -206,42 +275,49 @@ class HouseGenerator:
     def house(self) -> list[_Node]:
         rng = self.rng
         counts = {"flooring": rng.choice([1, 2, 2, 2, 3]), "supporting": rng.choice([1, 2, 2, 2, 3]),
-                  "sheltering": rng.choice([1, 1, 2, 2])}
-        nodes: list[_Node] = []
-        for role in ("flooring", "supporting", "sheltering"):
+                  # a structure without a roof has two rows: its "top row" is the supports
+                  "sheltering": rng.choice([0, 1, 1, 1, 2, 2, 2, 2, 2, 2])}
+        pieces: list[tuple[str, str, int, int]] = []  # leaf, role, row, index in the row
+        for row, role in enumerate(("flooring", "supporting", "sheltering")):
             leaf = rng.choice(self.by_role[role])
-            # a pair of supports is either both sided or neither: a sided twin beside an unsided
-            # one would label "the left pillar" on a node whose sentence cannot say which it is
-            sided = role == "supporting" and counts[role] == 2 and rng.random() < 0.5
             for k in range(counts[role]):
                 if k and rng.random() < 0.15:  # a role built from mixed pieces
                     leaf = rng.choice(self.by_role[role])
-                side = SIDES[k] if sided else None
-                nodes.append(_Node(leaf, role, side, self.describe(leaf, role, side, k == 0, k > 0)))
+                pieces.append((leaf, role, row, k))
+        places = places_from_layout([row for _, _, row, _ in pieces])
+        # a row's sentences say their sides together or not at all
+        sided_rows = {row for row in range(3) if counts[("flooring", "supporting", "sheltering")[row]] == 2
+                      and rng.random() < 0.35}
+        nodes: list[_Node] = []
+        for (leaf, role, row, k), place in zip(pieces, places):
+            side = place.side if row in sided_rows and place.side in SIDES else None
+            nodes.append(_Node(leaf, role, side, self.describe(leaf, role, side, k == 0, k > 0, place.side), place))
         return nodes
 
-    def context(self, node: _Node) -> str:
+    def context(self, node: _Node, summary: str) -> str:
         # Sometimes the object's name is unknown (the learner did not recognise it), but only when
         # the sentence still names the node's role: "an object. Then another red block next to it."
         # says nothing a request could refer to, and its label would be noise.
         _, mentions = lexicon(self.facts).find(node.description)
         informative = any(m.kind == "affordance" for m in mentions)
         name = words(node.leaf) if not informative or self.rng.random() > 0.05 else "an object"
-        return f"{name}. {node.description}".strip()
+        return compose(name, node.description, node.place, summary)
 
     # --- requests -----------------------------------------------------------------------------
     def sample(self) -> list[NodeExample]:
         nodes = self.house()
-        kind = self.rng.choices(["none", "color", "replace", "shape", "mixed"], weights=[14, 40, 26, 8, 12])[0]
+        kinds = list(REQUEST_KINDS)
+        kind = self.rng.choices(kinds, weights=[REQUEST_KINDS[k] for k in kinds])[0]
         request, targets = getattr(self, f"request_{kind}")(nodes)
         request = self.rng.choice(PREFIXES) + request.rstrip(".") + self.rng.choice(SUFFIXES) + "."
         request = self.informal(request)
+        summary = structure_summary([n.leaf for n in nodes], self.facts)
         examples = []
         for index, node in enumerate(nodes):
             target = targets.get(index)
             changed = target is not None and not self.satisfies(node.leaf, target)
             color, shape = (target or {}).get("color"), (target or {}).get("shape")
-            examples.append(NodeExample(self.context(node), request, changed, color if changed else None,
+            examples.append(NodeExample(self.context(node, summary), request, changed, color if changed else None,
                                         node.role if changed else None, shape if changed else None))
         return examples
 
@@ -251,7 +327,15 @@ class HouseGenerator:
                 and (shape is None or self.facts.leaf_shape[leaf] == shape))
 
     def role_nodes(self, nodes: list[_Node], role: str, side: str | None = None) -> list[int]:
-        return [i for i, n in enumerate(nodes) if n.role == role and (side is None or n.side == side)]
+        return [i for i, n in enumerate(nodes) if n.role == role and (side is None or n.place.side == side)]
+
+    def colour_of(self, nodes: list[_Node], indices: list[int]) -> str | None:
+        """The one colour the given nodes share, or None."""
+        colours = {self.facts.leaf_color[nodes[i].leaf] for i in indices}
+        return colours.pop() if len(colours) == 1 else None
+
+    def roles_present(self, nodes: list[_Node]) -> list[str]:
+        return [r for r in ("flooring", "supporting", "sheltering") if self.role_nodes(nodes, r)]
 
     def request_none(self, nodes):
         rng = self.rng
@@ -273,7 +357,7 @@ class HouseGenerator:
             options = [c for c in options if c not in current] or options
         color = rng.choice(options)
         side = None
-        sided = [n.side for n in nodes if n.role == role and n.side]
+        sided = [n.place.side for n in nodes if n.role == role and n.place.side in SIDES]
         if sided and rng.random() < 0.3:
             side = rng.choice(sided)
         r = rng.choice(ROLE_WORDS[role])
@@ -281,7 +365,8 @@ class HouseGenerator:
 
     def request_color(self, nodes, roles=None):
         rng = self.rng
-        roles = roles or rng.sample(["flooring", "supporting", "sheltering"], k=rng.choice([1, 1, 1, 2, 2, 3]))
+        present = self.roles_present(nodes)
+        roles = roles or rng.sample(present, k=min(len(present), rng.choice([1, 1, 1, 2, 2, 3])))
         clauses, targets = [], {}
         for n, role in enumerate(roles):
             color, side, r = self.color_clause(nodes, role)
@@ -303,7 +388,7 @@ class HouseGenerator:
         text = clauses[0]
         for clause in clauses[1:]:
             text += rng.choice(MULTI_JOIN) + clause
-        untouched = [r for r in ("flooring", "supporting", "sheltering") if r not in roles]
+        untouched = [r for r in self.roles_present(nodes) if r not in roles]
         if untouched and rng.random() < 0.25:
             r = rng.choice(ROLE_WORDS[rng.choice(untouched)])
             keep = rng.choice(KEEP_CLAUSES).format(r=r, rs=_plural(r))
@@ -352,7 +437,7 @@ class HouseGenerator:
 
     def request_replace(self, nodes, roles=None):
         rng = self.rng
-        roles = roles or [rng.choice(["flooring", "supporting", "sheltering"])]
+        roles = roles or [rng.choice(self.roles_present(nodes))]
         clauses, targets = [], {}
         for role in roles:
             ref, match = self.reference_phrase(nodes, role)
@@ -379,11 +464,110 @@ class HouseGenerator:
 
     def request_mixed(self, nodes):
         rng = self.rng
-        first, second = rng.sample(["flooring", "supporting", "sheltering"], k=2)
+        first, second = rng.sample(self.roles_present(nodes), k=2)
         text1, targets1 = self.request_replace(nodes, [first])
         text2, targets2 = self.request_color(nodes, [second])
         text2 = text2[:1].lower() + text2[1:]
         return f"{text1.rstrip('.')} and {text2}", {**targets1, **targets2}
+
+    # --- requests of the kinds a lexicon cannot parse ----------------------------------------
+    def other_colour(self, exclude: set[str]) -> str:
+        return self.rng.choice([c for c in self.facts.colors if c not in exclude] or list(self.facts.colors))
+
+    def say_colour(self, colour: str) -> str:
+        return self.rng.choice(COLOR_SAY[colour])
+
+    def request_negation(self, nodes):
+        rng = self.rng
+        if rng.random() < 0.25:  # everything but one role
+            present = self.roles_present(nodes)
+            spared = rng.choice(present)
+            colour = self.other_colour(set())
+            r = rng.choice(ROLE_WORDS[spared])
+            text = rng.choice(EXCEPT_FORMS).format(c=self.say_colour(colour), r=r, rs=_plural(r))
+            return text + ".", {i: {"color": colour} for i, n in enumerate(nodes) if n.role != spared}
+        role = rng.choice(self.roles_present(nodes))
+        indices = self.role_nodes(nodes, role)
+        current = {self.facts.leaf_color[nodes[i].leaf] for i in indices}
+        colour = self.other_colour(current)
+        # the unwanted colour: often one the structure has, so that it cannot be read as a target
+        present = {self.facts.leaf_color[n.leaf] for n in nodes} - {colour}
+        unwanted = rng.choice(sorted(present)) if present and rng.random() < 0.7 else self.other_colour({colour})
+        c, n = self.say_colour(colour), self.say_colour(unwanted)
+        r = rng.choice(ROLE_WORDS[role])
+        text = rng.choice(NEGATION_FORMS).format(a=_article(c), c=c, n=n, r=r, rs=_plural(r))
+        return text + ".", {i: {"color": colour} for i in indices}
+
+    def request_attribute(self, nodes):
+        """Parts named by what they look like now: "swap the green pieces for yellow ones"."""
+        rng = self.rng
+        colours = sorted({self.facts.leaf_color[n.leaf] for n in nodes})
+        old = rng.choice(colours)
+        new = self.other_colour({old})
+        text = rng.choice(ATTRIBUTE_FORMS).format(o=self.say_colour(old), c=self.say_colour(new))
+        return text + ".", {i: {"color": new} for i, n in enumerate(nodes) if self.facts.leaf_color[n.leaf] == old}
+
+    def position_phrase(self, nodes) -> tuple[str, list[int]]:
+        """A way to name nodes by where they are: a row, a place in a row, or a role's side."""
+        rng = self.rng
+        rows = sorted({n.place.row for n in nodes}, key=["bottom", "middle", "top", "only"].index)
+        row = rng.choice(rows)
+        in_row = [i for i, n in enumerate(nodes) if n.place.row == row]
+        sides = sorted({nodes[i].place.side for i in in_row if nodes[i].place.side != "alone"})
+        say_row = rng.choice(ROW_SAY.get(row, ["row"]))
+        if sides and rng.random() < 0.45:
+            side = rng.choice(sides)
+            chosen = [i for i in in_row if nodes[i].place.side == side]
+            word = rng.choice(SIDE_SAY[side])
+            role = nodes[chosen[0]].role
+            r = rng.choice(ROLE_WORDS[role])
+            form = rng.choice(["{w} {r}", "{r} on the {w}", "{w} piece of the {row}", "{w} one in the {row}",
+                               "{w} {r} of the {row}"])
+            if word.endswith("most") and "on the" in form:
+                form = "{w} {r}"
+            return form.format(w=word, r=r, row=say_row), chosen
+        return say_row, in_row
+
+    def request_position(self, nodes):
+        rng = self.rng
+        phrase, chosen = self.position_phrase(nodes)
+        current = {self.facts.leaf_color[nodes[i].leaf] for i in chosen}
+        colour = self.other_colour(current)
+        text = rng.choice(POSITION_FORMS).format(p=phrase, c=self.say_colour(colour))
+        return text + ".", {i: {"color": colour} for i in chosen}
+
+    def request_relative(self, nodes):
+        """A colour taken from another part: "make the roof match the floor"."""
+        rng = self.rng
+        present = self.roles_present(nodes)
+        single = [r for r in present if self.colour_of(nodes, self.role_nodes(nodes, r))]
+        if not single or len(present) < 2:
+            return self.request_color(nodes)
+        source = rng.choice(single)
+        self.relative_source = source
+        colour = self.colour_of(nodes, self.role_nodes(nodes, source))
+        target = rng.choice([r for r in present if r != source])
+        r1, r2 = rng.choice(ROLE_WORDS[target]), rng.choice(ROLE_WORDS[source])
+        if rng.random() < 0.5:
+            r1 = _plural(r1)
+        text = rng.choice(RELATIVE_FORMS).format(r1=r1, r2=r2)
+        return text + ".", {i: {"color": colour} for i in self.role_nodes(nodes, target)}
+
+    def request_combined(self, nodes):
+        """Two requests of different kinds in one sentence, on different parts."""
+        rng = self.rng
+        kinds = ["color", "negation", "attribute", "position", "relative", "replace"]
+        for _ in range(10):
+            first, second = rng.sample(kinds, k=2)
+            self.relative_source = None
+            text1, targets1 = getattr(self, f"request_{first}")(nodes)
+            text2, targets2 = getattr(self, f"request_{second}")(nodes)
+            # a colour taken from a part that the same sentence changes would be ambiguous
+            source = set(self.role_nodes(nodes, self.relative_source)) if self.relative_source else set()
+            if targets1 and targets2 and not set(targets1) & set(targets2) and not source & {*targets1, *targets2}:
+                join = rng.choice([" and ", ", and ", ". Also ", ", plus "])
+                return f"{text1.rstrip('.')}{join}{text2[:1].lower() + text2[1:]}", {**targets1, **targets2}
+        return self.request_color(nodes)
 
 
 def generate(facts: DomainFacts, n_examples: int, seed: int) -> list[NodeExample]:

@@ -16,6 +16,7 @@ from typing import Protocol
 
 import numpy as np
 
+from hiviscont.language.node_context import NodePlace, compose, places_from_positions, structure_summary
 from hiviscont.language.vocabulary import DomainFacts, words
 from hiviscont.tasks.scene_graph import Footprint, SceneGraph, SceneNode, footprint_fits_shape
 
@@ -31,10 +32,18 @@ class NodeClassifierLike(Protocol):
     def predict(self, contexts: Sequence[str], request: str) -> list[NodePrediction]: ...
 
 
-def node_context(node: SceneNode) -> str:
-    """What the classifier reads about a node: the demonstrated object's name and the sentence."""
+def node_context(node: SceneNode, place: NodePlace | None = None, summary: str = "") -> str:
+    """What the classifier reads about a node: the demonstrated object's name, the sentence and,
+    given, its place in the structure and the structure's colours (language/node_context.py)."""
     name = words(node.object_type) if node.object_type else "an object"
-    return f"{name}. {node.description}".strip()
+    return compose(name, node.description, place, summary)
+
+
+def node_contexts(nodes: Sequence[SceneNode], facts: DomainFacts) -> list[str]:
+    """Every node's context, places and colours read from the demonstrated layout."""
+    places = places_from_positions([tuple(n.position_task) for n in nodes])
+    summary = structure_summary([n.object_type for n in nodes], facts)
+    return [node_context(n, place, summary) for n, place in zip(nodes, places)]
 
 
 def concepts_of_prediction(prediction: NodePrediction, facts: DomainFacts) -> list[str]:
@@ -99,7 +108,7 @@ def infer_goal_graph(graph: SceneGraph, request: str, classifier: NodeClassifier
     goal = copy.deepcopy(graph)
     goal.kind, goal.request = "goal", request
     objects = goal.objects
-    predictions = classifier.predict([node_context(n) for n in objects], request) if objects else []
+    predictions = classifier.predict(node_contexts(objects, facts), request) if objects else []
     for node, prediction in zip(objects, predictions):
         concepts = concepts_for_shape_only(prediction, node, facts) or concepts_of_prediction(prediction, facts)
         # A "change" the demonstrated object already satisfies is no change (a green roof asked of
