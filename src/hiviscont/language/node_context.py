@@ -22,6 +22,8 @@ STRUCTURE_SEPARATOR = " | "
 ROLE_WORD = {"flooring": "floor", "supporting": "pillar", "sheltering": "roof"}
 # Two nodes whose y differ by less than this lie in one row (rows are >= 2.5 cm + extents apart).
 ROW_GAP_M = 0.015
+# Footprints that overlap in y by more than this share a row (perceived extents err by millimetres).
+OVERLAP_M = 0.004
 
 
 @dataclass(frozen=True)
@@ -44,23 +46,38 @@ def side_names(count: int) -> list[str]:
     return ["left", *(["centre"] * (count - 2)), "right"]
 
 
-def places_from_positions(positions: Sequence[tuple[float, float]], row_gap: float = ROW_GAP_M) -> list[NodePlace]:
-    """Row and side of each node from its (x, y) in the task frame."""
+def places_from_positions(positions: Sequence[tuple[float, float]],
+                          extents: Sequence[tuple[float, float]] | None = None,
+                          row_gap: float = ROW_GAP_M) -> list[NodePlace]:
+    """Row and side of each node from its (x, y) in the task frame. With extents (x, y), a node
+    belongs to a row its footprint overlaps in y (a cube beside a standing block is in the block's
+    row though their centres differ); without, to a row whose last centre is within `row_gap`."""
     if not positions:
         return []
     order = sorted(range(len(positions)), key=lambda i: positions[i][1])
     rows: list[list[int]] = [[order[0]]]
+    top = _top(positions, extents, order[0])
     for i in order[1:]:
-        if positions[i][1] - positions[rows[-1][-1]][1] < row_gap:
+        if extents is not None:
+            joins = positions[i][1] - extents[i][1] / 2 < top - OVERLAP_M
+        else:
+            joins = positions[i][1] - positions[rows[-1][-1]][1] < row_gap
+        if joins:
             rows[-1].append(i)
+            top = max(top, _top(positions, extents, i))
         else:
             rows.append([i])
+            top = _top(positions, extents, i)
     places: dict[int, NodePlace] = {}
     for row, members in zip(row_names(len(rows)), rows):
         members = sorted(members, key=lambda i: positions[i][0])
         for side, i in zip(side_names(len(members)), members):
             places[i] = NodePlace(row, side)
     return [places[i] for i in range(len(positions))]
+
+
+def _top(positions, extents, i: int) -> float:
+    return positions[i][1] + (extents[i][1] / 2 if extents is not None else 0.0)
 
 
 def places_from_layout(rows: Sequence[int]) -> list[NodePlace]:

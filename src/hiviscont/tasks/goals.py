@@ -41,7 +41,7 @@ def node_context(node: SceneNode, place: NodePlace | None = None, summary: str =
 
 def node_contexts(nodes: Sequence[SceneNode], facts: DomainFacts) -> list[str]:
     """Every node's context, places and colours read from the demonstrated layout."""
-    places = places_from_positions([tuple(n.position_task) for n in nodes])
+    places = places_from_positions([tuple(n.position_task) for n in nodes], [n.extents() for n in nodes])
     summary = structure_summary([n.object_type for n in nodes], facts)
     return [node_context(n, place, summary) for n, place in zip(nodes, places)]
 
