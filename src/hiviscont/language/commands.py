@@ -33,6 +33,7 @@ def _train(args: argparse.Namespace) -> int:
     torch.set_num_threads(args.threads)
     facts = DomainFacts.load(args.domain)
     started = time.monotonic()
+    source = _source_state()  # the code that generates the data, as it is now
     train_set = generate(facts, args.train, seed=args.seed)
     val_set = generate(facts, args.val, seed=args.seed + 1000)
     model, result = train(train_set, val_set, house_candidates(facts),
@@ -43,17 +44,32 @@ def _train(args: argparse.Namespace) -> int:
     model.config.metrics["wall_seconds_with_data"] = time.monotonic() - started
     out = Path(args.out)
     save(model, out)
-    _write_manifest(out, args, train_set, val_set, model.config.metrics)
+    _write_manifest(out, args, source, train_set, val_set, model.config.metrics)
     _plot(result.history, out / "training_loss.png")
     print(json.dumps(model.config.metrics, indent=2))
     return 0
 
 
-def _write_manifest(out: Path, args: argparse.Namespace, train_set, val_set, metrics: dict) -> None:
-    """What made the checkpoint: the code's commit, a digest of the generated data, the settings
-    and the validation figures."""
-    import hashlib
+def _source_state() -> tuple[str, bool]:
+    """(commit, whether src/ differs from it); ("", False) outside a git checkout."""
     import subprocess
+
+    root = Path(__file__).resolve().parents[3]
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                timeout=10).stdout.strip()
+        dirty = bool(subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"],
+                                    capture_output=True, text=True, timeout=10).stdout.strip())
+    except (OSError, subprocess.SubprocessError):
+        return "", False
+    return commit, dirty and bool(commit)
+
+
+def _write_manifest(out: Path, args: argparse.Namespace, source: tuple[str, bool], train_set, val_set,
+                    metrics: dict) -> None:
+    """What made the checkpoint: the code's commit when the data was generated, a digest of that
+    data, the settings and the validation figures."""
+    import hashlib
 
     from hiviscont.language.node_dataset import to_rows
     from hiviscont.tasks.scene_graph import write_text_atomic
@@ -61,17 +77,9 @@ def _write_manifest(out: Path, args: argparse.Namespace, train_set, val_set, met
     digest = hashlib.sha256()
     for row in to_rows(train_set) + to_rows(val_set):
         digest.update(json.dumps(row, sort_keys=True).encode())
-    try:
-        root = Path(__file__).resolve().parents[3]
-        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
-                                timeout=10).stdout.strip()
-        dirty = bool(subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"],
-                                    capture_output=True, text=True, timeout=10).stdout.strip())
-    except (OSError, subprocess.SubprocessError):
-        commit, dirty = "", False
     settings = {k: v for k, v in vars(args).items() if k != "handler"}
-    manifest = {"command": "hiviscont train-node-classifier", "settings": settings, "commit": commit,
-                "source_modified": dirty, "data_sha256": digest.hexdigest(),
+    manifest = {"command": "hiviscont train-node-classifier", "settings": settings, "commit": source[0],
+                "source_modified": source[1], "data_sha256": digest.hexdigest(),
                 "train_examples": len(train_set), "validation_examples": len(val_set), "metrics": metrics}
     write_text_atomic(out / "manifest.json", json.dumps(manifest, indent=2) + "\n")
 

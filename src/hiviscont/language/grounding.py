@@ -94,14 +94,24 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
         return predictions
     asked = request_mentions(request, facts)
     relative = is_relative(request)
+    sides = role_sides(request, facts)
+    by_role = role_colours(request, facts)
+    spared = excepted_roles(request, facts)
     out = []
     for k, prediction in enumerate(predictions):
         if not prediction.changed:
             out.append(prediction)
             continue
+        if prediction.concepts.get("affordance") in spared or (
+                k < len(contexts) and not _on_a_named_side(prediction, contexts[k], sides, facts)):
+            out.append(replace(prediction, changed=False))
+            continue
         said = asked
+        local = by_role.get(prediction.concepts.get("affordance") or "")
+        if local:  # "a wooden floor and a yellow roof": the roof's colour is said with the roof
+            said = {"color": local, "shape": asked["shape"]}
         if relative and k < len(contexts):
-            said = {"color": asked["color"] | summary_colours(contexts[k], facts), "shape": asked["shape"]}
+            said = {"color": said["color"] | summary_colours(contexts[k], facts), "shape": said["shape"]}
         if not said["color"] and not said["shape"]:
             out.append(replace(prediction, changed=False))
             continue
@@ -116,3 +126,108 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
         else:
             out.append(replace(prediction, concepts=concepts))
     return out
+
+
+# Words between a part and a colour taken from elsewhere that the plain request does not need
+# ("the roof should have the same colour as ..." -> "the roof <colour>").
+_TRAILING = {"the", "to", "should", "have", "has", "be", "in", "with", "look", "looks", "take", "get", "a", "same"}
+_CLAUSE_KEEP = re.compile(r"([,.;!?]|\band\b|\bbut\b|\bplus\b)")
+_SOURCE_SPLIT = re.compile(r"\b(?:as|like)\b")
+
+
+def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
+    """A colour taken from another part, made explicit from the structure's colours in the node
+    context: "make the roof match the floor" -> "make the roof blue". A clause whose source part
+    has not exactly one colour (or names no part) is left as it is."""
+    if not facts.colors or not is_relative(request):
+        return request
+    by_role = summary_by_role(context)
+    pieces = _CLAUSE_KEEP.split(request)
+    for k, clause in enumerate(pieces):
+        cue = RELATIVE_CUES.search(clause.lower())
+        if cue is None:
+            continue
+        before, after = clause[: cue.start()], clause[cue.end():]
+        if not _roles_in(before, facts):  # "same colour for the roof as for the pillars"
+            parts = _SOURCE_SPLIT.split(after, maxsplit=1)
+            if len(parts) == 2:
+                before, after = parts
+        sources = _roles_in(after, facts)
+        colours = {c for role in sources for c in by_role.get(role, ())}
+        if len(sources) != 1 or len(colours) != 1 or not _roles_in(before, facts):
+            continue
+        words = before.split()
+        while words and words[-1].lower() in _TRAILING:
+            words.pop()
+        pieces[k] = " ".join(words) + " " + colours.pop()
+    return "".join(pieces)
+
+
+def _roles_in(text: str, facts: DomainFacts) -> list[str]:
+    _, mentions = lexicon(facts).find(text)
+    return list(dict.fromkeys(m.concept for m in mentions if m.kind == "affordance"))
+
+
+def summary_by_role(context: str) -> dict[str, list[str]]:
+    """Role -> colours from a context's structure summary ("floor blue and wood; pillar red")."""
+    from hiviscont.language.node_context import ROLE_WORD, split
+
+    role_of = {word: role for role, word in ROLE_WORD.items()}
+    _, structure = split(context)
+    summary = structure.split(" | ")[-1] if " | " in structure else ""
+    out: dict[str, list[str]] = {}
+    for part in summary.split(";"):
+        tokens = part.split()
+        if tokens and tokens[0] in role_of:
+            out[role_of[tokens[0]]] = [t for t in tokens[1:] if t != "and"]
+    return out
+
+
+SIDE_WORDS = {"left": "left", "leftmost": "left", "right": "right", "rightmost": "right"}
+_SIDE_CLAUSES = re.compile(r"[,.;!?]|\b(?:and|but|plus|also|while|then|instead)\b")
+
+
+def role_sides(request: str, facts: DomainFacts) -> dict[str, set[str | None]]:
+    """Role -> the sides the request names it with, clause by clause (None: a clause names the
+    role with no side): "make the left pillar red" -> {supporting: {left}}."""
+    out: dict[str, set[str | None]] = {}
+    for clause in _SIDE_CLAUSES.split(request.lower()):
+        tokens, mentions = lexicon(facts).find(clause)
+        sides = {SIDE_WORDS[t] for t in tokens if t in SIDE_WORDS}
+        for role in {m.concept for m in mentions if m.kind == "affordance"}:
+            out.setdefault(role, set()).update(sides or {None})
+    return out
+
+
+_EXCEPT = re.compile(r"\b(?:except(?: for)?|apart from|other than|but not|only not|aside from|save for)\s+([^,.;!?]+)")
+
+
+def excepted_roles(request: str, facts: DomainFacts) -> set[str]:
+    """Roles a request leaves out by name ("everything red except the roof" -> {sheltering})."""
+    return {role for match in _EXCEPT.finditer(request.lower()) for role in _roles_in(match.group(1), facts)}
+
+
+def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
+    """Role -> the wanted colours said in the clauses that name the role ("wooden floor and a
+    yellow roof" -> flooring: {wood}, sheltering: {yellow}); roles said with no colour are absent."""
+    out: dict[str, set[str]] = {}
+    for clause in _SIDE_CLAUSES.split(request.lower()):
+        roles = {m.concept for m in lexicon(facts).find(clause)[1] if m.kind == "affordance"}
+        colours = request_mentions(clause, facts)["color"]
+        for role in roles if colours else ():
+            out.setdefault(role, set()).update(colours)
+    return out
+
+
+def _on_a_named_side(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
+                     facts: DomainFacts) -> bool:
+    """False when every clause that names the node's role names a side the node is not on."""
+    from hiviscont.language.node_context import split
+
+    role = prediction.concepts.get("affordance")
+    named = sides.get(role) if role else None
+    if not named or None in named:
+        return True
+    _, structure = split(context)
+    place = structure.split(" | ")[0].split()
+    return not place or place[-1] in named

@@ -14,6 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hiviscont.language.description import NEGATORS
+from hiviscont.language.grounding import resolve_relative
 from hiviscont.language.mentions import Mention, lexicon
 from hiviscont.language.node_context import STRUCTURE_SEPARATOR, split
 from hiviscont.language.vocabulary import DomainFacts, tokenize
@@ -135,6 +136,8 @@ class LexicalNodeClassifier:
         return any((selector.role, selector.color, selector.shape))
 
     def predict(self, contexts: Sequence[str], request: str) -> list[NodePrediction]:
+        if contexts:  # "make the roof match the floor" -> "make the roof <the floor's colour>"
+            request = resolve_relative(request, contexts[0], self.facts)
         constraints = self.constraints(request)
         out = []
         for context in contexts:

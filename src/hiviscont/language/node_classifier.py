@@ -98,11 +98,15 @@ class NodeClassifierModel(nn.Module):
 
     # --- encoding ---------------------------------------------------------------------------
     def tokenize(self, contexts: Sequence[str], requests: Sequence[str]) -> dict[str, torch.Tensor]:
+        from hiviscont.language.grounding import resolve_relative
+        from hiviscont.language.vocabulary import DomainFacts
+
+        facts = DomainFacts.load(self.config.domain)
+        # a colour taken from another part is read as the colour it is (language/grounding.py)
+        requests = [resolve_relative(r, c, facts) for r, c in zip(requests, contexts)]
         if self.config.input_form in ("annotated", "skeleton"):
             from hiviscont.language.annotate import annotate, skeleton
-            from hiviscont.language.vocabulary import DomainFacts
 
-            facts = DomainFacts.load(self.config.domain)
             form = annotate if self.config.input_form == "annotated" else skeleton
             contexts = [_reduce_context(c, form, facts) for c in contexts]
             requests = [form(r, facts) for r in requests]
@@ -343,9 +347,9 @@ class NodeClassifier:
                 concepts[concept_type] = names[index] if index < len(names) else None
             out.append(NodePrediction(changed=p >= 0.5, p_changed=float(p), concepts=concepts))
         if self.ground and self.facts is not None:
-            from hiviscont.language.grounding import ground_predictions
+            from hiviscont.language.grounding import ground_predictions, resolve_relative
 
-            out = ground_predictions(out, request, self.facts, contexts)
+            out = ground_predictions(out, resolve_relative(request, contexts[0], self.facts), self.facts, contexts)
         return out
 
 

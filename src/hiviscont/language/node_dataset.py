@@ -98,8 +98,8 @@ KEEP_CLAUSES = ["keep the {r} the same", "leave the {rs} as they are", "the {r} 
                 "don't change the {r}", "the {r} can stay"]
 
 # Request kinds and how often each is sampled.
-REQUEST_KINDS = {"none": 12, "color": 26, "replace": 18, "shape": 6, "mixed": 8, "negation": 9, "attribute": 9,
-                 "position": 10, "relative": 9, "combined": 7}
+REQUEST_KINDS = {"none": 9, "color": 24, "replace": 15, "shape": 5, "mixed": 8, "negation": 10, "attribute": 8,
+                 "position": 12, "relative": 7, "combined": 10}
 # Elliptic sentences for a piece like the one before ("same again, to the left").
 ELLIPTIC_AGAIN = ["Same again.", "same again, to the {d}", "one more of those", "And again.", "this one too",
                   "the same thing on the {d}", "another of those, {d} side", "ditto", "and a copy of that one",

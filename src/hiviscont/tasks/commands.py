@@ -53,6 +53,8 @@ def _goals(args: argparse.Namespace) -> int:
     for session in result["sessions"]:
         wrong = [n["index"] for n in session["nodes"] if not n["correct"]]
         print(f"{session['id']}: node accuracy {session['node_accuracy']:.2f}" + (f" (wrong nodes {wrong})" if wrong else ""))
+    for kind, accuracy in result["node_accuracy_by_kind"].items():
+        print(f"  {kind}: node accuracy {accuracy:.3f}")
     print(f"node_accuracy {result['node_accuracy']:.4f} over {result['node_count']} nodes -> {out / 'goals.json'}")
     return 0
 

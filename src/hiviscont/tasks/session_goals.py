@@ -92,14 +92,19 @@ def evaluate_session(session: dict, classifier: NodeClassifierLike) -> dict:
         results.append(NodeResult(node.index, demonstrated, expected, true_changed, node.changed, node.concepts,
                                   chosen, node.changed == true_changed and chosen == expected))
     correct = sum(r.correct for r in results)
-    return {"id": session.get("id", ""), "request": session["request"]["say"],
+    return {"id": session.get("id", ""), "kind": session.get("kind", ""), "request": session["request"]["say"],
             "node_accuracy": correct / max(1, len(results)), "nodes": [r.to_dict() for r in results]}
 
 
 def evaluate_sessions(sessions: list[dict], classifier: NodeClassifierLike) -> dict:
     per_session = [evaluate_session(s, classifier) for s in sessions]
     nodes = [n for s in per_session for n in s["nodes"]]
+    by_kind: dict[str, list[dict]] = {}
+    for result in per_session:
+        if result["kind"]:
+            by_kind.setdefault(result["kind"], []).extend(result["nodes"])
     return {"node_accuracy": sum(n["correct"] for n in nodes) / max(1, len(nodes)),
+            "node_accuracy_by_kind": {k: sum(n["correct"] for n in v) / len(v) for k, v in by_kind.items()},
             "change_accuracy": sum(n["predicted_changed"] == n["true_changed"] for n in nodes) / max(1, len(nodes)),
             "sessions_all_correct": sum(s["node_accuracy"] == 1.0 for s in per_session),
             "session_count": len(per_session), "node_count": len(nodes), "sessions": per_session}

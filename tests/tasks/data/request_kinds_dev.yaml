@@ -2,6 +2,7 @@
 # position words, relative attributes): the public sessions' demonstrations with requests written
 # by hand for tuning the generator and the classifier. The evaluation set is request_kinds_sessions.yaml.
 - id: dev-01-pub-01
+  kind: negation
   domain: house
   seed: 1
   demonstration:
@@ -62,6 +63,7 @@
   - green_curve_block
   - green_curve_block
 - id: dev-02-pub-03
+  kind: attribute_reference
   domain: house
   seed: 3
   demonstration:
@@ -120,6 +122,7 @@
   - blue_curve_block
   - blue_curve_block
 - id: dev-03-pub-06
+  kind: position
   domain: house
   seed: 6
   demonstration:
@@ -170,6 +173,7 @@
   - yellow_curve_block
   - orange_curve_block
   - blue_square_tile
+  - wood_long_rectangular_tile
   expected:
   - red_square_tile
   - red_square_tile
@@ -178,6 +182,7 @@
   - yellow_curve_block
   - yellow_curve_block
 - id: dev-04-pub-02
+  kind: relative
   domain: house
   seed: 2
   demonstration:
@@ -236,6 +241,7 @@
   - orange_curve_block
   - orange_curve_block
 - id: dev-05-pub-05
+  kind: position
   domain: house
   seed: 5
   demonstration:
@@ -294,6 +300,7 @@
   - orange_curve_block
   - orange_curve_block
 - id: dev-06-pub-04
+  kind: attribute_reference
   domain: house
   seed: 4
   demonstration:
@@ -344,6 +351,7 @@
   - red_short_rectangular_block
   - yellow_curve_block
 - id: dev-07-pub-07
+  kind: relative
   domain: house
   seed: 7
   demonstration:
@@ -378,13 +386,13 @@
     object: green_curve_block
     say: this is a green curve block it is green and it shelters like a roof
   request:
-    say: make the roof match the pillars
+    say: make the roof match the floor
   inventory:
   - orange_square_block
   - orange_square_block
   - red_short_rectangular_tile
   - red_short_rectangular_tile
-  - red_curve_block
+  - orange_curve_block
   - blue_curve_block
   - green_curve_block
   expected:
@@ -392,8 +400,9 @@
   - orange_square_block
   - red_short_rectangular_tile
   - red_short_rectangular_tile
-  - red_curve_block
+  - orange_curve_block
 - id: dev-08-pub-08
+  kind: position
   domain: house
   seed: 8
   demonstration:
