@@ -15,7 +15,7 @@ from dataclasses import replace
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.mentions import Mention, lexicon
 from hiviscont.language.node_context import summary_colours
-from hiviscont.language.vocabulary import DomainFacts
+from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
 CLAUSES = re.compile(r"[,.;!?]|\b(?:but|while|then|instead)\b")
@@ -187,15 +187,25 @@ SIDE_WORDS = {"left": "left", "leftmost": "left", "right": "right", "rightmost":
 _SIDE_CLAUSES = re.compile(r"[,.;!?]|\b(?:and|but|plus|also|while|then|instead)\b")
 
 
+ROW_NOUNS = frozenset({"row", "rows", "layer", "layers", "level", "levels", "tier", "part"})
+ROW_WORDS = {"bottom": ("bottom", "lowest", "lower", "first"), "middle": ("middle", "centre", "center", "second"),
+             "top": ("top", "highest", "upper", "uppermost", "last")}
+
+
 def role_sides(request: str, facts: DomainFacts) -> dict[str, set[str | None]]:
-    """Role -> the sides the request names it with, clause by clause (None: a clause names the
-    role with no side): "make the left pillar red" -> {supporting: {left}}."""
+    """Part -> the sides the request names it with, clause by clause (None: a clause names the part
+    with no side). A part is a role or, where a clause says "row" or "layer", a row ("row:top"):
+    "make the left pillar red" -> {supporting: {left}}."""
     out: dict[str, set[str | None]] = {}
     for clause in _SIDE_CLAUSES.split(request.lower()):
         tokens, mentions = lexicon(facts).find(clause)
         sides = {SIDE_WORDS[t] for t in tokens if t in SIDE_WORDS}
-        for role in {m.concept for m in mentions if m.kind == "affordance"}:
-            out.setdefault(role, set()).update(sides or {None})
+        parts = {m.concept for m in mentions if m.kind == "affordance"}
+        words = set(tokenize(clause))
+        if words & ROW_NOUNS:
+            parts |= {f"row:{row}" for row, names in ROW_WORDS.items() if words & set(names)}
+        for part in parts:
+            out.setdefault(part, set()).update(sides or {None})
     return out
 
 
@@ -221,13 +231,15 @@ def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
 
 def _on_a_named_side(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
                      facts: DomainFacts) -> bool:
-    """False when every clause that names the node's role names a side the node is not on."""
+    """False when every clause that names the node's role (or row) names a side the node is not on."""
     from hiviscont.language.node_context import split
 
-    role = prediction.concepts.get("affordance")
-    named = sides.get(role) if role else None
-    if not named or None in named:
-        return True
     _, structure = split(context)
-    place = structure.split(" | ")[0].split()
-    return not place or place[-1] in named
+    place = structure.split(" | ")[0].split()  # "<row> row <side>"
+    if not place:
+        return True
+    for part in (prediction.concepts.get("affordance"), f"row:{place[0]}"):
+        named = sides.get(part) if part else None
+        if named and None not in named and place[-1] not in named:
+            return False
+    return True

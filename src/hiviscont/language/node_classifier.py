@@ -287,9 +287,12 @@ def save(model: NodeClassifierModel, directory: Path) -> None:
     os.close(handle)
     save_file(state, tmp)
     os.replace(tmp, directory / "model.safetensors")
+    config = asdict(model.config)
+    if config["encoder_path"] == str(default_encoder_path()):
+        config["encoder_path"] = ""  # the packaged MiniLM, wherever it is installed
     handle, tmp = tempfile.mkstemp(dir=directory, suffix=".json.tmp")
     with os.fdopen(handle, "w") as stream:
-        json.dump(asdict(model.config), stream, indent=2)
+        json.dump(config, stream, indent=2)
     os.replace(tmp, directory / "config.json")
 
 
