@@ -45,7 +45,7 @@ def _goals(args: argparse.Namespace) -> int:
         print("goals: no sessions found in " + " ".join(args.sessions))
         return 2
     result = evaluate_sessions(sessions, classifier)
-    result["classifier"] = str(classifier_dir)
+    result["classifier"] = _shown(classifier_dir)
     result["grounding"] = not args.no_grounding
     result["mode"] = "lexical" if args.lexical else "hybrid" if args.hybrid else "learned"
     out = Path(args.out)
@@ -55,8 +55,41 @@ def _goals(args: argparse.Namespace) -> int:
         print(f"{session['id']}: node accuracy {session['node_accuracy']:.2f}" + (f" (wrong nodes {wrong})" if wrong else ""))
     for kind, accuracy in result["node_accuracy_by_kind"].items():
         print(f"  {kind}: node accuracy {accuracy:.3f}")
+    if result["node_accuracy_by_kind"]:
+        _plot_by_kind(result, out / "goals_by_kind.png")
     print(f"node_accuracy {result['node_accuracy']:.4f} over {result['node_count']} nodes -> {out / 'goals.json'}")
     return 0
+
+
+def _shown(path: Path) -> str:
+    """A path as the reader's checkout names it (relative to the repository when inside it)."""
+    from hiviscont.paths import repo_root
+
+    try:
+        return str(Path(path).resolve().relative_to(repo_root()))
+    except ValueError:
+        return str(path)
+
+
+def _plot_by_kind(result: dict, path: Path) -> None:
+    """Node accuracy per request kind, one bar each."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    kinds = list(result["node_accuracy_by_kind"])
+    fig, ax = plt.subplots(figsize=(5, 3))
+    ax.bar(range(len(kinds)), [result["node_accuracy_by_kind"][k] for k in kinds], color="#4c72b0")
+    ax.set_xticks(range(len(kinds)), [k.replace("_", "\n") for k in kinds], fontsize=8)
+    ax.set_ylim(0, 1.05)
+    ax.set_ylabel("node accuracy")
+    ax.set_title(f"goal graphs by request kind ({result['mode']}, {result['node_count']} nodes)", fontsize=9)
+    fig.tight_layout()
+    tmp = path.with_suffix(".tmp.png")
+    fig.savefig(tmp)
+    plt.close(fig)
+    tmp.replace(path)
 
 
 def register(subparsers) -> None:
