@@ -16,16 +16,16 @@ from hiviscont.tasks.goals import infer_goal_graph
 from hiviscont.tasks.session_goals import demonstration_graph
 
 # floor: two wood square tiles; pillars: two green short rectangular blocks; roof: two blue curve blocks
+# (object, reference, relation, yaw, sentence)
+STEPS = [("wood_square_tile", 0, "top right", 0, "a wooden tile for the floor"),
+         ("wood_square_tile", 1, "right", 0, "another one"),
+         ("green_short_rectangular_block", 1, "top", 90, "this one holds up the roof"),
+         ("green_short_rectangular_block", 2, "top", 90, "same again on the right"),
+         ("blue_curve_block", 3, "top", 0, "the roof starts here"),
+         ("blue_curve_block", 5, "right", 0, "and one more to close it")]
 HOUSE = {"domain": "house", "demonstration": [
-    {"object": "wood_square_tile", "place": {"reference": 0, "relation": "top right"}, "say": "a wooden tile for the floor"},
-    {"object": "wood_square_tile", "place": {"reference": 1, "relation": "right"}, "say": "another one"},
-    {"object": "green_short_rectangular_block", "place": {"reference": 1, "relation": "top", "yaw": 90},
-     "say": "this one holds up the roof"},
-    {"object": "green_short_rectangular_block", "place": {"reference": 2, "relation": "top", "yaw": 90},
-     "say": "same again on the right"},
-    {"object": "blue_curve_block", "place": {"reference": 3, "relation": "top"}, "say": "the roof starts here"},
-    {"object": "blue_curve_block", "place": {"reference": 5, "relation": "right"}, "say": "and one more to close it"},
-]}
+    {"object": leaf, "place": {"reference": reference, "relation": relation, "yaw": yaw}, "say": say}
+    for leaf, reference, relation, yaw, say in STEPS]}
 FLOOR, PILLARS, ROOF = (1, 2), (3, 4), (5, 6)
 
 # request -> {node: (colour, role) it must ask for}; every other node keeps its object
