@@ -1,0 +1,59 @@
+"""The lexicon's aids to the node classifier: colours said as not wanted, colours taken from another
+part, colours said with one part, sides, and parts a request excepts."""
+
+from __future__ import annotations
+
+from hiviscont.language.grounding import (excepted_roles, ground_predictions, request_mentions, resolve_relative,
+                                          role_colours, role_sides)
+from hiviscont.language.node_context import NodePlace, compose
+from hiviscont.language.vocabulary import DomainFacts
+from hiviscont.tasks.goals import NodePrediction
+
+FACTS = DomainFacts.load("house")
+SUMMARY = "floor wood; pillar green; roof blue and yellow"
+
+
+def context(name: str, row: str, side: str) -> str:
+    return compose(name, "", NodePlace(row, side), SUMMARY)
+
+
+def changed(colour: str, role: str) -> NodePrediction:
+    return NodePrediction(True, 0.9, {"color": colour, "affordance": role, "shape": None})
+
+
+def test_a_colour_said_as_not_wanted_is_not_asked_for():
+    assert request_mentions("a green roof this time, not a red one", FACTS)["color"] == {"green"}
+    assert request_mentions("don't make the pillars red, make them blue", FACTS)["color"] == {"blue"}
+    assert request_mentions("replace the red blocks with blue ones", FACTS)["color"] == {"red", "blue"}
+    roof = context("blue curve block", "top", "left")
+    (prediction,) = ground_predictions([changed("red", "sheltering")], "a green roof, not red", FACTS, [roof])
+    assert prediction.changed and prediction.concepts["color"] == "green"
+
+
+def test_a_colour_taken_from_another_part_is_written_in():
+    roof = context("blue curve block", "top", "left")
+    assert resolve_relative("make the roof match the floor", roof, FACTS) == "make the roof wood"
+    assert resolve_relative("Give the roof the colour of the pillars.", roof, FACTS) == "Give the roof green."
+    assert resolve_relative("same colour for the floor as for the pillars", roof, FACTS) == "for the floor green"
+    # a part of two colours, or no part named: left as said
+    assert resolve_relative("make the floor match the roof", roof, FACTS) == "make the floor match the roof"
+    assert resolve_relative("build it like the last one", roof, FACTS) == "build it like the last one"
+
+
+def test_colours_sides_and_exceptions_by_part():
+    assert role_colours("a wooden floor and a yellow roof", FACTS) == {"flooring": {"wood"}, "sheltering": {"yellow"}}
+    assert role_sides("make the left pillar red and the roof blue", FACTS) == {"supporting": {"left"},
+                                                                              "sheltering": {None}}
+    assert role_sides("the right one in the top row", FACTS)["row:top"] == {"right"}
+    assert excepted_roles("make everything red except the roof", FACTS) == {"sheltering"}
+    contexts = [context("green short rectangular block", "middle", "left"),
+                context("green short rectangular block", "middle", "right"),
+                context("blue curve block", "top", "alone")]
+    predictions = [changed("red", "supporting"), changed("red", "supporting"), changed("yellow", "sheltering")]
+    out = ground_predictions(predictions, "make the left pillar red and the roof yellow", FACTS, contexts)
+    assert [p.changed for p in out] == [True, False, True]
+    out = ground_predictions(predictions, "make everything red except the roof", FACTS, contexts)
+    assert [p.changed for p in out] == [True, True, False]
+    # a colour said with another part is not this part's: the roof's colour was said with the roof
+    out = ground_predictions([changed("wood", "sheltering")], "a wooden floor and a yellow roof", FACTS, contexts[2:])
+    assert out[0].concepts["color"] == "yellow"
