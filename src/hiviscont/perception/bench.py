@@ -162,7 +162,7 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
     """`sensor` (a robot.sensor_model.SensorModel): each scene gets its own lighting and table
     colour, and every frame the camera's noise, before the segmenter sees it."""
     from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
-    from hiviscont.robot.simulation import SpawnRequest, object_size
+    from hiviscont.robot.simulation import SPAWN_CLEARANCE, SpawnRequest, object_size
 
     from hiviscont.domains.props import prop_types
 
@@ -182,9 +182,9 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
             if sensor is not None:  # a lab table's clutter: up to two props of no domain per area
                 clutter = np.random.default_rng([config.seed, seed_offset, scene, 3, len(requests)])
                 chosen += [str(t) for t in clutter.choice(prop_types(), size=int(clutter.integers(0, 3)))]
-            # realistic scenes: every other one laid out close (sides 2.5-5 mm apart; the simulator
-            # spawns objects at least 2 mm apart)
-            layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=0.0025)
+            # realistic scenes: every other one laid out close, objects touching or up to 5 mm apart
+            # (the simulator spawns footprints no closer than SPAWN_CLEARANCE)
+            layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=SPAWN_CLEARANCE + 0.0001)
                       if sensor is not None and scene % 2 == 1
                       else sample_layout(rng, chosen, sizes, area, gap=config.gap_m))
             for placed in layout:
@@ -296,7 +296,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
         "description": "the same scenes with the RGB-D sensor model (hiviscont.robot.sensor_model) and per-scene "
                        "lighting and table colour, up to two clutter props of no domain per area "
                        "(hiviscont.domains.props, scored as objects); every other scene laid out close "
-                       "(sides 2.5-5 mm apart)",
+                       "(sides 0.2-5 mm apart: touching, as far as a camera can tell)",
         **realistic_house, "goals": _goals(realistic_house),
         "by_camera": {name.split("/")[1]: c.metrics() for name, c in realistic.items() if name.startswith("house/")},
     }

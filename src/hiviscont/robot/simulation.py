@@ -29,7 +29,7 @@ from hiviscont.robot.world import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRI
 # A home pose that keeps the hand high and out of both camera views; hand x along base x.
 HOME_Q = (0.0, -0.5, 0.0, -2.3, 0.0, 1.8, math.pi / 4)
 GRIPPER_OPEN = 0.04
-SPAWN_CLEARANCE = 0.002  # minimum gap between spawned objects (metres)
+SPAWN_CLEARANCE = 0.0001  # minimum gap between spawned footprints (metres): objects may touch
 SPAWN_Z_MAX = 0.5
 MAX_NAME_CHARS = 64  # object names and types
 MAX_SPAWN_OBJECTS = 200
