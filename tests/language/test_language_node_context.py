@@ -28,5 +28,5 @@ def test_structure_summary_and_context_round_trip():
     context = compose("blue square tile", "the floor", NodePlace("bottom", "left"), summary)
     head, structure = split(context)
     assert head == "blue square tile. the floor" and structure.startswith("bottom row left")
-    assert summary_colours(context, facts) == {"blue", "wood", "red"}
+    assert summary_colours(context) == {"blue", "wood", "red"}
     assert compose("an object", "the roof") == "an object. the roof"  # no place: the sentence alone

@@ -24,7 +24,6 @@ time). Stored runs and the report built from them: docs/results/ (`hiviscont rep
 from __future__ import annotations
 
 import json
-import subprocess
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,6 +36,7 @@ from hiviscont.concepts.box import membership_logits, object_box
 from hiviscont.concepts.data import DomainData, fold_seed_kind, load_domain_data
 from hiviscont.concepts.training import (EpisodePool, TrainConfig, build_concept_table, embed,
                                          pretrain_encoder, stage_images, train_learner)
+from hiviscont.provenance import source_commit
 
 METRICS = ("precision", "recall", "f1")
 
@@ -230,22 +230,6 @@ def run_folds(domain: str, models: list[str], folds: int, config: TrainConfig, f
                 results[k] = fold_record(evaluate_fold(data, k, models, config, progress), data, k)
                 bar.update(1)
     return results  # type: ignore[return-value]
-
-
-def source_commit() -> str:
-    """`git rev-parse HEAD` of the source tree, "-dirty" appended when `git status --porcelain`
-    lists anything; "unknown" when git or the repository is unavailable."""
-    where = Path(__file__).resolve().parent
-    try:
-        commit = subprocess.run(["git", "rev-parse", "HEAD"], cwd=where, capture_output=True, text=True,
-                                timeout=30, check=True).stdout.strip()
-        status = subprocess.run(["git", "status", "--porcelain"], cwd=where, capture_output=True, text=True,
-                                timeout=60, check=True).stdout
-    except (OSError, subprocess.SubprocessError):
-        return "unknown"
-    if not commit:
-        return "unknown"
-    return commit + ("-dirty" if status.strip() else "")
 
 
 def summarise(data: DomainData, folds: list[FoldResult], models: list[str]) -> dict:

@@ -51,18 +51,13 @@ def _train(args: argparse.Namespace) -> int:
 
 
 def _source_state() -> tuple[str, bool]:
-    """(commit, whether src/ differs from it); ("", False) outside a git checkout."""
-    import subprocess
+    """(commit, whether the tree differs from it); ("", False) outside a git checkout."""
+    from hiviscont.provenance import source_commit
 
-    root = Path(__file__).resolve().parents[3]
-    try:
-        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
-                                timeout=10).stdout.strip()
-        dirty = bool(subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--", "src"],
-                                    capture_output=True, text=True, timeout=10).stdout.strip())
-    except (OSError, subprocess.SubprocessError):
+    commit = source_commit()
+    if commit == "unknown":
         return "", False
-    return commit, dirty and bool(commit)
+    return commit.removesuffix("-dirty"), commit.endswith("-dirty")
 
 
 def _write_manifest(out: Path, args: argparse.Namespace, source: tuple[str, bool], train_set, val_set,

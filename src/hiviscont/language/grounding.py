@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.mentions import Mention, lexicon
-from hiviscont.language.node_context import summary_colours
+from hiviscont.language.node_context import NodePlace, read_place, summary_by_role, summary_colours
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
@@ -103,7 +103,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
             out.append(prediction)
             continue
         if prediction.concepts.get("affordance") in spared or (
-                k < len(contexts) and not _on_a_named_side(prediction, contexts[k], sides, facts)):
+                k < len(contexts) and not _on_a_named_side(prediction, read_place(contexts[k]), sides)):
             out.append(replace(prediction, changed=False))
             continue
         said = asked
@@ -111,7 +111,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
         if local:  # "a wooden floor and a yellow roof": the roof's colour is said with the roof
             said = {"color": local, "shape": asked["shape"]}
         if relative and k < len(contexts):
-            said = {"color": said["color"] | summary_colours(contexts[k], facts), "shape": said["shape"]}
+            said = {"color": said["color"] | summary_colours(contexts[k]), "shape": said["shape"]}
         if not said["color"] and not said["shape"]:
             out.append(replace(prediction, changed=False))
             continue
@@ -168,21 +168,6 @@ def _roles_in(text: str, facts: DomainFacts) -> list[str]:
     return list(dict.fromkeys(m.concept for m in mentions if m.kind == "affordance"))
 
 
-def summary_by_role(context: str) -> dict[str, list[str]]:
-    """Role -> colours from a context's structure summary ("floor blue and wood; pillar red")."""
-    from hiviscont.language.node_context import ROLE_WORD, split
-
-    role_of = {word: role for role, word in ROLE_WORD.items()}
-    _, structure = split(context)
-    summary = structure.split(" | ")[-1] if " | " in structure else ""
-    out: dict[str, list[str]] = {}
-    for part in summary.split(";"):
-        tokens = part.split()
-        if tokens and tokens[0] in role_of:
-            out[role_of[tokens[0]]] = [t for t in tokens[1:] if t != "and"]
-    return out
-
-
 SIDE_WORDS = {"left": "left", "leftmost": "left", "right": "right", "rightmost": "right"}
 _SIDE_CLAUSES = re.compile(r"[,.;!?]|\b(?:and|but|plus|also|while|then|instead)\b")
 
@@ -198,10 +183,9 @@ def role_sides(request: str, facts: DomainFacts) -> dict[str, set[str | None]]:
     "make the left pillar red" -> {supporting: {left}}."""
     out: dict[str, set[str | None]] = {}
     for clause in _SIDE_CLAUSES.split(request.lower()):
-        tokens, mentions = lexicon(facts).find(clause)
-        sides = {SIDE_WORDS[t] for t in tokens if t in SIDE_WORDS}
-        parts = {m.concept for m in mentions if m.kind == "affordance"}
         words = set(tokenize(clause))
+        sides = {SIDE_WORDS[t] for t in words if t in SIDE_WORDS}
+        parts = set(_roles_in(clause, facts))
         if words & ROW_NOUNS:
             parts |= {f"row:{row}" for row, names in ROW_WORDS.items() if words & set(names)}
         for part in parts:
@@ -222,24 +206,20 @@ def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
     yellow roof" -> flooring: {wood}, sheltering: {yellow}); roles said with no colour are absent."""
     out: dict[str, set[str]] = {}
     for clause in _SIDE_CLAUSES.split(request.lower()):
-        roles = {m.concept for m in lexicon(facts).find(clause)[1] if m.kind == "affordance"}
+        roles = _roles_in(clause, facts)
         colours = request_mentions(clause, facts)["color"]
         for role in roles if colours else ():
             out.setdefault(role, set()).update(colours)
     return out
 
 
-def _on_a_named_side(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
-                     facts: DomainFacts) -> bool:
+def _on_a_named_side(prediction: NodePrediction, place: NodePlace | None,
+                     sides: dict[str, set[str | None]]) -> bool:
     """False when every clause that names the node's role (or row) names a side the node is not on."""
-    from hiviscont.language.node_context import split
-
-    _, structure = split(context)
-    place = structure.split(" | ")[0].split()  # "<row> row <side>"
-    if not place:
+    if place is None:
         return True
-    for part in (prediction.concepts.get("affordance"), f"row:{place[0]}"):
+    for part in (prediction.concepts.get("affordance"), f"row:{place.row}"):
         named = sides.get(part) if part else None
-        if named and None not in named and place[-1] not in named:
+        if named and None not in named and place.side not in named:
             return False
     return True

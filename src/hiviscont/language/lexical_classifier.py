@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.grounding import resolve_relative
 from hiviscont.language.mentions import Mention, lexicon
-from hiviscont.language.node_context import STRUCTURE_SEPARATOR, split
+from hiviscont.language.node_context import read_place, split
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
@@ -114,15 +114,15 @@ class LexicalNodeClassifier:
     def _node(self, context: str) -> tuple[str | None, str | None, set[str]]:
         """(leaf, role, words) of a node context "leaf words. sentence | place | structure": the
         words are the sentence's and the node's place (its side in its row)."""
-        head, structure = split(context)
+        head, _ = split(context)
         name, _, sentence = head.partition(". ")
         leaf = name.replace(" ", "_") if name.replace(" ", "_") in self.facts.leaves else None
         roles = [m.concept for m in self._mentions(sentence) if m.kind == "affordance"]
         role = roles[0] if roles else (self.facts.leaf_affordance(leaf) if leaf else None)
         if leaf and self.facts.leaf_affordance(leaf) in roles:
             role = self.facts.leaf_affordance(leaf)
-        place = structure.split(STRUCTURE_SEPARATOR)[0].split()
-        return leaf, role, set(tokenize(sentence)) | set(place)
+        place = read_place(context)
+        return leaf, role, set(tokenize(sentence)) | ({place.row, place.side} if place else set())
 
     def _selects(self, selector: Selector, leaf: str | None, role: str | None, words: set[str]) -> bool:
         if selector.role and selector.role != role:

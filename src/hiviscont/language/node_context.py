@@ -121,8 +121,26 @@ def split(context: str) -> tuple[str, str]:
     return head, structure
 
 
-def summary_colours(context: str, facts: DomainFacts) -> set[str]:
-    """The colours a context's structure summary names."""
+def read_place(context: str) -> NodePlace | None:
+    """The node's place written in a context, None when the context has no structure part."""
     _, structure = split(context)
-    tokens = set(structure.replace(";", " ").split())
-    return {c for c in facts.colors if c in tokens}
+    words = structure.split(STRUCTURE_SEPARATOR)[0].split()  # "<row> row <side>"
+    return NodePlace(words[0], words[-1]) if len(words) == 3 else None
+
+
+def summary_by_role(context: str) -> dict[str, list[str]]:
+    """Role -> colours of a context's structure summary ("floor blue and wood; pillar red")."""
+    role_of = {word: role for role, word in ROLE_WORD.items()}
+    _, structure = split(context)
+    _, _, summary = structure.partition(STRUCTURE_SEPARATOR)
+    out: dict[str, list[str]] = {}
+    for part in summary.split(";"):
+        tokens = part.split()
+        if tokens and tokens[0] in role_of:
+            out[role_of[tokens[0]]] = [t for t in tokens[1:] if t != "and"]
+    return out
+
+
+def summary_colours(context: str) -> set[str]:
+    """The colours a context's structure summary names."""
+    return {colour for colours in summary_by_role(context).values() for colour in colours}
