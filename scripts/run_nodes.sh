@@ -102,9 +102,11 @@ start() {  # NAME PACKAGE EXECUTABLE [ARGS...]
 stop_all() {
   trap - INT TERM EXIT
   touch "$RUN_DIR/stopping"
-  local pids=() pid
+  local pids=() names=() file pid i
   for file in "$RUN_DIR"/*.pid; do
-    [ -e "$file" ] && pids+=("$(cat "$file")")
+    [ -e "$file" ] || continue
+    pids+=("$(cat "$file")")
+    names+=("$(basename "$file" .pid)")
   done
   echo "[run_nodes] stopping ${#pids[@]} nodes" >&2
   # SIGTERM, not SIGINT: a shell's background jobs ignore SIGINT; rclpy shuts down on either.
@@ -117,15 +119,17 @@ stop_all() {
     sleep 0.1
     waited=$((waited + 1))
   done
-  for pid in "${pids[@]}"; do
+  for i in "${!pids[@]}"; do
+    pid="${pids[$i]}"
     if kill -0 "$pid" 2>/dev/null; then
-      echo "[run_nodes] node $pid did not stop within ${STOP_TIMEOUT_S} s: killing it" >&2
+      echo "[run_nodes] ${names[$i]} (pid $pid) did not stop within ${STOP_TIMEOUT_S} s: killing it" >&2
+      pkill -KILL -P "$pid" 2>/dev/null || true  # the node itself, a child of `ros2 run`
       kill -KILL "$pid" 2>/dev/null || true
     fi
   done
   wait 2>/dev/null || true
   rm -rf "$RUN_DIR"
-  echo "[run_nodes] stopped" >&2
+  echo "[run_nodes] stopped after $((waited / 10)).$((waited % 10)) s" >&2
 }
 trap stop_all INT TERM EXIT
 

@@ -1,5 +1,5 @@
 """scripts/run_nodes.sh as a person uses it: started in the background, a node killed with -9 is
-restarted by --respawn (and reported on /rosout), and SIGINT to the script stops every node
+restarted by --respawn (and reported on /rosout) and leaves no node behind, and SIGINT to the script stops every node
 cleanly, without the SIGKILL fallback."""
 
 from __future__ import annotations
@@ -38,10 +38,14 @@ def test_run_nodes_respawns_a_killed_node_and_stops_cleanly(ros_context, ros_exe
         run_dir = Path(re.search(r"node pids in (\S+?)\)", output()).group(1))
         wait_until(lambda: (run_dir / "task_node.pid").exists(), 10.0, what="pid file")
         first = int((run_dir / "task_node.pid").read_text())
+        first_node = _children(first)
+        assert first_node, "ros2 run runs the node as its child"
         os.kill(first, signal.SIGKILL)
         wait_until(lambda: (run_dir / "task_node.pid").exists()
                    and int((run_dir / "task_node.pid").read_text()) != first, 30.0, what=f"respawn\n{output()}")
         assert "task_node exited with status 137; restarting it" in output()
+        # the node of a killed `ros2 run` does not live on beside its replacement
+        wait_until(lambda: not any(_alive(pid) for pid in first_node), 10.0, what="the old task node exiting")
         time.sleep(1.0)  # the restarted node leaves the graph of the old one behind
         assert cancel.wait_for_service(timeout_sec=60.0), output()
         future = cancel.call_async(Trigger.Request())
@@ -56,3 +60,16 @@ def test_run_nodes_respawns_a_killed_node_and_stops_cleanly(ros_context, ros_exe
     finally:
         if script.poll() is None:
             os.killpg(script.pid, signal.SIGKILL)
+
+
+def _children(pid: int) -> list[int]:
+    found = subprocess.run(["pgrep", "-P", str(pid)], capture_output=True, text=True).stdout.split()
+    return [int(child) for child in found]
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    return Path(f"/proc/{pid}/stat").exists() and Path(f"/proc/{pid}/stat").read_text().split()[2] != "Z"

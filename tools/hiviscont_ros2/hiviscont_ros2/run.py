@@ -45,7 +45,8 @@ def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> in
     """Run the executable as a child, as ros2cli does, and return its exit status; a failure is
     reported as `[ros2run]: Process exited with failure N` (or the signal's name when killed).
     SIGINT to the process group reaches the child directly; SIGTERM to this process is passed on
-    (ros2cli does not, which leaves the node running when only `ros2 run` is terminated)."""
+    (ros2cli does not, which leaves the node running when only `ros2 run` is terminated), and the
+    child gets SIGTERM when this process dies, even by SIGKILL, so no node outlives its `ros2 run`."""
     import shlex
     import signal
     import subprocess
@@ -55,7 +56,7 @@ def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> in
     sys.stdout.flush()
     sys.stderr.flush()
     try:
-        process = subprocess.Popen(command)
+        process = subprocess.Popen(command, preexec_fn=_terminate_with_parent)
     except OSError as exc:
         raise RunError(f"Failed to run '{command[0]}': {exc.strerror}") from None
 
@@ -73,6 +74,17 @@ def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> in
         else:
             print(RUN_MESSAGE_PREFIX, f"Process exited with failure {returncode}", flush=True)
     return returncode
+
+
+def _terminate_with_parent() -> None:
+    """In the child before exec: SIGTERM when the parent dies (Linux prctl PR_SET_PDEATHSIG)."""
+    import ctypes
+    import signal
+
+    try:
+        ctypes.CDLL(None, use_errno=True).prctl(1, int(signal.SIGTERM), 0, 0, 0)  # 1: PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        pass  # not Linux: the node may outlive a killed `ros2 run`, as with ros2cli
 
 
 def package_prefix(package: str) -> Path:
