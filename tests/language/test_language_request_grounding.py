@@ -3,7 +3,7 @@ part, colours said with one part, sides, and parts a request excepts."""
 
 from __future__ import annotations
 
-from hiviscont.language.grounding import (excepted_roles, ground_predictions, request_mentions, resolve_relative,
+from hiviscont.language.grounding import (compared_roles, excepted_roles, ground_predictions, request_mentions, resolve_relative,
                                           role_colours, role_sides)
 from hiviscont.language.node_context import NodePlace, compose
 from hiviscont.language.vocabulary import DomainFacts
@@ -57,3 +57,16 @@ def test_colours_sides_and_exceptions_by_part():
     # a colour said with another part is not this part's: the roof's colour was said with the roof
     out = ground_predictions([changed("wood", "sheltering")], "a wooden floor and a yellow roof", FACTS, contexts[2:])
     assert out[0].concepts["color"] == "yellow"
+
+
+def test_a_part_named_only_to_compare_with_stays():
+    assert compared_roles("give the roof a yellow colour, not orange as the pillars", FACTS) == {"supporting"}
+    assert compared_roles("I want the floor to match the roof", FACTS) == {"sheltering"}
+    # joined, not compared; and with no other part named there is nothing to keep
+    assert compared_roles("make the floor red as well as the roof", FACTS) == set()
+    assert compared_roles("like the floor", FACTS) == set()
+    pillar = context("green short rectangular block", "middle", "left")
+    floor = context("wood square tile", "bottom", "left")
+    predictions = [changed("red", "supporting"), changed("red", "flooring")]
+    kept = ground_predictions(predictions, "red pillars please, not wooden like the floor", FACTS, [pillar, floor])
+    assert [p.changed for p in kept] == [True, False]

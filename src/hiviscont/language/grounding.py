@@ -96,7 +96,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
     relative = is_relative(request)
     sides = role_sides(request, facts)
     by_role = role_colours(request, facts)
-    spared = excepted_roles(request, facts)
+    spared = excepted_roles(request, facts) | compared_roles(request, facts)
     out = []
     for k, prediction in enumerate(predictions):
         if not prediction.changed:
@@ -194,6 +194,31 @@ def role_sides(request: str, facts: DomainFacts) -> dict[str, set[str | None]]:
 
 
 _EXCEPT = re.compile(r"\b(?:except(?: for)?|apart from|other than|but not|only not|aside from|save for)\s+([^,.;!?]+)")
+
+
+# A part named right after one of these words is what another part is compared with, not a part to
+# change: "not blue like the floor", "the same colour as the roof", "match the pillars".
+_COMPARISON_WORDS = frozenset({"like", "as", "than", "match", "matches", "matching", "matched"})
+_DETERMINERS = frozenset({"the", "a", "an", "those", "these", "that", "this", "its", "their"})
+
+
+def compared_roles(request: str, facts: DomainFacts) -> set[str]:
+    """Roles a request names only as what something is compared with, when it names another role
+    to change: "the supports should be wooden, not blue like the floor" -> {flooring}."""
+    compared: set[str] = set()
+    targets: set[str] = set()
+    tokens, mentions = lexicon(facts).find(request.lower())
+    for mention in mentions:
+        if mention.kind != "affordance":
+            continue
+        k = mention.start - 1
+        while k >= 0 and tokens[k] in _DETERMINERS:
+            k -= 1
+        # "as well as the roof" joins a part, it does not compare with it
+        comparison = k >= 0 and tokens[k] in _COMPARISON_WORDS and not (
+            tokens[k] == "as" and k >= 1 and tokens[k - 1] == "well")
+        (compared if comparison else targets).add(mention.concept)
+    return compared - targets if targets - compared else set()
 
 
 def excepted_roles(request: str, facts: DomainFacts) -> set[str]:

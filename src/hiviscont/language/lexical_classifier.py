@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hiviscont.language.description import NEGATORS
-from hiviscont.language.grounding import resolve_relative
+from hiviscont.language.grounding import compared_roles, resolve_relative
 from hiviscont.language.mentions import Mention, lexicon
 from hiviscont.language.node_context import read_place, split
 from hiviscont.language.vocabulary import DomainFacts, tokenize
@@ -101,7 +101,8 @@ class LexicalNodeClassifier:
                     break
             else:
                 mentions = self._mentions(clause)
-                roles = [m.concept for m in mentions if m.kind == "affordance"]
+                compared = compared_roles(request, self.facts)
+                roles = [m.concept for m in mentions if m.kind == "affordance" and m.concept not in compared]
                 requirement = self._requirement(mentions)
                 if roles and (requirement.color or requirement.shape):
                     words = set(clause.split())
