@@ -3,7 +3,7 @@ part, colours said with one part, sides, and parts a request excepts."""
 
 from __future__ import annotations
 
-from hiviscont.language.grounding import (compared_roles, excepted_roles, ground_predictions, request_mentions, resolve_relative,
+from hiviscont.language.grounding import (colour_the_rest, compared_roles, excepted_roles, ground_predictions, request_mentions, resolve_relative,
                                           role_colours, role_sides)
 from hiviscont.language.node_context import NodePlace, compose
 from hiviscont.language.vocabulary import DomainFacts
@@ -70,3 +70,26 @@ def test_a_part_named_only_to_compare_with_stays():
     predictions = [changed("red", "supporting"), changed("red", "flooring")]
     kept = ground_predictions(predictions, "red pillars please, not wooden like the floor", FACTS, [pillar, floor])
     assert [p.changed for p in kept] == [True, False]
+
+
+def test_a_colour_by_possessive_is_the_owners():
+    floor = context("wood square tile", "bottom", "left")
+    # the roof has two colours here: nothing to take
+    assert resolve_relative("I'd like the roof's colour on the floor", floor, FACTS) == "I'd like the roof's colour on the floor"
+    assert resolve_relative("the pillars' colour for the floor as well", floor, FACTS) == "green for the floor as well"
+    # the owner's own colour, with no other part to give it to, stays as said
+    assert resolve_relative("the floor's colour is fine", floor, FACTS) == "the floor's colour is fine"
+
+
+def test_the_rest_takes_the_colour_and_kept_parts_stay():
+    contexts = [context("wood square tile", "bottom", "left"), context("green short rectangular block", "middle", "left"),
+                context("blue curve block", "top", "alone")]
+    unchanged = [NodePrediction(False, 0.2, {"color": None, "affordance": None, "shape": None})] * 3
+    out = colour_the_rest(unchanged, "don't touch the floor; all the other parts in red", FACTS, contexts)
+    assert [p.changed for p in out] == [False, True, True]
+    assert [p.concepts["color"] for p in out[1:]] == ["red", "red"]
+    # a part given its own colour keeps it; a part already of the colour does not change
+    out = colour_the_rest(unchanged, "a yellow roof, and everything else green", FACTS, contexts)
+    assert [p.changed for p in out] == [True, False, False]
+    # "the rest stays" gives no colour
+    assert colour_the_rest(unchanged, "the rest stays, the roof goes red", FACTS, contexts) == unchanged

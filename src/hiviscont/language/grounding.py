@@ -14,7 +14,7 @@ from dataclasses import replace
 
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.mentions import Mention, lexicon
-from hiviscont.language.node_context import NodePlace, read_place, summary_by_role, summary_colours
+from hiviscont.language.node_context import NodePlace, read_place, split, summary_by_role, summary_colours
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
@@ -26,7 +26,9 @@ CLAUSES = re.compile(r"[,.;!?]|\b(?:but|while|then|instead)\b")
 NEGATION_REACH = 5
 # Words that make a request take a colour from another part of the structure ("match the floor").
 RELATIVE_CUES = re.compile(r"\bmatch(?:es|ing|ed)?\b|\bsame colou?r\b|\bcolou?r of\b|\bcolou?red like\b|"
-                           r"\blike the\b|\bas the\b|\bsame as\b")
+                           r"\blike the\b|\bas the\b|\bsame as\b|\w(?:'s|s')\s+colou?rs?\b")
+# "the floor's colour", "the pillars' colour": the owner is the part the colour is taken from
+_POSSESSIVE_COLOUR = re.compile(r"\b(?:the\s+)?(\w+?)(?:'s|')\s+colou?rs?\b", re.IGNORECASE)
 
 
 def request_mentions(request: str, facts: DomainFacts) -> dict[str, set[str]]:
@@ -125,7 +127,35 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
             out.append(replace(prediction, changed=False, concepts=concepts))
         else:
             out.append(replace(prediction, concepts=concepts))
-    return out
+    return colour_the_rest(out, request, facts, contexts)
+
+
+def colour_the_rest(predictions: list[NodePrediction], request: str, facts: DomainFacts,
+                    contexts: Sequence[str]) -> list[NodePrediction]:
+    """Under "keep the pillars and make the rest green", every node not kept and not given a colour
+    of its own by another clause gets the colour."""
+    whole = whole_structure_colour(request, facts)
+    if whole is None or len(contexts) != len(predictions):
+        return predictions
+    by_role = role_colours(request, facts)
+    return [_give_whole_colour(prediction, context, whole, by_role, facts)
+            for prediction, context in zip(predictions, contexts)]
+
+
+def _give_whole_colour(prediction: NodePrediction, context: str, whole: tuple[str, set[str]],
+                       by_role: dict[str, set[str]], facts: DomainFacts) -> NodePrediction:
+    """A node under "make the rest <colour>": kept if its role is kept, left to its own clause if one
+    names its role with a colour, else that colour (no change if it has it already)."""
+    colour, kept = whole
+    role = node_role(context, facts)
+    if role in kept:
+        return replace(prediction, changed=False)
+    if role in by_role:
+        return prediction
+    if facts.leaf_color.get(_leaf_and_sentence(context)[0]) == colour:
+        return replace(prediction, changed=False)
+    return replace(prediction, changed=True, concepts={**prediction.concepts, "color": colour, "affordance": role,
+                                                       "shape": None})
 
 
 # Words between a part and a colour taken from elsewhere that the plain request does not need
@@ -144,6 +174,10 @@ def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
     by_role = summary_by_role(context)
     pieces = _CLAUSE_KEEP.split(request)
     for k, clause in enumerate(pieces):
+        possessive = _POSSESSIVE_COLOUR.search(clause)
+        if possessive is not None:
+            pieces[k] = _resolve_possessive(clause, possessive, by_role, facts)
+            continue
         cue = RELATIVE_CUES.search(clause.lower())
         if cue is None:
             continue
@@ -161,6 +195,20 @@ def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
             words.pop()
         pieces[k] = " ".join(words) + " " + colours.pop()
     return "".join(pieces)
+
+
+def _resolve_possessive(clause: str, possessive: re.Match, by_role: dict[str, list[str]],
+                        facts: DomainFacts) -> str:
+    """"give the floor the roof's colour" -> "give the floor orange", when the owner is one part of
+    one colour and the clause names another part."""
+    sources = _roles_in(possessive.group(1), facts)
+    colours = {c for role in sources for c in by_role.get(role, ())}
+    rest = clause[: possessive.start()] + " " + clause[possessive.end():]
+    if len(sources) != 1 or len(colours) != 1 or not set(_roles_in(rest, facts)) - set(sources):
+        return clause
+    before = clause[: possessive.start()]
+    before = before.rstrip() + " " if before.strip() else before
+    return before + colours.pop() + clause[possessive.end():]
 
 
 def _roles_in(text: str, facts: DomainFacts) -> list[str]:
@@ -200,6 +248,43 @@ _EXCEPT = re.compile(r"\b(?:except(?: for)?|apart from|other than|but not|only n
 # change: "not blue like the floor", "the same colour as the roof", "match the pillars".
 _COMPARISON_WORDS = frozenset({"like", "as", "than", "match", "matches", "matching", "matched"})
 _DETERMINERS = frozenset({"the", "a", "an", "those", "these", "that", "this", "its", "their"})
+
+
+# The parts a clause's colour is for when it names none: all of them, or all but those kept.
+_WHOLE = re.compile(r"\b(?:the rest|everything(?: else)?|anything else|all else|all of it|the others|"
+                    r"(?:all )?(?:of )?the other (?:ones|pieces|parts|blocks|bits)|every other (?:one|piece|part|block))\b")
+
+
+def whole_structure_colour(request: str, facts: DomainFacts) -> tuple[str, set[str]] | None:
+    """(colour, kept roles) when a clause gives one colour to "everything" or "the rest" and names
+    no part: "keep the pillars and make the rest green" -> ("green", {supporting}). Kept are the
+    parts the request excepts and those it names in clauses without a colour."""
+    colour, kept = None, set(excepted_roles(request, facts))
+    for clause in _SIDE_CLAUSES.split(request.lower()):
+        wanted = request_mentions(clause, facts)["color"]
+        unexcepted = _EXCEPT.sub(" ", clause)
+        if _WHOLE.search(unexcepted) and len(wanted) == 1 and not _roles_in(unexcepted, facts):
+            colour = next(iter(wanted))
+        elif not wanted:
+            kept.update(_roles_in(clause, facts))
+    return None if colour is None else (colour, kept)
+
+
+def node_role(context: str, facts: DomainFacts) -> str | None:
+    """The role of a node: the one its demonstration sentence names (its object's own role first),
+    else its object's."""
+    leaf, sentence = _leaf_and_sentence(context)
+    own = facts.leaf_affordance(leaf) if leaf in facts.leaves else None
+    roles = _roles_in(sentence, facts)
+    if own in roles or not roles:
+        return own
+    return roles[0]
+
+
+def _leaf_and_sentence(context: str) -> tuple[str, str]:
+    """"blue curve block. this is the roof | ..." -> ("blue_curve_block", "this is the roof")."""
+    name, _, sentence = split(context)[0].partition(".")
+    return name.strip().replace(" ", "_"), sentence.strip()
 
 
 def compared_roles(request: str, facts: DomainFacts) -> set[str]:

@@ -14,7 +14,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from hiviscont.language.description import NEGATORS
-from hiviscont.language.grounding import compared_roles, resolve_relative
+from hiviscont.language.grounding import colour_the_rest, compared_roles, node_role, resolve_relative
 from hiviscont.language.mentions import Mention, lexicon
 from hiviscont.language.node_context import read_place, split
 from hiviscont.language.vocabulary import DomainFacts, tokenize
@@ -118,10 +118,7 @@ class LexicalNodeClassifier:
         head, _ = split(context)
         name, _, sentence = head.partition(". ")
         leaf = name.replace(" ", "_") if name.replace(" ", "_") in self.facts.leaves else None
-        roles = [m.concept for m in self._mentions(sentence) if m.kind == "affordance"]
-        role = roles[0] if roles else (self.facts.leaf_affordance(leaf) if leaf else None)
-        if leaf and self.facts.leaf_affordance(leaf) in roles:
-            role = self.facts.leaf_affordance(leaf)
+        role = node_role(context, self.facts)
         place = read_place(context)
         return leaf, role, set(tokenize(sentence)) | ({place.row, place.side} if place else set())
 
@@ -153,4 +150,4 @@ class LexicalNodeClassifier:
                     prediction = NodePrediction(True, 1.0, {"color": requirement.color, "affordance": role,
                                                             "shape": requirement.shape})
             out.append(prediction)
-        return out
+        return colour_the_rest(out, request, self.facts, contexts)

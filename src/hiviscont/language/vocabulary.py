@@ -209,7 +209,8 @@ _SPLIT = re.compile(r"[^a-z0-9']+")
 def tokenize(text: str) -> list[str]:
     """Lower-case word tokens; punctuation and speech-to-text noise become separators."""
     text = text.lower().replace("colour", "color").replace("-", " ")
-    tokens = [t.strip("'") for t in _SPLIT.split(text)]
+    # a possessive names its owner: "the roof's colour" -> roof
+    tokens = [t.removesuffix("'s").strip("'") for t in _SPLIT.split(text)]
     return [t for t in tokens if t]
 
 
