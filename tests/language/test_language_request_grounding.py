@@ -93,3 +93,19 @@ def test_the_rest_takes_the_colour_and_kept_parts_stay():
     assert [p.changed for p in out] == [True, False, False]
     # "the rest stays" gives no colour
     assert colour_the_rest(unchanged, "the rest stays, the roof goes red", FACTS, contexts) == unchanged
+
+
+def test_a_part_said_with_a_colour_and_side_changes_and_a_named_row_limits_the_change():
+    contexts = [context("wood square tile", "bottom", "left"), context("green short rectangular block", "middle", "left"),
+                context("green short rectangular block", "middle", "right"), context("blue curve block", "top", "alone")]
+    unchanged = [NodePrediction(False, 0.3, {"color": None, "affordance": None, "shape": None})] * 4
+    out = ground_predictions(unchanged, "the right pillar in orange, please", FACTS, contexts)
+    assert [p.changed for p in out] == [False, False, True, False] and out[2].concepts["color"] == "orange"
+    # a part named only to compare with, or already of the colour, is not changed
+    out = ground_predictions(unchanged, "a wooden roof like the floor", FACTS, contexts)
+    assert [p.changed for p in out] == [False, False, False, True]
+    # a row named without a part: nodes of other rows stay, whatever the classifier said
+    guesses = [changed("red", "flooring"), changed("red", "supporting"), changed("red", "supporting"),
+               changed("red", "sheltering")]
+    out = ground_predictions(guesses, "make the highest layer red", FACTS, contexts)
+    assert [p.changed for p in out] == [False, False, False, True]

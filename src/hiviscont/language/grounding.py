@@ -102,10 +102,11 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
     out = []
     for k, prediction in enumerate(predictions):
         if not prediction.changed:
-            out.append(prediction)
+            out.append(_said_with_its_part(prediction, contexts[k], sides, by_role, spared, facts)
+                       if k < len(contexts) else prediction)
             continue
         if prediction.concepts.get("affordance") in spared or (
-                k < len(contexts) and not _on_a_named_side(prediction, read_place(contexts[k]), sides)):
+                k < len(contexts) and not _in_a_named_place(prediction, contexts[k], sides, facts)):
             out.append(replace(prediction, changed=False))
             continue
         said = asked
@@ -321,6 +322,37 @@ def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
         for role in roles if colours else ():
             out.setdefault(role, set()).update(colours)
     return out
+
+
+def _said_with_its_part(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
+                        by_role: dict[str, set[str]], spared: set[str], facts: DomainFacts) -> NodePrediction:
+    """A node the classifier left as it was, whose part a clause names with one colour ("the left
+    support wooden"), on the side named, takes that colour."""
+    role = node_role(context, facts)
+    colours = by_role.get(role or "", set())
+    if role is None or role in spared or len(colours) != 1:
+        return prediction
+    colour = next(iter(colours))
+    as_part = replace(prediction, concepts={**prediction.concepts, "affordance": role})
+    if not _in_a_named_place(as_part, context, sides, facts) or \
+            facts.leaf_color.get(_leaf_and_sentence(context)[0]) == colour:
+        return prediction
+    return replace(prediction, changed=True, concepts={**prediction.concepts, "color": colour, "affordance": role,
+                                                       "shape": None})
+
+
+def _in_a_named_place(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
+                      facts: DomainFacts) -> bool:
+    """On a side the request names for the node's part, and in a row it names, if it names rows
+    and not the node's part ("the upper row green" leaves the pillars)."""
+    place = read_place(context)
+    if not _on_a_named_side(prediction, place, sides):
+        return False
+    rows = {part.removeprefix("row:") for part in sides if part.startswith("row:")}
+    roles = {prediction.concepts.get("affordance"), node_role(context, facts)}
+    if place is None or not rows or roles & set(sides):
+        return True
+    return place.row in rows
 
 
 def _on_a_named_side(prediction: NodePrediction, place: NodePlace | None,
