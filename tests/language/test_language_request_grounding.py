@@ -3,7 +3,7 @@ part, colours said with one part, sides, and parts a request excepts."""
 
 from __future__ import annotations
 
-from hiviscont.language.grounding import (colour_the_rest, compared_roles, excepted_roles, ground_predictions, request_mentions, resolve_relative,
+from hiviscont.language.grounding import (colour_the_rest, compared_roles, excepted_roles, kept_roles, ground_predictions, request_mentions, resolve_relative,
                                           role_colours, role_sides)
 from hiviscont.language.node_context import NodePlace, compose
 from hiviscont.language.vocabulary import DomainFacts
@@ -109,3 +109,17 @@ def test_a_part_said_with_a_colour_and_side_changes_and_a_named_row_limits_the_c
                changed("red", "sheltering")]
     out = ground_predictions(guesses, "make the highest layer red", FACTS, contexts)
     assert [p.changed for p in out] == [False, False, False, True]
+
+
+def test_parts_said_to_be_kept_stay_and_match_takes_its_object_first():
+    assert kept_roles("don't touch the pillars or the roof, the floor goes yellow", FACTS) == {"supporting",
+                                                                                                "sheltering"}
+    assert kept_roles("keep the roof but make it red", FACTS) == set()
+    assert kept_roles("keep the floor red", FACTS) == set()
+    roof = context("blue curve block", "top", "left")
+    assert resolve_relative("match the pillars with the floor", roof, FACTS) == "make the pillars wood"
+    assert compared_roles("match the pillars with the floor", FACTS) == {"flooring"}
+    rows = [context("wood square tile", "bottom", "left"), context("blue curve block", "top", "left")]
+    unchanged = [NodePrediction(False, 0.3, {"color": None, "affordance": None, "shape": None})] * 2
+    out = ground_predictions(unchanged, "the lowest level in orange", FACTS, rows)
+    assert [p.changed for p in out] == [True, False]

@@ -98,7 +98,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
     relative = is_relative(request)
     sides = role_sides(request, facts)
     by_role = role_colours(request, facts)
-    spared = excepted_roles(request, facts) | compared_roles(request, facts)
+    spared = excepted_roles(request, facts) | compared_roles(request, facts) | kept_roles(request, facts)
     out = []
     for k, prediction in enumerate(predictions):
         if not prediction.changed:
@@ -164,6 +164,7 @@ def _give_whole_colour(prediction: NodePrediction, context: str, whole: tuple[st
 _TRAILING = {"the", "to", "should", "have", "has", "be", "in", "with", "look", "looks", "take", "get", "a", "same"}
 _CLAUSE_KEEP = re.compile(r"([,.;!?]|\band\b|\bbut\b|\bplus\b)")
 _SOURCE_SPLIT = re.compile(r"\b(?:as|like)\b")
+_MATCH_SOURCE_SPLIT = re.compile(r"\b(?:to|with)\b")
 
 
 def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
@@ -184,7 +185,9 @@ def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
             continue
         before, after = clause[: cue.start()], clause[cue.end():]
         if not _roles_in(before, facts):  # "same colour for the roof as for the pillars"
-            parts = _SOURCE_SPLIT.split(after, maxsplit=1)
+            # "match the walls to the floor": the part to change comes first after the verb
+            split_at = _MATCH_SOURCE_SPLIT if cue.group(0).startswith("match") else _SOURCE_SPLIT
+            parts = split_at.split(after, maxsplit=1)
             if len(parts) == 2:
                 before, after = parts
         sources = _roles_in(after, facts)
@@ -194,6 +197,8 @@ def resolve_relative(request: str, context: str, facts: DomainFacts) -> str:
         words = before.split()
         while words and words[-1].lower() in _TRAILING:
             words.pop()
+        if cue.group(0).startswith("match") and not clause[: cue.start()].strip():  # "match the walls to ..."
+            words.insert(0, "make")
         pieces[k] = " ".join(words) + " " + colours.pop()
     return "".join(pieces)
 
@@ -234,9 +239,7 @@ def role_sides(request: str, facts: DomainFacts) -> dict[str, set[str | None]]:
     for clause in _SIDE_CLAUSES.split(request.lower()):
         words = set(tokenize(clause))
         sides = {SIDE_WORDS[t] for t in words if t in SIDE_WORDS}
-        parts = set(_roles_in(clause, facts))
-        if words & ROW_NOUNS:
-            parts |= {f"row:{row}" for row, names in ROW_WORDS.items() if words & set(names)}
+        parts = set(_roles_in(clause, facts)) | set(_rows_in(clause))
         for part in parts:
             out.setdefault(part, set()).update(sides or {None})
     return out
@@ -303,8 +306,32 @@ def compared_roles(request: str, facts: DomainFacts) -> set[str]:
         # "as well as the roof" joins a part, it does not compare with it
         comparison = k >= 0 and tokens[k] in _COMPARISON_WORDS and not (
             tokens[k] == "as" and k >= 1 and tokens[k - 1] == "well")
+        if comparison and tokens[k].startswith("match") and not targets:
+            comparison = False  # "match the walls to the floor": the walls are what changes
+        if k >= 0 and tokens[k] in ("to", "with") and any(t.startswith("match") for t in tokens[:k]):
+            comparison = True
         (compared if comparison else targets).add(mention.concept)
     return compared - targets if targets - compared else set()
+
+
+_KEEP = re.compile(r"\b(?:keep|leave|don't touch|do not touch|untouched|unchanged|as it is|as they are|alone|"
+                   r"stays?|remains?)\b")
+_PRONOUN = re.compile(r"\b(?:it|them|they|those|these)\b")
+
+
+def kept_roles(request: str, facts: DomainFacts) -> set[str]:
+    """Roles a clause says to keep, with no colour for them: "leave the roof and the floor; the
+    pillars become green" -> {sheltering, flooring}. Not when a later clause gives "it" or "them" a
+    colour ("keep the roof but make it red")."""
+    kept: set[str] = set()
+    clauses = CLAUSES.split(request.lower())
+    for clause in clauses:
+        if _KEEP.search(clause) and not request_mentions(clause, facts)["color"]:
+            kept.update(_roles_in(_EXCEPT.sub(" ", clause), facts))
+    if kept and any(_PRONOUN.search(c) and request_mentions(c, facts)["color"] and not _roles_in(c, facts)
+                    for c in clauses):
+        return set()
+    return kept
 
 
 def excepted_roles(request: str, facts: DomainFacts) -> set[str]:
@@ -313,15 +340,24 @@ def excepted_roles(request: str, facts: DomainFacts) -> set[str]:
 
 
 def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
-    """Role -> the wanted colours said in the clauses that name the role ("wooden floor and a
-    yellow roof" -> flooring: {wood}, sheltering: {yellow}); roles said with no colour are absent."""
+    """Role (or row, "row:bottom") -> the wanted colours said in the clauses that name it ("wooden
+    floor and a yellow roof" -> flooring: {wood}, sheltering: {yellow}); parts said with no colour
+    are absent."""
     out: dict[str, set[str]] = {}
     for clause in _SIDE_CLAUSES.split(request.lower()):
-        roles = _roles_in(clause, facts)
+        parts = _roles_in(clause, facts) + _rows_in(clause)
         colours = request_mentions(clause, facts)["color"]
-        for role in roles if colours else ():
-            out.setdefault(role, set()).update(colours)
+        for part in parts if colours else ():
+            out.setdefault(part, set()).update(colours)
     return out
+
+
+def _rows_in(clause: str) -> list[str]:
+    """Rows a clause names: "the bottom row" -> ["row:bottom"] (only with a word such as "row")."""
+    words = set(tokenize(clause))
+    if not words & ROW_NOUNS:
+        return []
+    return [f"row:{row}" for row, names in ROW_WORDS.items() if words & set(names)]
 
 
 def _said_with_its_part(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],
@@ -329,7 +365,8 @@ def _said_with_its_part(prediction: NodePrediction, context: str, sides: dict[st
     """A node the classifier left as it was, whose part a clause names with one colour ("the left
     support wooden"), on the side named, takes that colour."""
     role = node_role(context, facts)
-    colours = by_role.get(role or "", set())
+    place = read_place(context)
+    colours = by_role.get(role or "") or (by_role.get(f"row:{place.row}") if place else None) or set()
     if role is None or role in spared or len(colours) != 1:
         return prediction
     colour = next(iter(colours))
