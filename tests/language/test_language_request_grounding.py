@@ -123,3 +123,9 @@ def test_parts_said_to_be_kept_stay_and_match_takes_its_object_first():
     unchanged = [NodePrediction(False, 0.3, {"color": None, "affordance": None, "shape": None})] * 2
     out = ground_predictions(unchanged, "the lowest level in orange", FACTS, rows)
     assert [p.changed for p in out] == [True, False]
+
+
+def test_what_is_excepted_from_keeping_changes():
+    assert excepted_roles("keep all of it apart from the roof, which goes blue", FACTS) == set()
+    assert excepted_roles("paint it all orange but not the pillars", FACTS) == {"supporting"}
+    assert kept_roles("keep all of it apart from the roof, which goes blue", FACTS) == {"flooring", "supporting"}

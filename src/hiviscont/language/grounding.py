@@ -327,7 +327,11 @@ def kept_roles(request: str, facts: DomainFacts) -> set[str]:
     clauses = CLAUSES.split(request.lower())
     for clause in clauses:
         if _KEEP.search(clause) and not request_mentions(clause, facts)["color"]:
-            kept.update(_roles_in(_EXCEPT.sub(" ", clause), facts))
+            unexcepted = _EXCEPT.sub(" ", clause)
+            kept.update(_roles_in(unexcepted, facts))
+            excepted = {r for m in _EXCEPT.finditer(clause) for r in _roles_in(m.group(1), facts)}
+            if excepted and _WHOLE.search(unexcepted):  # "keep everything except the floor": all but the floor
+                kept.update(set(facts.affordances) - excepted)
     if kept and any(_PRONOUN.search(c) and request_mentions(c, facts)["color"] and not _roles_in(c, facts)
                     for c in clauses):
         return set()
@@ -335,8 +339,14 @@ def kept_roles(request: str, facts: DomainFacts) -> set[str]:
 
 
 def excepted_roles(request: str, facts: DomainFacts) -> set[str]:
-    """Roles a request leaves out by name ("everything red except the roof" -> {sheltering})."""
-    return {role for match in _EXCEPT.finditer(request.lower()) for role in _roles_in(match.group(1), facts)}
+    """Roles a request leaves out by name ("everything red except the roof" -> {sheltering}); not
+    those excepted from what is kept ("keep everything except the floor": the floor changes)."""
+    out: set[str] = set()
+    for sentence in re.split(r"[.;!?]", request.lower()):
+        for match in _EXCEPT.finditer(sentence):
+            if not _KEEP.search(sentence[: match.start()]):
+                out.update(_roles_in(match.group(1), facts))
+    return out
 
 
 def role_colours(request: str, facts: DomainFacts) -> dict[str, set[str]]:
