@@ -129,3 +129,11 @@ def test_what_is_excepted_from_keeping_changes():
     assert excepted_roles("keep all of it apart from the roof, which goes blue", FACTS) == set()
     assert excepted_roles("paint it all orange but not the pillars", FACTS) == {"supporting"}
     assert kept_roles("keep all of it apart from the roof, which goes blue", FACTS) == {"flooring", "supporting"}
+
+
+def test_but_after_everything_excepts():
+    assert excepted_roles("all but the floor in green", FACTS) == {"flooring"}
+    contexts = [context("wood square tile", "bottom", "left"), context("blue curve block", "top", "alone")]
+    unchanged = [NodePrediction(False, 0.2, {"color": None, "affordance": None, "shape": None})] * 2
+    out = ground_predictions(unchanged, "everything but the floor has to be orange", FACTS, contexts)
+    assert [p.changed for p in out] == [False, True]

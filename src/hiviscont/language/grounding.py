@@ -94,6 +94,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
     that takes a colour from another part may ask for the colours the node's context names."""
     if not facts.colors:  # only the house vocabulary has colours and shapes to check
         return predictions
+    request = but_as_except(request)
     asked = request_mentions(request, facts)
     relative = is_relative(request)
     sides = role_sides(request, facts)
@@ -135,6 +136,7 @@ def colour_the_rest(predictions: list[NodePrediction], request: str, facts: Doma
                     contexts: Sequence[str]) -> list[NodePrediction]:
     """Under "keep the pillars and make the rest green", every node not kept and not given a colour
     of its own by another clause gets the colour."""
+    request = but_as_except(request)
     whole = whole_structure_colour(request, facts)
     if whole is None or len(contexts) != len(predictions):
         return predictions
@@ -338,11 +340,21 @@ def kept_roles(request: str, facts: DomainFacts) -> set[str]:
     return kept
 
 
+_WHOLE_BUT = re.compile(r"\b(everything|anything|all of it|all|every (?:part|piece|block|one)) but\b(?! not)",
+                        re.IGNORECASE)
+
+
+def but_as_except(request: str) -> str:
+    """"everything but the roof" -> "everything except the roof": this "but" excepts, it does not
+    begin a clause."""
+    return _WHOLE_BUT.sub(r"\1 except", request)
+
+
 def excepted_roles(request: str, facts: DomainFacts) -> set[str]:
     """Roles a request leaves out by name ("everything red except the roof" -> {sheltering}); not
     those excepted from what is kept ("keep everything except the floor": the floor changes)."""
     out: set[str] = set()
-    for sentence in re.split(r"[.;!?]", request.lower()):
+    for sentence in re.split(r"[.;!?]", but_as_except(request).lower()):
         for match in _EXCEPT.finditer(sentence):
             if not _KEEP.search(sentence[: match.start()]):
                 out.update(_roles_in(match.group(1), facts))
