@@ -4,6 +4,11 @@ The classifier is trained on templates; on phrasings it has not seen it can name
 shape that the person never said. A concept extracted from the request must be mentioned in it
 (through the domain lexicon: synonyms, plurals, "wooden" for wood), and a request that mentions
 no colour, shape or object at all changes nothing ("build it one more time").
+
+Beyond that check, the lexicon reads what the classifier may miss, clause by clause: a colour said
+as not wanted, a colour taken from another part ("match the floor", "the roof's colour"), a part
+named with a colour, a side or a row, parts kept, excepted or only compared with, and "the rest".
+The classifier's P(change) still drives the dialogue's questions.
 """
 
 from __future__ import annotations
