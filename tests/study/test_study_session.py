@@ -203,3 +203,28 @@ def test_overlap_depth_of_oriented_rectangles():
     # A pillar turned 90 degrees, its centre 0.03 right of a's centre: overlaps by 0.015 along x.
     assert overlap_depth(a, Footprint2D(0.03, 0.0, 0.06, 0.03, math.pi / 2)) == pytest.approx(0.015)
     assert rotated_extent(0.06, 0.03, math.pi / 2) == (0.03, 0.06)
+
+
+@pytest.mark.parametrize("name", [f"pub-0{i}" for i in range(1, 9)])
+def test_close_inventory_touches_along_rows_and_leaves_finger_room_between_them(name: str):
+    from hiviscont.study.geometry import leaf_size
+    from hiviscont.study.session import CLOSE_GAP_RANGE_M, layout_inventory
+
+    session = load_sessions([PUBLIC / f"{name}.yaml"])[0]
+    items = layout_inventory(session, inventory="close")
+    assert [item.object_type for item in items] == list(session.inventory)
+    assert items == layout_inventory(session, inventory="close")
+    area = DEFAULT_WORKCELL.pick_area
+    prints = [Footprint2D(i.x, i.y, *leaf_size("house", i.object_type)[:2], i.yaw) for i in items]
+    assert all(area.contains(x, y) for p in prints for x, y in p.corners())
+    touching = 0
+    for first, second in itertools.combinations(prints, 2):
+        (ex1, ey1), (ex2, ey2) = first.extent(), second.extent()
+        gap_x = abs(first.x - second.x) - (ex1 + ex2) / 2
+        gap_y = abs(first.y - second.y) - (ey1 + ey2) / 2
+        if abs(first.y - second.y) < 1e-9:  # the same row: end to end
+            assert gap_x >= CLOSE_GAP_RANGE_M[0] - 1e-9
+            touching += gap_x <= CLOSE_GAP_RANGE_M[1] + 1e-9
+        else:
+            assert gap_y >= INVENTORY_MIN_GAP_M - 1e-9
+    assert touching >= len(items) // 2  # most objects have a neighbour within 5 mm

@@ -44,3 +44,14 @@ def test_demonstration_and_inventory_spawn_and_stay_put(sim, session):
     assert score.node_accuracy == pytest.approx(1 - changed / session.node_count)
     assert all(node.position_ok and node.position_error_m < 0.002 for node in score.nodes)
     assert score.overlaps == [] and score.unmatched_placed == []
+
+
+@pytest.mark.parametrize("session", SESSIONS[:2], ids=[s.id for s in SESSIONS[:2]])
+def test_a_close_inventory_spawns_and_stays_put(sim, session):
+    plan = plan_session(session, inventory="close")
+    sim.reset()
+    sim.spawn([simulation.SpawnRequest(i.name, i.object_type, (i.x, i.y, i.z), i.yaw) for i in plan.inventory])
+    sim.step(0.5)
+    for item in plan.inventory:
+        pose = sim.object_pose(item.name)
+        assert abs(pose.position[0] - item.x) < 0.001 and abs(pose.position[1] - item.y) < 0.001, item

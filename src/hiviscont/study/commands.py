@@ -72,7 +72,7 @@ def _run_study(args: argparse.Namespace) -> int:
     if not entries:
         print(f"study: no sessions found in {', '.join(map(str, sessions))}", file=sys.stderr)
         return 2
-    plans, invalid = check_entries(entries)
+    plans, invalid = check_entries(entries, inventory=args.inventory)
     print(f"study: {len(entries)} sessions, {len(plans)} valid, {len(invalid)} invalid; models {', '.join(args.models)}")
     for report in invalid:
         print(f"  invalid {report['id']} ({report['source']}): {'; '.join(report['problems'])}")
@@ -95,7 +95,7 @@ def _run_study(args: argparse.Namespace) -> int:
                          real_time_factor=args.real_time_factor, memory_paths=memories,
                          node_parameters=_with_sensors(_node_parameters(args.param), args.sensors),
                          dialogue=args.dialogue == "on",
-                         record_dir=Path(args.record) if args.record else None)
+                         record_dir=Path(args.record) if args.record else None, inventory=args.inventory)
     started = time.monotonic()
     # SIGTERM (kill, a CI timeout) unwinds like Ctrl-C, so the nodes the study started are stopped
     signal.signal(signal.SIGTERM, lambda _signum, _frame: sys.exit(143))
@@ -286,6 +286,9 @@ def register(subparsers: argparse._SubParsersAction) -> None:
     study.add_argument("--sensors", choices=("clean", "realistic"), default="realistic",
                        help="the simulated cameras: with the RGB-D sensor model and per-session lighting "
                             "(hiviscont.robot.sensor_model; default) or perfect renders (clean)")
+    study.add_argument("--inventory", choices=("spaced", "close"), default="spaced",
+                       help="spaced: the inventory on a grid 0.025 m apart (FORMAT.md); close: end to end in rows, "
+                            "touching or up to 5 mm apart, the rows 0.025 m apart")
     study.add_argument("--dialogue", choices=("on", "off"), default="off",
                        help="on: the robot asks when unsure and takes corrections, a scripted participant "
                             "answers (sim_assets/study_repairs/FORMAT.md); off (default): the paper's protocol")

@@ -435,21 +435,23 @@ class StudyConfig:
     dialogue: bool = False
     # Record every session's topics to DIR/<model>/<session>.mcap (a ROS 2 bag), None: not recorded.
     record_dir: Path | None = None
+    # The inventory's layout (session.INVENTORY_LAYOUTS): "spaced" as FORMAT.md, "close" touching in rows.
+    inventory: str = "spaced"
 
 
-def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL):
+def check_entries(entries: list[LoadedSession], workcell: Workcell = DEFAULT_WORKCELL, inventory: str = "spaced"):
     """(runnable plans, invalid reports) of the loaded sessions; duplicate ids are invalid."""
     duplicates = set(duplicate_ids(entries))
     plans, invalid = [], []
     for entry in entries:
-        check = check_entry(entry, workcell)
+        check = check_entry(entry, workcell, inventory)
         problems = list(check.problems)
         if entry.session_id in duplicates:
             problems.append(f"duplicate session id {entry.session_id!r}")
         if problems:
             invalid.append({"id": entry.session_id, "source": entry.source, "problems": problems})
         else:
-            plans.append(plan_session(entry.session, workcell))
+            plans.append(plan_session(entry.session, workcell, inventory))
     return plans, invalid
 
 
@@ -569,7 +571,7 @@ def run_study_with(graph_for_model: Callable[[str, SessionPlan], StudyGraph], pl
             write_study_results(config.out_dir, runs, invalid,
                                 {"wall_s": round(time.monotonic() - started, 1), "complete": False})
     conditions = {"sensors": config.node_parameters.get("sim_robot", {}).get("sensors", "clean"),
-                  "dialogue": "on" if config.dialogue else "off"}
+                  "dialogue": "on" if config.dialogue else "off", "inventory": config.inventory}
     return write_study_results(config.out_dir, runs, invalid,
                                {"wall_s": round(time.monotonic() - started, 1), "complete": True, **conditions})
 
@@ -620,7 +622,7 @@ def run_study_live(entries: list[LoadedSession], config: StudyConfig, log: Calla
     for every session and model on a fresh copy of that model's trained study memory, so what one
     session teaches never leaks into the next.
     """
-    plans, invalid = check_entries(entries, workcell)
+    plans, invalid = check_entries(entries, workcell, config.inventory)
     for report in invalid:
         log(f"invalid session {report['id']}: {'; '.join(report['problems'])}")
     memories = {model: Path(config.memory_paths.get(model) or study_memory_path(model))

@@ -59,6 +59,10 @@ INVENTORY_BORDER_MARGIN_M = 0.01
 INVENTORY_MIN_GAP_M = 0.025
 # Seeded jitter of inventory objects inside their grid cell (never eating into the minimum gap).
 INVENTORY_MAX_JITTER_M = 0.005
+# The close inventory: objects end to end in rows, this far apart along a row (touching, as far as
+# a camera can tell, up to 5 mm); rows stay INVENTORY_MIN_GAP_M apart, where the fingers go.
+CLOSE_GAP_RANGE_M = (0.0002, 0.005)
+INVENTORY_LAYOUTS = ("spaced", "close")
 
 
 class SessionFormatError(ValueError):
@@ -454,6 +458,50 @@ def inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL,
     return items
 
 
+def close_inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> list[InventoryItem]:
+    """The inventory end to end in rows across the pick area, touching or up to 5 mm apart along
+    a row (a person sliding blocks together on a table), the rows one finger gap apart: every
+    object lengthwise (yaw 0), so the fingers close across the row, not between neighbours. The
+    session's seed chooses the order and the gaps."""
+    sizes = [leaf_size(session.domain, leaf) for leaf in session.inventory]
+    if not sizes:
+        return []
+    (cx, cy), (sx, sy) = workcell.pick_area.centre_xy, workcell.pick_area.size_xy
+    usable_x, usable_y = sx - 2 * INVENTORY_BORDER_MARGIN_M, sy - 2 * INVENTORY_BORDER_MARGIN_M
+    rng = np.random.default_rng([session.seed, 5])
+    rows: list[list[tuple[int, float]]] = [[]]  # (inventory index, gap before it)
+    row_length = 0.0
+    for index in (int(i) for i in rng.permutation(len(sizes))):
+        gap = float(rng.uniform(*CLOSE_GAP_RANGE_M))
+        length = sizes[index][0]
+        if rows[-1] and row_length + gap + length > usable_x:
+            rows.append([])
+            row_length = 0.0
+        if not rows[-1]:
+            gap = 0.0
+        rows[-1].append((index, gap))
+        row_length += gap + length
+    widths = [max(sizes[i][1] for i, _ in row) for row in rows]
+    depth = sum(widths) + INVENTORY_MIN_GAP_M * (len(rows) - 1)
+    if depth > usable_y:
+        raise ValueError(f"{session.id}: {len(sizes)} inventory objects do not fit in the pick area "
+                         f"{sx:.2f} x {sy:.2f} m in touching rows {INVENTORY_MIN_GAP_M} m apart")
+    items: list[InventoryItem | None] = [None] * len(sizes)
+    y = cy - depth / 2
+    for row, width in zip(rows, widths):
+        y += width / 2
+        x = cx - (sum(gap + sizes[i][0] for i, gap in row)) / 2
+        for index, gap in row:
+            length, _, height = sizes[index]
+            x += gap + length / 2
+            leaf = session.inventory[index]
+            items[index] = InventoryItem(name=instance_name(f"inv{index:02d}_{leaf}"), object_type=leaf,
+                                         x=x, y=y, z=height / 2, yaw=0.0)
+            x += length / 2
+        y += width / 2 + INVENTORY_MIN_GAP_M
+    return [item for item in items if item is not None]
+
+
 def teach_spawn_pose(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> SpawnPose:
     """The taught object alone in the middle of the pick area (the pick camera's view)."""
     _, _, height = leaf_size(session.domain, session.teach.object_type)
@@ -513,7 +561,7 @@ def request_ambiguities(session: Session) -> list[str]:
     return problems
 
 
-def check_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> SessionCheck:
+def check_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL, inventory: str = "spaced") -> SessionCheck:
     """Validate a parsed session: vocabulary, references, relations, teaching, inventory, layout."""
     problems: list[str] = []
     warnings: list[str] = []
@@ -561,16 +609,16 @@ def check_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> Se
     # a dialogue session is ambiguous on purpose: the participant settles it when asked
     (warnings if session.repair else problems).extend(request_ambiguities(session))
     try:
-        inventory_layout(session, workcell)
+        layout_inventory(session, workcell, inventory)
     except ValueError as error:
         problems.append(str(error))
     return SessionCheck(session.id, session.source, tuple(problems), tuple(warnings))
 
 
-def check_entry(entry: LoadedSession, workcell: Workcell = DEFAULT_WORKCELL) -> SessionCheck:
+def check_entry(entry: LoadedSession, workcell: Workcell = DEFAULT_WORKCELL, inventory: str = "spaced") -> SessionCheck:
     if entry.session is None:
         return SessionCheck(entry.session_id, entry.source, entry.format_problems)
-    return check_session(entry.session, workcell)
+    return check_session(entry.session, workcell, inventory)
 
 
 def duplicate_ids(entries: list[LoadedSession]) -> list[str]:
@@ -589,8 +637,19 @@ class SessionPlan:
     inventory: list[InventoryItem] = field(default_factory=list)
 
 
-def plan_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> SessionPlan:
+def layout_inventory(session: Session, workcell: Workcell = DEFAULT_WORKCELL,
+                     inventory: str = "spaced") -> list[InventoryItem]:
+    """The inventory as FORMAT.md lays it out ("spaced": a grid at least 0.025 m apart) or
+    touching in rows ("close")."""
+    if inventory == "spaced":
+        return inventory_layout(session, workcell)
+    if inventory == "close":
+        return close_inventory_layout(session, workcell)
+    raise ValueError(f"inventory layout must be one of {', '.join(INVENTORY_LAYOUTS)}, not {inventory!r}")
+
+
+def plan_session(session: Session, workcell: Workcell = DEFAULT_WORKCELL, inventory: str = "spaced") -> SessionPlan:
     return SessionPlan(session=session, nodes=nominal_layout(session),
                        demonstration=demonstration_spawn_poses(session, workcell),
                        teach=teach_spawn_pose(session, workcell),
-                       inventory=inventory_layout(session, workcell))
+                       inventory=layout_inventory(session, workcell, inventory))
