@@ -1,4 +1,5 @@
-"""Requests of the four kinds a word lexicon cannot parse, through the running task node: a house is
+"""Requests of the four kinds (and their variants: a colour by possessive, parts kept while the rest
+changes, a part named only to compare with) through the running task node: a house is
 demonstrated through sim_robot and perception, each request is said on /utterance, and the goal
 graph the task node publishes on /task/goal_graph is checked node by node.
 
@@ -39,6 +40,11 @@ CASES = {
     "position (row)": ("Paint the top row green.", {5: {"green", "sheltering"}}),
     "position (side)": ("The right pillar in wood, please.", {4: {"wood", "supporting"}}),
     "relative attribute": ("Give the roof the colour of the pillars.", {5: {"red", "sheltering"}}),
+    "relative (possessive)": ("I'd like the floor in the roof's colour.",
+                              {1: {"yellow", "flooring"}, 2: {"yellow", "flooring"}}),
+    "negation (keep the rest)": ("Don't touch the floor, and paint all the other pieces blue.",
+                                 {3: {"blue", "supporting"}, 4: {"blue", "supporting"}, 5: {"blue", "sheltering"}}),
+    "negation (compared)": ("The roof should be green, not red like the pillars.", {5: {"green", "sheltering"}}),
 }
 
 
