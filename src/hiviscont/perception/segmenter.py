@@ -107,7 +107,7 @@ class SegmenterConfig:
     split_close_objects: bool = True
     depth_jump_m: float = 0.003
     chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
-    min_split_piece_m2: float = 4.0e-4
+    min_split_piece_m2: float = 2.5e-4  # 2.5 cm^2: pieces of objects set touching, not a figurine's leg
     max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
     min_area_px: int = 25
     # Table plane fit.
