@@ -19,7 +19,8 @@ from dataclasses import replace
 
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.mentions import Mention, lexicon
-from hiviscont.language.node_context import NodePlace, read_place, split, summary_by_role, summary_colours
+from hiviscont.language.node_context import (NodePlace, read_leaf_and_sentence, read_place, summary_by_role,
+                                             summary_colours)
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
@@ -134,7 +135,7 @@ def ground_predictions(predictions: list[NodePrediction], request: str, facts: D
             out.append(replace(prediction, changed=False, concepts=concepts))
         else:
             out.append(replace(prediction, concepts=concepts))
-    return colour_the_rest(out, request, facts, contexts)
+    return _colour_the_rest(out, request, facts, contexts, by_role)
 
 
 def colour_the_rest(predictions: list[NodePrediction], request: str, facts: DomainFacts,
@@ -142,10 +143,14 @@ def colour_the_rest(predictions: list[NodePrediction], request: str, facts: Doma
     """Under "keep the pillars and make the rest green", every node not kept and not given a colour
     of its own by another clause gets the colour."""
     request = but_as_except(request)
+    return _colour_the_rest(predictions, request, facts, contexts, role_colours(request, facts))
+
+
+def _colour_the_rest(predictions: list[NodePrediction], request: str, facts: DomainFacts,
+                     contexts: Sequence[str], by_role: dict[str, set[str]]) -> list[NodePrediction]:
     whole = whole_structure_colour(request, facts)
     if whole is None or len(contexts) != len(predictions):
         return predictions
-    by_role = role_colours(request, facts)
     return [_give_whole_colour(prediction, context, whole, by_role, facts)
             for prediction, context in zip(predictions, contexts)]
 
@@ -160,8 +165,17 @@ def _give_whole_colour(prediction: NodePrediction, context: str, whole: tuple[st
         return replace(prediction, changed=False)
     if role in by_role:
         return prediction
-    if facts.leaf_color.get(_leaf_and_sentence(context)[0]) == colour:
+    if _has_colour(context, colour, facts):
         return replace(prediction, changed=False)
+    return _changed_to(prediction, colour, role)
+
+
+def _has_colour(context: str, colour: str, facts: DomainFacts) -> bool:
+    return facts.leaf_color.get(read_leaf_and_sentence(context)[0]) == colour
+
+
+def _changed_to(prediction: NodePrediction, colour: str, role: str | None) -> NodePrediction:
+    """The node changed to an object of that colour in its role (any shape)."""
     return replace(prediction, changed=True, concepts={**prediction.concepts, "color": colour, "affordance": role,
                                                        "shape": None})
 
@@ -284,18 +298,12 @@ def whole_structure_colour(request: str, facts: DomainFacts) -> tuple[str, set[s
 def node_role(context: str, facts: DomainFacts) -> str | None:
     """The role of a node: the one its demonstration sentence names (its object's own role first),
     else its object's."""
-    leaf, sentence = _leaf_and_sentence(context)
+    leaf, sentence = read_leaf_and_sentence(context)
     own = facts.leaf_affordance(leaf) if leaf in facts.leaves else None
     roles = _roles_in(sentence, facts)
     if own in roles or not roles:
         return own
     return roles[0]
-
-
-def _leaf_and_sentence(context: str) -> tuple[str, str]:
-    """"blue curve block. this is the roof | ..." -> ("blue_curve_block", "this is the roof")."""
-    name, _, sentence = split(context)[0].partition(".")
-    return name.strip().replace(" ", "_"), sentence.strip()
 
 
 def compared_roles(request: str, facts: DomainFacts) -> set[str]:
@@ -398,11 +406,9 @@ def _said_with_its_part(prediction: NodePrediction, context: str, sides: dict[st
         return prediction
     colour = next(iter(colours))
     as_part = replace(prediction, concepts={**prediction.concepts, "affordance": role})
-    if not _in_a_named_place(as_part, context, sides, facts) or \
-            facts.leaf_color.get(_leaf_and_sentence(context)[0]) == colour:
+    if not _in_a_named_place(as_part, context, sides, facts) or _has_colour(context, colour, facts):
         return prediction
-    return replace(prediction, changed=True, concepts={**prediction.concepts, "color": colour, "affordance": role,
-                                                       "shape": None})
+    return _changed_to(prediction, colour, role)
 
 
 def _in_a_named_place(prediction: NodePrediction, context: str, sides: dict[str, set[str | None]],

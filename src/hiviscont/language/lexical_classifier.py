@@ -16,7 +16,7 @@ from dataclasses import dataclass
 from hiviscont.language.description import NEGATORS
 from hiviscont.language.grounding import colour_the_rest, compared_roles, node_role, resolve_relative
 from hiviscont.language.mentions import Mention, lexicon
-from hiviscont.language.node_context import read_place, split
+from hiviscont.language.node_context import read_leaf_and_sentence, read_place
 from hiviscont.language.vocabulary import DomainFacts, tokenize
 from hiviscont.tasks.goals import NodePrediction
 
@@ -82,6 +82,7 @@ class LexicalNodeClassifier:
 
     def constraints(self, request: str) -> list[tuple[Selector, Requirement]]:
         out: list[tuple[Selector, Requirement]] = []
+        compared = compared_roles(request, self.facts)
         for raw in CLAUSE_SPLIT.split(request.lower()):
             clause = " ".join(tokenize(raw))
             if not clause:
@@ -101,7 +102,6 @@ class LexicalNodeClassifier:
                     break
             else:
                 mentions = self._mentions(clause)
-                compared = compared_roles(request, self.facts)
                 roles = [m.concept for m in mentions if m.kind == "affordance" and m.concept not in compared]
                 requirement = self._requirement(mentions)
                 if roles and (requirement.color or requirement.shape):
@@ -115,9 +115,8 @@ class LexicalNodeClassifier:
     def _node(self, context: str) -> tuple[str | None, str | None, set[str]]:
         """(leaf, role, words) of a node context "leaf words. sentence | place | structure": the
         words are the sentence's and the node's place (its side in its row)."""
-        head, _ = split(context)
-        name, _, sentence = head.partition(". ")
-        leaf = name.replace(" ", "_") if name.replace(" ", "_") in self.facts.leaves else None
+        name, sentence = read_leaf_and_sentence(context)
+        leaf = name if name in self.facts.leaves else None
         role = node_role(context, self.facts)
         place = read_place(context)
         return leaf, role, set(tokenize(sentence)) | ({place.row, place.side} if place else set())

@@ -121,6 +121,12 @@ def split(context: str) -> tuple[str, str]:
     return head, structure
 
 
+def read_leaf_and_sentence(context: str) -> tuple[str, str]:
+    """"blue curve block. this is the roof | ..." -> ("blue_curve_block", "this is the roof")."""
+    name, _, sentence = split(context)[0].partition(".")
+    return name.strip().replace(" ", "_"), sentence.strip()
+
+
 def read_place(context: str) -> NodePlace | None:
     """The node's place written in a context, None when the context has no structure part."""
     _, structure = split(context)

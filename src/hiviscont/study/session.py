@@ -486,7 +486,7 @@ def close_inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCE
     if depth > usable_y:
         raise ValueError(f"{session.id}: {len(sizes)} inventory objects do not fit in the pick area "
                          f"{sx:.2f} x {sy:.2f} m in touching rows {INVENTORY_MIN_GAP_M} m apart")
-    items: list[InventoryItem | None] = [None] * len(sizes)
+    items: dict[int, InventoryItem] = {}  # by inventory index
     y = cy - depth / 2
     for row, width in zip(rows, widths):
         y += width / 2
@@ -499,7 +499,7 @@ def close_inventory_layout(session: Session, workcell: Workcell = DEFAULT_WORKCE
                                          x=x, y=y, z=height / 2, yaw=0.0)
             x += length / 2
         y += width / 2 + INVENTORY_MIN_GAP_M
-    return [item for item in items if item is not None]
+    return [items[index] for index in range(len(sizes))]
 
 
 def teach_spawn_pose(session: Session, workcell: Workcell = DEFAULT_WORKCELL) -> SpawnPose:
