@@ -122,7 +122,9 @@ stop_all() {
   for i in "${!pids[@]}"; do
     pid="${pids[$i]}"
     if kill -0 "$pid" 2>/dev/null; then
-      echo "[run_nodes] ${names[$i]} (pid $pid) did not stop within ${STOP_TIMEOUT_S} s: killing it" >&2
+      echo "[run_nodes] ${names[$i]} (pid $pid) did not stop within ${STOP_TIMEOUT_S} s: its threads' stacks, then killing it" >&2
+      pkill -USR1 -P "$pid" 2>/dev/null || true  # hiviscont.process_exit: the node prints its stacks
+      sleep 0.5
       pkill -KILL -P "$pid" 2>/dev/null || true  # the node itself, a child of `ros2 run`
       kill -KILL "$pid" 2>/dev/null || true
     fi

@@ -34,6 +34,8 @@ class NodeProcess:
             try:
                 self.process.wait(timeout=timeout)
             except subprocess.TimeoutExpired:
+                os.killpg(self.process.pid, signal.SIGUSR1)  # hiviscont.process_exit: stacks into the log
+                time.sleep(0.5)
                 os.killpg(self.process.pid, signal.SIGKILL)
                 self.process.wait(timeout=5.0)
         return self.process.returncode

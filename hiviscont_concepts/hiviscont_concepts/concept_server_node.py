@@ -31,6 +31,7 @@ from hiviscont.concepts.names import plausible_footprint
 from hiviscont.concepts.program import Program
 from hiviscont.concepts.service import (ConceptService, QueryError, TeachError, crops_to_six_channel,
                                         select_single_object)
+from hiviscont.process_exit import exit_within_after_stop
 
 DEFAULT_CAMERA = "pick_camera"
 
@@ -220,6 +221,7 @@ class ConceptServerNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
+    exit_within_after_stop("concept_server", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = ConceptServerNode()

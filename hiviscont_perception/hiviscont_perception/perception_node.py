@@ -25,6 +25,7 @@ from sensor_msgs.msg import CameraInfo, Image, RegionOfInterest
 
 from hiviscont.perception.segmenter import (ObjectDetection, SegmentationError, SegmenterConfig, TableSegmenter,
                                             make_segmenter)
+from hiviscont.process_exit import exit_within_after_stop
 from hiviscont_perception.image_conversion import (ImageFormatError, colour_from_msg, depth_from_msg,
                                                    image_msg, intrinsics_from_msg, pose_from_msg)
 
@@ -193,6 +194,7 @@ def main(args=None) -> None:
     # Frames are small and the machine's cores are shared: OpenCV's thread pool costs more than it gains.
     cv2.setNumThreads(1)
     rclpy.init(args=args)
+    exit_within_after_stop("perception", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = PerceptionNode()

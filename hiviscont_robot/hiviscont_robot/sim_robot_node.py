@@ -44,6 +44,7 @@ from scipy.spatial.transform import Rotation
 from sensor_msgs.msg import CameraInfo, Image, JointState
 from std_srvs.srv import Trigger
 
+from hiviscont.process_exit import exit_within_after_stop
 from hiviscont.robot.controller import ArmController, RealTimePacer
 from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, PickPlaceRequest, PickPlaceSkill
 from hiviscont.robot.sensing import depth_occupancy, simulated_cameras
@@ -523,6 +524,7 @@ class SimRobotNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
+    exit_within_after_stop("sim_robot", stopped=lambda: not rclpy.ok())
     node = SimRobotNode()
     executor = MultiThreadedExecutor(num_threads=6)
     executor.add_node(node)

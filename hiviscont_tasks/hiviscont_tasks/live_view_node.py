@@ -25,6 +25,7 @@ from sensor_msgs.msg import Image
 from hiviscont.tasks.live_view import (BASE_FRAME, BUILD_STATUS_SCHEMA, QUESTION_SCHEMA, InvalidInput, RateLimiter,
                                        build_status_dict, graph_boxes, question_dict, raw_image, scene_update,
                                        stamp_ns)
+from hiviscont.process_exit import exit_within_after_stop
 
 WARN_THROTTLE_S = 5.0
 # how often subscriptions that arrived since the last tick get the latest graphs and status
@@ -165,6 +166,7 @@ class LiveViewNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
+    exit_within_after_stop("live_view", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = LiveViewNode()

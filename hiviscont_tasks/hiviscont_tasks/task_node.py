@@ -41,6 +41,7 @@ from std_srvs.srv import Trigger
 from hiviscont.language.requests import demonstration_command, is_intelligible_request
 from hiviscont.language.vocabulary import DomainFacts
 from hiviscont.language.commands import default_classifier_dir
+from hiviscont.process_exit import exit_within_after_stop
 from hiviscont.tasks.demonstration import TaskDetection, record_step
 from hiviscont.tasks.dialogue import correction_kind
 from hiviscont.tasks.goals import choose_object, infer_goal_graph, node_need, unknown_leaf_message
@@ -713,6 +714,7 @@ class TaskNode(RepairsMixin, Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
+    exit_within_after_stop("task_node", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = TaskNode()

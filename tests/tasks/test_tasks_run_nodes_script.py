@@ -1,6 +1,6 @@
 """scripts/run_nodes.sh as a person uses it: started in the background, a node killed with -9 is
 restarted by --respawn (and reported on /rosout) and leaves no node behind, and SIGINT to the script stops every node
-cleanly, without the SIGKILL fallback."""
+cleanly, without the SIGKILL fallback (a node whose shutdown stalls ends itself, hiviscont.process_exit)."""
 
 from __future__ import annotations
 
@@ -9,6 +9,7 @@ import re
 import signal
 import subprocess
 import time
+import warnings
 from pathlib import Path
 
 import pytest
@@ -57,6 +58,8 @@ def test_run_nodes_respawns_a_killed_node_and_stops_cleanly(ros_context, ros_exe
         script.wait(timeout=20.0)
         assert time.monotonic() - started < 12.0
         assert "[run_nodes] stopped" in output() and "killing it" not in output(), output()
+        if "shutdown did not finish" in output():  # hiviscont.process_exit ended a stalled shutdown
+            warnings.warn(f"a node's shutdown stalled and was ended by its deadline:\n{output()}", stacklevel=1)
     finally:
         if script.poll() is None:
             os.killpg(script.pid, signal.SIGKILL)
