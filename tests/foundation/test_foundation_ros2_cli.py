@@ -7,6 +7,7 @@ from __future__ import annotations
 import os
 import signal
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -97,6 +98,30 @@ def test_run_delivers_sigint_to_the_executable(tmp_path):
             os.killpg(process.pid, signal.SIGKILL)
             process.wait()
 
+
+
+def test_run_kills_an_executable_that_ignores_the_forwarded_sigterm(tmp_path):
+    """SIGTERM to `ros2 run` is passed on; an executable still running at the deadline is killed."""
+    script = tmp_path / "ignores_sigterm"
+    script.write_text("#!/bin/sh\ntrap '' TERM\necho ready\nwhile true; do sleep 0.05; done\n")
+    script.chmod(0o755)
+    runner = ("import sys; from pathlib import Path; from hiviscont_ros2.run import run_executable; "
+              f"sys.exit(run_executable(Path({str(script)!r}), [], stop_deadline_s=1.0))")
+    process = subprocess.Popen([sys.executable, "-c", runner], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True, start_new_session=True)
+    try:
+        assert process.stdout.readline().strip() == "ready"
+        started = time.monotonic()
+        process.send_signal(signal.SIGTERM)
+        out, err = process.communicate(timeout=20)
+        assert time.monotonic() - started < 5.0
+        # the child's status as sys.exit passes it on: killed by SIGKILL, or by the SIGUSR1 before it
+        assert process.returncode in (256 - signal.SIGKILL, 256 - signal.SIGUSR1)
+        assert "ignores_sigterm did not stop within 1 s of SIGTERM" in err
+    finally:
+        if process.poll() is None:
+            os.killpg(process.pid, signal.SIGKILL)
+            process.wait()
 
 # --- ros2 interface show ------------------------------------------------------------------------------
 

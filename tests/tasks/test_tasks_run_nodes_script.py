@@ -58,7 +58,8 @@ def test_run_nodes_respawns_a_killed_node_and_stops_cleanly(ros_context, ros_exe
         script.wait(timeout=20.0)
         assert time.monotonic() - started < 12.0
         assert "[run_nodes] stopped" in output() and "killing it" not in output(), output()
-        if "shutdown did not finish" in output():  # hiviscont.process_exit ended a stalled shutdown
+        # a stalled shutdown ended by the node's own deadline (hiviscont.process_exit) or by ros2 run's
+        if "shutdown did not finish" in output() or "s of SIGTERM" in output():
             warnings.warn(f"a node's shutdown stalled and was ended by its deadline:\n{output()}", stacklevel=1)
     finally:
         if script.poll() is None:

@@ -39,18 +39,25 @@ def find_executable(package: str, executable: str) -> Path:
 
 
 RUN_MESSAGE_PREFIX = "[ros2run]:"
+# a node's own deadline after it stops is 5 s (hiviscont.process_exit); this one ends what that misses
+STOP_DEADLINE_S = 8.0
 
 
-def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> int:
+def run_executable(path: Path, argv: list[str], prefix: str | None = None,
+                   stop_deadline_s: float = STOP_DEADLINE_S) -> int:
     """Run the executable as a child, as ros2cli does, and return its exit status; a failure is
     reported as `[ros2run]: Process exited with failure N` (or the signal's name when killed).
     SIGINT to the process group reaches the child directly; SIGTERM to this process is passed on
-    (ros2cli does not, which leaves the node running when only `ros2 run` is terminated), and the
-    child gets SIGTERM when this process dies, even by SIGKILL, so no node outlives its `ros2 run`."""
+    (ros2cli does not, which leaves the node running when only `ros2 run` is terminated), and a
+    child still running `stop_deadline_s` later is asked for its threads' stacks (SIGUSR1, see
+    hiviscont.process_exit) and killed, as launch ends a process that ignores SIGTERM. The child
+    gets SIGTERM when this process dies, even by SIGKILL, so no node outlives its `ros2 run`."""
     import shlex
     import signal
     import subprocess
     import sys
+    import threading
+    import time
 
     command = [*(shlex.split(prefix) if prefix else []), str(path), *argv]
     sys.stdout.flush()
@@ -60,9 +67,23 @@ def run_executable(path: Path, argv: list[str], prefix: str | None = None) -> in
     except OSError as exc:
         raise RunError(f"Failed to run '{command[0]}': {exc.strerror}") from None
 
+    def end_if_running() -> None:
+        if process.poll() is None:
+            print(RUN_MESSAGE_PREFIX, f"{path.name} did not stop within {stop_deadline_s:g} s of SIGTERM: "
+                  "its threads' stacks, then SIGKILL", file=sys.stderr, flush=True)
+            process.send_signal(signal.SIGUSR1)
+            time.sleep(0.5)
+            process.kill()
+
+    deadline: list[threading.Timer] = []
+
     def forward(signum, _frame) -> None:
         if process.poll() is None:
             process.send_signal(signum)
+            if not deadline:
+                deadline.append(threading.Timer(stop_deadline_s, end_if_running))
+                deadline[0].daemon = True
+                deadline[0].start()
 
     signal.signal(signal.SIGTERM, forward)
     # the child shares the terminal's process group and gets Ctrl-C itself: just wait for it
