@@ -19,6 +19,10 @@ class ServiceCallError(RuntimeError):
     """The service was unavailable, did not answer in time, left the graph, raised, or failed."""
 
 
+class ServiceTimeout(ServiceCallError):
+    """The service stayed in the graph but gave no answer in time."""
+
+
 def call_service(client, request, timeout_s: float, wait_for_service_s: float = 5.0):
     """The response of `client` to `request`, or ServiceCallError with a reason a person can act on."""
     if not client.wait_for_service(timeout_sec=min(timeout_s, wait_for_service_s)):
@@ -32,7 +36,7 @@ def call_service(client, request, timeout_s: float, wait_for_service_s: float = 
         now = time.monotonic()
         if now >= deadline:
             client.remove_pending_request(future)
-            raise ServiceCallError(f"service {client.srv_name} did not answer within {timeout_s:.0f} s")
+            raise ServiceTimeout(f"service {client.srv_name} did not answer within {timeout_s:.0f} s")
         if client.service_is_ready():
             missing_since = None
         elif missing_since is None:

@@ -19,9 +19,12 @@ from collections.abc import Sequence
 from hiviscont.study.runner import TERMINAL_BUILD_STATES, BuildOutcome, GraphError
 from hiviscont.study.scoring import PlacedObject
 from hiviscont.study.session import InventoryItem, SpawnPose
-from hiviscont_tasks.service_calls import ServiceCallError, call_service
+from hiviscont_tasks.service_calls import ServiceCallError, ServiceTimeout, call_service
 
 SERVICE_CALL_TIMEOUT_S = 30.0
+# calls that do the same when sent twice, and how long each try waits for its answer
+IDEMPOTENT_SERVICES = frozenset({"/sim/reset", "/sim/remove_objects", "/sim/ground_truth", "/concepts/list"})
+IDEMPOTENT_ATTEMPT_S = 10.0
 CAMERAS = ("pick_camera", "task_camera")
 PHOTO_CAMERAS = ("task_camera",)  # what camera_image can give: the built structure for the figures
 FRESH_FRAMES = 2
@@ -234,10 +237,20 @@ class RosStudyGraph:
         self._rclpy.try_shutdown(context=self._context)
 
     def _call(self, service: str, request, timeout_s: float = SERVICE_CALL_TIMEOUT_S):
-        try:
-            response = call_service(self._clients[service], request, timeout_s, wait_for_service_s=10.0)
-        except ServiceCallError as error:
-            raise GraphError(str(error)) from error
+        deadline = time.monotonic() + timeout_s
+        while True:
+            remaining = deadline - time.monotonic()
+            # a request sent while the server's endpoints are still being matched can be lost: a
+            # call that may run twice is sent again rather than waited on for the whole timeout
+            attempt_s = min(remaining, IDEMPOTENT_ATTEMPT_S) if service in IDEMPOTENT_SERVICES else remaining
+            try:
+                response = call_service(self._clients[service], request, max(0.1, attempt_s), wait_for_service_s=10.0)
+                break
+            except ServiceTimeout as error:
+                if deadline - time.monotonic() <= 0.1:
+                    raise GraphError(f"service {service} did not answer within {timeout_s:.0f} s") from error
+            except ServiceCallError as error:
+                raise GraphError(str(error)) from error
         if hasattr(response, "success") and not response.success:
             raise GraphError(f"{service} refused: {response.message}")
         return response

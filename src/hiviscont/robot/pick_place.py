@@ -4,9 +4,10 @@ The skill knows the object only as perceived (centre, yaw and footprint, from a 
 arm only through its joint states. Sequence: check the place footprint is free (depth), approach
 above the object, descend on a straight line, close until the fingers stop, verify from the
 finger opening (they stopped on something, and still hold it after a short lift), lift, transport,
-place at the requested position and yaw, release, retreat, go home. On a failed grasp the object
-is re-perceived through the `perceive` hook and the grasp retried, up to max_attempts. The placed
-pose reported is where the hand put the object (forward kinematics of the measured joints).
+place at the requested position and yaw, release (ease off, settle, open), retreat, go home. On
+a failed grasp the object is re-perceived through the `perceive` hook and the grasp retried, up to
+max_attempts. The placed pose reported is where the hand put the object (forward kinematics of the
+measured joints).
 
 Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
 perception_failed, invalid, cancelled.
@@ -78,6 +79,10 @@ class SkillConfig:
     lift_check_height: float = 0.03
     transport_height: float = 0.12  # TCP clearance above the table while transporting
     release_drop: float = 0.001  # place the object this far above its target before releasing
+    # Release in two steps: ease the fingers this far off the object and let it settle, then open.
+    # Opening at once from the squeeze pushes a figurine sideways (1-4 mm on development trials).
+    release_ease_m: float = 0.001
+    release_settle_s: float = 0.15
     reach_radius: float = 0.80  # distance from the shoulder (0, 0, 0.333) the hand can reach
     clear_view_before_perceive: bool = True  # go home first, so the arm does not hide the object
     # Open each finger only this far beyond the object's side, not fully: fully open (40 mm per
@@ -351,6 +356,9 @@ class PickPlaceSkill:
                                 wrap_angle(math.atan2(hand[1, 0], hand[0, 0]) - delta), estimate.size)
         # Release no wider than the grasp opened: the structure's next piece is an inch away.
         self._phase("releasing", 0)
+        eased = min(grasp["opening"], self.sim.gripper_opening() + cfg.release_ease_m)
+        ctrl.actuate_gripper(eased)
+        ctrl.hold(cfg.release_settle_s)
         ctrl.actuate_gripper(grasp["opening"])
         ctrl.move_line(pose_matrix((px, py, carry_z), rotation), gripper=grasp["opening"], converge=False)
         self._go_home()
