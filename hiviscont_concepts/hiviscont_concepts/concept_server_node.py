@@ -221,12 +221,13 @@ class ConceptServerNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
-    exit_within_after_stop("concept_server", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = ConceptServerNode()
         executor = MultiThreadedExecutor(num_threads=4)
         executor.add_node(node)
+        # rclpy can miss waking the executor on SIGTERM: the watchdog wakes it, and ends a stalled exit
+        exit_within_after_stop("concept_server", stopped=lambda: not rclpy.ok(), wake=executor.wake)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

@@ -194,12 +194,13 @@ def main(args=None) -> None:
     # Frames are small and the machine's cores are shared: OpenCV's thread pool costs more than it gains.
     cv2.setNumThreads(1)
     rclpy.init(args=args)
-    exit_within_after_stop("perception", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = PerceptionNode()
         executor = MultiThreadedExecutor(num_threads=3)
         executor.add_node(node)
+        # rclpy can miss waking the executor on SIGTERM: the watchdog wakes it, and ends a stalled exit
+        exit_within_after_stop("perception", stopped=lambda: not rclpy.ok(), wake=executor.wake)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

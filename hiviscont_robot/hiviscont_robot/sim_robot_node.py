@@ -524,10 +524,11 @@ class SimRobotNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
-    exit_within_after_stop("sim_robot", stopped=lambda: not rclpy.ok())
     node = SimRobotNode()
     executor = MultiThreadedExecutor(num_threads=6)
     executor.add_node(node)
+    # rclpy can miss waking the executor on SIGTERM: the watchdog wakes it, and ends a stalled exit
+    exit_within_after_stop("sim_robot", stopped=lambda: not rclpy.ok(), wake=executor.wake)
     try:
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):

@@ -166,12 +166,13 @@ class LiveViewNode(Node):
 
 def main(args=None) -> None:
     rclpy.init(args=args)
-    exit_within_after_stop("live_view", stopped=lambda: not rclpy.ok())
     node = None
     try:
         node = LiveViewNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        # rclpy can miss waking the executor on SIGTERM: the watchdog wakes it, and ends a stalled exit
+        exit_within_after_stop("live_view", stopped=lambda: not rclpy.ok(), wake=executor.wake)
         executor.spin()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass

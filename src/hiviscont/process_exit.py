@@ -24,9 +24,10 @@ FINALISATION_MARGIN_S = 2.0
 
 
 def exit_within_after_stop(name: str, stopped: Callable[[], bool], grace_s: float = 5.0,
-                           poll_s: float = 0.1) -> threading.Thread:
-    """Watch `stopped()` from a daemon thread; `grace_s` after it first returns true, if the process
-    is still running, print its threads' stacks to stderr and exit with status 1."""
+                           poll_s: float = 0.1, wake: Callable[[], None] | None = None) -> threading.Thread:
+    """Watch `stopped()` from a daemon thread; when it first returns true, call `wake()` (an
+    executor's wake: a wait that missed the stop returns and sees it), and `grace_s` later, if the
+    process is still running, print its threads' stacks to stderr and exit with status 1."""
     if grace_s <= 0 or poll_s <= 0:
         raise ValueError("grace_s and poll_s must be positive")
     faulthandler.register(STACK_DUMP_SIGNAL, file=sys.stderr, all_threads=True)
@@ -40,6 +41,11 @@ def exit_within_after_stop(name: str, stopped: Callable[[], bool], grace_s: floa
     def watch() -> None:
         while not has_stopped():
             time.sleep(poll_s)
+        if wake is not None:
+            try:
+                wake()
+            except Exception:  # noqa: BLE001 - an executor already torn down needs no waking
+                pass
         faulthandler.dump_traceback_later(grace_s + FINALISATION_MARGIN_S, exit=True, file=sys.stderr)
         time.sleep(grace_s)
         print(f"[{name}] shutdown did not finish within {grace_s:g} s; the stacks of its threads follow, "

@@ -71,3 +71,20 @@ def test_the_deadline_must_be_positive():
 
     with pytest.raises(ValueError):
         exit_within_after_stop("bad", stopped=lambda: True, grace_s=0.0)
+
+
+def test_the_stop_wakes_a_waiting_executor_once():
+    # in a process of its own: the watchdog would end the test process at its deadline
+    script = textwrap.dedent("""
+        import threading, time
+        from hiviscont.process_exit import exit_within_after_stop
+
+        stop, woken = threading.Event(), []
+        exit_within_after_stop("wakes", stopped=stop.is_set, grace_s=30.0, poll_s=0.01,
+                               wake=lambda: woken.append(1))
+        stop.set()
+        time.sleep(0.5)
+        print("woken", len(woken), flush=True)
+    """)
+    result = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, timeout=30)
+    assert result.returncode == 0 and result.stdout.strip() == "woken 1", result.stderr
