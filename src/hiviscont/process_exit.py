@@ -1,6 +1,7 @@
 """A bounded exit for long-running processes (the graph's nodes).
 
-Once a process has been asked to stop, it gets `grace_s` to finish its shutdown; a shutdown that
+When the process's middleware has stopped, its executor is woken (a wait that missed the stop
+returns into the normal shutdown), and the process gets `grace_s` to finish; a shutdown that
 stalls (a callback that never returns, a middleware thread that never joins) would otherwise leave
 a process that holds its services in the graph without serving them. On the deadline every
 thread's stack goes to stderr, so the stall can be found, and the process exits with status 1.

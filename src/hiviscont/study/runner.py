@@ -586,6 +586,9 @@ LIVE_NODES = (NodeSpec("hiviscont_perception", "perception", {"max_stamp_skew_s"
 
 RECORDER = NodeSpec("hiviscont_tasks", "bag_record")
 RECORDER_READY_S = 30.0
+# The recorder writes every camera frame and can lag behind the graph on a loaded machine: the
+# session's last messages may still be on their way to it when the session ends.
+RECORDER_DRAIN_S = 2.0
 
 
 def session_recorder(processes: GraphProcesses, record_dir: Path,
@@ -604,6 +607,7 @@ def session_recorder(processes: GraphProcesses, record_dir: Path,
             wait_until_recording(RECORDER_READY_S)
             yield path
         finally:
+            time.sleep(RECORDER_DRAIN_S)
             processes.stop(RECORDER.executable)  # SIGINT: the recorder finishes the file
 
     return recording
