@@ -75,15 +75,14 @@ def run_executable(path: Path, argv: list[str], prefix: str | None = None,
             time.sleep(0.5)
             process.kill()
 
-    deadline: list[threading.Timer] = []
+    deadline = threading.Timer(stop_deadline_s, end_if_running)
+    deadline.daemon = True
 
     def forward(signum, _frame) -> None:
         if process.poll() is None:
             process.send_signal(signum)
-            if not deadline:
-                deadline.append(threading.Timer(stop_deadline_s, end_if_running))
-                deadline[0].daemon = True
-                deadline[0].start()
+            if deadline.ident is None:  # the first SIGTERM starts the deadline
+                deadline.start()
 
     signal.signal(signal.SIGTERM, forward)
     # the child shares the terminal's process group and gets Ctrl-C itself: just wait for it
