@@ -47,7 +47,7 @@ from std_srvs.srv import Trigger
 from hiviscont.process_exit import exit_within_after_stop
 from hiviscont.robot.controller import ArmController, RealTimePacer
 from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, PickPlaceRequest, PickPlaceSkill
-from hiviscont.robot.sensing import depth_occupancy, simulated_cameras
+from hiviscont.robot.sensing import camera_looking_down_at, depth_occupancy, simulated_cameras
 from hiviscont.robot.simulation import (GRIPPER_OPEN, CameraIntrinsics, ObjectPose, SimConfig, Simulation,
                                         SimulationError, SpawnRequest, quat_to_yaw)
 from hiviscont.robot.world import WorldConfig
@@ -133,9 +133,12 @@ class SimRobotNode(Node):
         if sensors not in ("clean", "realistic"):
             raise ValueError(f"sensors must be clean or realistic, not {sensors!r}")
         self._draw_sensors(seed=0)
+        self._camera_poses = {name: self.sim.camera_pose(name) for name in self.sim.camera_names}
+        self._camera_intrinsics = {name: self.sim.camera_intrinsics(name) for name in self.sim.camera_names}
         self.skill = PickPlaceSkill(self.sim, self.controller, perceive=self._perceive_with_service,
                                     occupancy=depth_occupancy(simulated_cameras(self.sim, self.sensors.get),
-                                                              self.sim.camera_names))
+                                                              self.sim.camera_names),
+                                    locate_placed=self._locate_placed)
         self._motion = threading.Lock()  # held while the arm moves (pick-place, home)
         self._camera_for_perception = "pick_camera"
         self._view_requested = threading.Event()
@@ -273,9 +276,20 @@ class SimRobotNode(Node):
         return message
 
     # ---------------------------------------------------------------- perception for retries
-    def _perceive_with_service(self, estimate: ObjectEstimate) -> ObjectEstimate | None:
+    def _locate_placed(self, target: ObjectEstimate) -> ObjectEstimate | None:
+        """The placed object through /perception/segment, in the camera that sees its target most
+        squarely: the detection within 3 cm of the target."""
+        camera = camera_looking_down_at(target.position, self._camera_poses, self._camera_intrinsics)
+        if camera is None:
+            raise PerceptionUnavailable(f"no camera sees ({target.position[0]:.3f}, {target.position[1]:.3f})")
+        return self._perceive_with_service(target, camera, radius=0.03)
+
+    def _perceive_with_service(self, estimate: ObjectEstimate, camera: str | None = None,
+                               radius: float = 0.08) -> ObjectEstimate | None:
         """Look again through /perception/segment, at a view taken after the arm stopped: the
-        detection nearest the old estimate. Raises PerceptionUnavailable when perception cannot answer."""
+        detection nearest the old estimate within radius. Raises PerceptionUnavailable when
+        perception cannot answer."""
+        camera = camera or self._camera_for_perception
         timeout = float(self.get_parameter("perception_timeout_s").value)
         if not self._segment_client.wait_for_service(timeout_sec=min(2.0, timeout)):
             raise PerceptionUnavailable("/perception/segment is not available")
@@ -283,7 +297,7 @@ class SimRobotNode(Node):
         fresh_after = self.get_clock().now()
         deadline = time.monotonic() + timeout
         while True:
-            future = self._segment_client.call_async(SegmentView.Request(camera=self._camera_for_perception))
+            future = self._segment_client.call_async(SegmentView.Request(camera=camera))
             while not future.done() and time.monotonic() < deadline:
                 time.sleep(0.02)
             response = future.result() if future.done() else None
@@ -294,11 +308,11 @@ class SimRobotNode(Node):
             if rclpy.time.Time.from_msg(response.header.stamp) >= fresh_after:
                 break
             if time.monotonic() >= deadline:
-                raise PerceptionUnavailable(f"no view of {self._camera_for_perception} newer than the last "
+                raise PerceptionUnavailable(f"no view of {camera} newer than the last "
                                             f"motion within {timeout:.0f} s")
             self._view_requested.set()
             time.sleep(0.05)
-        best, best_distance = None, 0.08
+        best, best_distance = None, radius
         for detection in response.detections:
             c = detection.centroid
             distance = math.dist((c.x, c.y), estimate.position[:2])

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import cv2
 import numpy as np
 import pytest
@@ -226,3 +228,18 @@ def test_a_square_footprint_below_the_box_fill_keeps_its_rectangle_heading():
     error = abs(((found - yaw) * 4 + math.pi) % (2 * math.pi) - math.pi) / 4
     assert math.degrees(error) < 3.0
     assert np.hypot(*(centre - [0.4, -0.2])) < 0.001 and abs(length - width) < 0.004
+
+
+def test_a_flat_part_lower_than_the_seed_height_joins_its_object():
+    # a 40 mm body with a 12 mm flipper 2 mm tall at one end (below the 4 mm seed height): one
+    # object 52 mm long, whose centre lies 6 mm towards the flipper
+    cam = intrinsics()
+    for pose, (x, y) in ((task_camera_pose(), (0.44, 0.21)), (pick_camera_pose(), (0.47, -0.24))):
+        body = Box((x, y), (0.04, 0.02, 0.02), 0.0, (120, 110, 100))
+        flipper = Box((x - 0.026, y), (0.012, 0.016, 0.002), 0.0, (70, 60, 60))
+        rgb, depth, _ = render([body, flipper], pose, cam)
+        (found,) = TableSegmenter().segment(rgb, depth, cam, pose)
+        assert abs(found.footprint.length - 0.052) < 0.002, found.footprint
+        assert math.dist(found.centroid_base[:2], (x - 0.006, y)) < 0.0015, found.centroid_base
+        (body_only,) = TableSegmenter(SegmenterConfig(low_part_reach_px=0)).segment(rgb, depth, cam, pose)
+        assert abs(body_only.footprint.length - 0.04) < 0.002

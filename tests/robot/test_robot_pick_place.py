@@ -15,7 +15,7 @@ from hiviscont.robot.pick_place import ObjectEstimate, PerceptionUnavailable, Pi
 from hiviscont.robot.simulation import Simulation, SpawnRequest
 
 TRUTH_READS = ("ground_truth", "object_pose", "object_size", "objects_touching_fingers", "object_type",
-               "object_names", "render_instance_masks")
+               "object_names", "render_instance_masks", "object_box_centre")
 
 
 @pytest.fixture(scope="module")
@@ -100,6 +100,33 @@ def test_block_moved_after_perception_is_found_again_and_picked(bench):
     assert result.attempts == 2
     assert "attempt 1" in result.attempt_log[0] and "nothing" in result.attempt_log[0]
     assert math.dist(sim.object_pose("moved").position, (0.42, 0.20, 0.015)) < 0.005
+
+
+def test_an_object_pushed_off_its_target_is_seen_there_and_put_down_again(bench):
+    sim = bench.sim
+    fresh_scene(bench, SpawnRequest("pushed", "red_short_rectangular_block", (0.47, -0.25, 0.0), 0.4))
+    estimate = perceived(bench, (0.47, -0.25))
+    locate = bench.skill.locate_placed
+    looks = []
+
+    def push_then_look(target):
+        if not looks:  # before the first look someone pushes the placed block 6 mm
+            pose = sim.object_pose("pushed")
+            sim.set_object_pose("pushed", (pose.position[0] + 0.006, pose.position[1], pose.position[2]), pose.yaw)
+            sim.step(0.1)
+        looks.append(target)
+        return locate(target)
+
+    bench.skill.locate_placed = push_then_look
+    try:
+        result = bench.skill.run(PickPlaceRequest(estimate, (0.45, 0.21, estimate.size[2] / 2), 0.0))
+    finally:
+        bench.skill.locate_placed = locate
+    assert result.success and result.place_corrections == 1, result
+    assert len(looks) == 2 and result.attempt_log[-1] == "correction 1: ok"
+    assert "after 1 correction" in result.message
+    assert math.dist(sim.object_pose("pushed").position[:2], (0.45, 0.21)) < 0.002
+    assert math.dist(result.placement_seen.position[:2], (0.45, 0.21)) <= bench.skill.config.place_tolerance_m
 
 
 def test_failure_reasons(bench):

@@ -2,9 +2,11 @@
 
 Each figurine is built from primitive geoms (ellipsoids, capsules, cylinders, boxes, spheres) in
 a design frame measured in centimetres: x forward (the head), y left, z up, the ground at z = 0.
-The builder then scales it uniformly so its largest extent is the figurine's target size
-(4-8 cm) and moves the body frame to the centre of the bounding box, the convention of
-hiviscont.domains.blocks: a figurine resting on the table at yaw psi has position (x, y, h/2).
+The builder then scales it uniformly so the design's nominal extent (each part's bounding box
+turned with it, which over-reaches for a turned ellipsoid or cylinder) is the figurine's target
+size (4-8 cm), and moves the body frame to the centre of the exact bounding box of its geoms, the
+convention of hiviscont.domains.blocks: a figurine resting on the table at yaw psi has position
+(x, y, h/2), and size_xyz is that exact box.
 
 What makes each one recognisable at camera resolution is its body plan and colours, plus a few
 marks: stacked thin rings for the zebra's and tiger's stripes, embedded spheres for leopard,
@@ -67,10 +69,33 @@ class Part:
         raise ValueError(self.kind)
 
     def aabb(self) -> tuple[np.ndarray, np.ndarray]:
+        """The box of the part's local box turned with it (an upper bound on its extent)."""
         rot = _quat_to_mat(self.quat)
         half = np.abs(rot) @ self.local_half_extent()
         centre = np.array(self.pos)
         return centre - half, centre + half
+
+    def exact_aabb(self) -> tuple[np.ndarray, np.ndarray]:
+        """The tight axis-aligned box of the geom itself."""
+        rot, s, centre = _quat_to_mat(self.quat), self.size, np.array(self.pos)
+        half = geom_half_extents(self.kind, s, rot)
+        return centre - half, centre + half
+
+
+def geom_half_extents(kind: str, size, rot: np.ndarray) -> np.ndarray:
+    """Half extents along the frame's axes of a MuJoCo primitive turned by rot (size as in MJCF)."""
+    axis = rot[:, 2]
+    if kind == "sphere":
+        return np.full(3, float(size[0]))
+    if kind == "box":
+        return np.abs(rot) @ np.asarray(size[:3], float)
+    if kind == "ellipsoid":
+        return np.sqrt((rot * np.asarray(size[:3], float)) ** 2 @ np.ones(3))
+    if kind == "capsule":
+        return np.abs(axis) * size[1] + size[0]
+    if kind == "cylinder":
+        return np.abs(axis) * size[1] + size[0] * np.sqrt(np.clip(1.0 - axis ** 2, 0.0, 1.0))
+    raise ValueError(kind)
 
 
 def _quat_to_mat(q: tuple[float, float, float, float]) -> np.ndarray:
@@ -460,7 +485,8 @@ def _dolphin(f: Figure) -> None:
     f.capsule((2.8, 0, 0.85), (3.9, 0, 0.7), 0.25, skin)  # beak
     f.box((-0.1, 0, 1.95), (0.55, 0.07, 0.65), skin, euler=(0, -35, 0))  # dorsal fin
     for side in (1, -1):
-        f.ellipsoid((1.3, side * 0.95, 0.35), (0.55, 0.55, 0.07), skin, euler=(0, 0, side * 35))
+        # pectoral fins on the ground beside the belly: the figurine stands on all three
+        f.ellipsoid((1.3, side * 0.95, 0.07), (0.55, 0.55, 0.07), skin, euler=(0, 0, side * 35))
         f.ellipsoid((-4.0, side * 0.55, 1.05), (0.38, 0.75, 0.07), skin, euler=(0, 0, side * 30))
     f.chain([(-2.6, 0, 0.95), (-3.9, 0, 1.05)], (0.35,), skin)
     f.eyes(2.5, 0.62, 1.0, 0.11)
@@ -596,7 +622,7 @@ def _blue_flora(f: Figure) -> None:
 @dataclass(frozen=True)
 class FigurineSpec:
     build: Callable[[Figure], None]
-    target_size_cm: float  # the largest bounding-box extent after scaling
+    target_size_cm: float  # the nominal (part-box) largest extent after scaling
 
 
 FIGURINES: dict[str, FigurineSpec] = {
@@ -645,6 +671,9 @@ def figurine_model(leaf: str) -> FigurineModel:
     low, high = np.min(lows, axis=0), np.max(highs, axis=0)
     low[2] = max(low[2], 0.0)  # parts sunk below the ground plane do not count (none should)
     scale = spec.target_size_cm / float(np.max(high - low)) * CM
+    lows, highs = zip(*(p.exact_aabb() for p in figure.parts))
+    low, high = np.min(lows, axis=0), np.max(highs, axis=0)
+    low[2] = max(low[2], 0.0)
     centre = (low + high) / 2
     parts = []
     for p in figure.parts:

@@ -2,8 +2,8 @@
 
 Seeded scenes of 5-12 house blocks (and, separately, zoo figurines) at least 0.025 m apart are
 spawned in the pick and task areas of the robot's Simulation and seen by both cameras at 640x480.
-Scores: mask IoU of matched objects, recall, precision, centroid error against the simulator's
-object position (the centre of the bounding box), yaw error of non-square objects (modulo 180
+Scores: mask IoU of matched objects, recall, precision, centroid error against the centre of
+the object's tight box as it lies (Simulation.object_box_centre), yaw error of non-square objects (modulo 180
 degrees) and the segmenter's wall-clock latency per frame.
 """
 
@@ -191,6 +191,8 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
                 requests.append(SpawnRequest("", placed.object_type, (placed.x, placed.y, 0.0), placed.yaw))
         sim.spawn(requests)
         truth_poses = {pose.name: pose for pose in sim.ground_truth()}
+        # where each object stands: its tight box's centre (a tilted figurine's body origin is not)
+        truth_centres = {name: sim.object_box_centre(name) for name in truth_poses}
         for camera in CAMERA_AREAS:
             rgb, depth = sim.render_rgbd(camera)
             truth_masks = sim.render_instance_masks(camera)
@@ -222,7 +224,8 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
                 for match in score.matches:
                     detection, truth = detections[match.detection], truth_poses[match.name]
                     c.ious.append(match.iou)
-                    c.centroid_errors.append(float(np.linalg.norm(detection.centroid_base - np.asarray(truth.position))))
+                    c.centroid_errors.append(float(np.linalg.norm(detection.centroid_base
+                                                                  - np.asarray(truth_centres[match.name]))))
                     if _is_elongated(sim.object_size(match.name)):
                         c.yaw_errors.append(yaw_error_deg(detection.footprint.yaw, truth.yaw))
             if example is None and camera == "pick_camera":

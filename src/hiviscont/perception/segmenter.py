@@ -15,7 +15,9 @@ cheap on a CPU:
 3. Instances are separated on a top-down occupancy grid of the table, not in the image: seen
    from an oblique camera, a tall object in front overlaps one behind it in the image, but on the
    table their footprints stay apart (study objects are at least one inch apart).
-4. Per object: mask, box, crops (the shared crop_pair), footprint from the object's points
+4. With exact depth, parts lower than the seeds (a seal's flat flippers) are reached from each
+   object's seeds through pixels a little above the plane and join it.
+5. Per object: mask, box, crops (the shared crop_pair), footprint from the object's points
    projected onto the table plane (minAreaRect when box-like, else the rectangle along the
    principal axis: figurines), height above the plane (max), and the centroid as the footprint
    centre at half height, in the base frame. Objects taller than max_object_height_m (the arm)
@@ -95,6 +97,11 @@ class SegmenterConfig:
     colour_chroma_distance: float = 0.05
     colour_brightness_ratio: float = 1.5
     rim_radius_px: int = 3                # how far from a seed the rim may reach
+    # Parts lower than the seeds (flat flippers, fins) join their object's mask and footprint down
+    # to this height, reached from its seeds within low_part_reach_px through such pixels, where
+    # depth is exact (plane noise within colour_noise_floor_m); 0 turns it off.
+    low_part_height_m: float = 0.0005
+    low_part_reach_px: int = 12
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Instances on a top-down grid of the table plane.
     grid_cell_m: float = 0.002
@@ -531,7 +538,48 @@ class TableSegmenter:
         labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb)
         if count == 0:
             return []
-        return self._describe(rgb, height, table, labels, count, np.flatnonzero(seeds), seed_ab)
+        low_index = self._low_parts(height, table, labels, seeds)
+        seed_index = np.flatnonzero(seeds)
+        if low_index.size:
+            seed_index = np.concatenate([seed_index, low_index])
+            seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
+        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
+
+    def _low_parts(self, height: np.ndarray, table: TablePlane, labels: np.ndarray, seeds: np.ndarray
+                   ) -> np.ndarray:
+        """Pixels of parts lower than the seed height (a seal's flippers, fins, hooves) reached from
+        an object's seeds through pixels above low_part_height_m: they join its label, and its
+        footprint. Labels is updated in place; returns the pixels' flat indices."""
+        config = self.config
+        min_height, _ = self._thresholds(table)
+        reach = config.low_part_reach_px
+        # only where depth is exact: with a noisy sensor a millimetre above the table is as likely
+        # a flying pixel or the noise's tail (measured: footprints grew onto the table)
+        if reach <= 0 or table.noise_m > config.colour_noise_floor_m:
+            return np.zeros(0, dtype=np.int64)
+        floor = max(config.low_part_height_m, config.noise_factor * table.noise_m)
+        rows, cols = np.nonzero(labels)
+        if rows.size == 0:
+            return np.zeros(0, dtype=np.int64)
+        r0, r1 = max(0, rows.min() - reach), min(labels.shape[0], rows.max() + reach + 1)
+        c0, c1 = max(0, cols.min() - reach), min(labels.shape[1], cols.max() + reach + 1)
+        window = height[r0:r1, c0:c1]
+        with np.errstate(invalid="ignore"):
+            allowed = (window > floor) & (window <= min_height)
+        grown = np.where(seeds[r0:r1, c0:c1], labels[r0:r1, c0:c1], 0).astype(np.uint16)
+        kernel = np.ones((3, 3), np.uint8)
+        for _ in range(reach):
+            spread = cv2.dilate(grown, kernel)
+            new = allowed & (grown == 0) & (spread > 0)
+            if not new.any():
+                break
+            grown[new] = spread[new]
+        low = allowed & (grown > 0)
+        window_labels = labels[r0:r1, c0:c1]
+        low &= (window_labels == 0) | (window_labels == grown)
+        window_labels[low] = grown[low]
+        low_rows, low_cols = np.nonzero(low)
+        return (low_rows + r0) * labels.shape[1] + (low_cols + c0)
 
     def _verify_plane(self, table: TablePlane, view: "DepthView", rgb: np.ndarray) -> TablePlane | None:
         """The plane calibrated earlier for this camera pose, if a sparse sample of this frame
@@ -581,10 +629,12 @@ class TableSegmenter:
             outside = (x < x0) | (x > x1) | (y < y0) | (y > y1)
             raised.reshape(-1)[raised_index[outside]] = False
         # Drop isolated noisy pixels (fewer than 3 seed neighbours in the 3x3 around them); an
-        # opening would also shave the thin side faces an oblique camera sees.
+        # opening would also shave the thin side faces an oblique camera sees. With exact depth
+        # two neighbours are enough: a line one pixel wide is a thin part (a fin seen edge-on).
         neighbours = cv2.boxFilter(raised.view(np.uint8), cv2.CV_8U, (3, 3), normalize=False,
                                    borderType=cv2.BORDER_CONSTANT)
-        seeds = raised & (neighbours >= 4)
+        exact = table.noise_m <= config.colour_noise_floor_m
+        seeds = raised & (neighbours >= (3 if exact else 4))
         radius = config.rim_radius_px
         near = cv2.dilate(seeds.view(np.uint8),
                           cv2.getStructuringElement(cv2.MORPH_ELLIPSE, (2 * radius + 1,) * 2))

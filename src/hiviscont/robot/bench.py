@@ -6,7 +6,8 @@ seeded order) at a random pose in the pick area, segment the pick camera's rende
 the project's segmenter and pick what it found (its centroid and footprint; the simulator is not
 asked), place it at a random task-area pose. The skill's own hooks see only camera frames. After
 the trial the simulator's ground truth scores it: distance between the placed object's centre
-and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square blocks, and none
+(the centre of its tight box as it lies, which is the body origin for an upright block but not
+for a figurine resting tilted) and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square blocks, and none
 for the round flora (a square footprint without an axis).
 """
 
@@ -27,8 +28,8 @@ from hiviscont.robot.controller import ArmController
 from hiviscont.robot.ik import pose_matrix
 from hiviscont.robot.pick_place import (PickPlaceRequest, PickPlaceSkill, is_square, tcp_down_rotation,
                                         wrap_angle)
-from hiviscont.robot.sensing import (depth_occupancy, estimate_from_footprint, segmenter_perceiver,
-                                     simulated_cameras)
+from hiviscont.robot.sensing import (camera_looking_down_at, depth_occupancy, estimate_from_footprint,
+                                     placement_locator, segmenter_perceiver, simulated_cameras)
 from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
 from hiviscont.robot.simulation import Simulation, SpawnRequest, object_size
 
@@ -56,10 +57,13 @@ class TrialResult:
     attempts: int
     position_error_m: float
     yaw_error_deg: float
+    # centres are the objects' tight-box centres as they lie (Simulation.object_box_centre)
     estimate_error_m: float  # perceived centre vs the true one, before the pick
     sim_time_s: float
     wall_time_s: float
     time_optimal_s: float
+    body_origin_error_m: float = math.inf  # the body frame's origin instead of the box centre
+    place_corrections: int = 0  # put down again after the camera saw it off its target
 
 
 def bench_object_types() -> list[str]:
@@ -104,8 +108,12 @@ class PerceptionBench:
         self.sensors: dict = {}
         self.frames = simulated_cameras(sim, self.sensors.get)
         self.segmenter = make_segmenter("table")
+        poses = {name: sim.camera_pose(name) for name in sim.camera_names}
+        intrinsics = {name: sim.camera_intrinsics(name) for name in sim.camera_names}
+        locate = placement_locator(self.frames, self.segmenter,
+                                   lambda point: camera_looking_down_at(point, poses, intrinsics))
         self.skill = PickPlaceSkill(sim, controller, segmenter_perceiver(self.frames, self.segmenter, camera),
-                                    depth_occupancy(self.frames, sim.camera_names))
+                                    depth_occupancy(self.frames, sim.camera_names), locate_placed=locate)
 
     def perceive(self, near_xy: tuple[float, float]):
         """The segmenter's detection nearest near_xy in a fresh pick-camera frame (None if none)."""
@@ -134,22 +142,23 @@ def run_trial(bench: PerceptionBench, trial: Trial) -> TrialResult:
     bench.controller.sync()
     (name,) = sim.spawn([SpawnRequest("", trial.object_type, (*trial.pick_xy, 0.0), trial.pick_yaw)])
     sim.step(0.2)
-    truth = sim.object_pose(name)  # scoring only
+    truth = sim.object_box_centre(name)  # scoring only
     estimate = bench.perceive(trial.pick_xy)
     if estimate is None:
         return TrialResult(trial, False, "perception", "the segmenter found nothing", 0, math.inf, math.inf,
                            math.inf, 0.0, 0.0, 0.0)
-    estimate_error = math.dist(estimate.position, truth.position)
+    estimate_error = math.dist(estimate.position, truth)
     target = (*trial.place_xy, estimate.size[2] / 2)
     result = bench.skill.run(PickPlaceRequest(estimate, target, trial.place_yaw))
     placed = sim.object_pose(name)  # scoring only
     true_target = (*trial.place_xy, sim.object_size(name)[2] / 2)
-    position_error = math.dist(placed.position, true_target)
+    position_error = math.dist(sim.object_box_centre(name), true_target)
     yaw_error = yaw_error_deg(placed.yaw, trial.place_yaw, sim.object_size(name), trial.object_type)
     yaw_ok = math.isnan(yaw_error) or yaw_error <= SUCCESS_YAW_DEG
     success = result.success and position_error <= SUCCESS_POSITION_M and yaw_ok
     return TrialResult(trial, success, result.failure_reason, result.message, result.attempts, position_error,
-                       yaw_error, estimate_error, result.sim_time_s, result.wall_time_s, result.time_optimal_s)
+                       yaw_error, estimate_error, result.sim_time_s, result.wall_time_s, result.time_optimal_s,
+                       math.dist(placed.position, true_target), result.place_corrections)
 
 
 def yaw_error_deg(yaw: float, target: float, size, object_type: str) -> float:
@@ -213,6 +222,8 @@ def summarise(results: list[TrialResult]) -> dict:
         "first_attempt_rate": sum(1 for r in ok if r.attempts == 1) / len(results),
         "position_error_m": _percentiles([r.position_error_m for r in placed], ("median", 50), ("p95", 95)),
         "yaw_error_deg": _percentiles([r.yaw_error_deg for r in placed], ("median", 50), ("p95", 95)),
+        "position_error_body_origin_m": _percentiles([r.body_origin_error_m for r in placed], ("median", 50),
+                                                     ("p95", 95)),
         "position_error_m_by_kind": {
             kind: _percentiles([r.position_error_m for r in placed if is_block(r.trial.object_type) == block],
                                ("median", 50), ("p95", 95))
@@ -222,6 +233,7 @@ def summarise(results: list[TrialResult]) -> dict:
                          "wall_median": float(np.median([r.wall_time_s for r in results]))},
         "cycle_time_lower_bound_s": float(np.median([r.time_optimal_s for r in timed])) if timed else None,
         "attempts_mean": float(np.mean([r.attempts for r in results])),
+        "place_correction_rate": sum(1 for r in results if r.place_corrections) / len(results),
         "success_rule": f"placed, centre within {SUCCESS_POSITION_M * 1000:.0f} mm and yaw within "
                         f"{SUCCESS_YAW_DEG:.0f} degrees of the target (mod 180, mod 90 for square blocks; "
                         "not scored for figurines with a square footprint, which have no axis)",

@@ -6,8 +6,12 @@ above the object, descend on a straight line, close until the fingers stop, veri
 finger opening (they stopped on something, and still hold it after a short lift), lift, transport,
 place at the requested position and yaw, release (ease off, settle, open), retreat, go home. On
 a failed grasp the object is re-perceived through the `perceive` hook and the grasp retried, up to
-max_attempts. The placed pose reported is where the hand put the object (forward kinematics of the
-measured joints).
+max_attempts. With a `locate_placed` hook the placement is then checked from a camera: an object
+seen off its target by more than the tolerance (pushed on release, turned in the fingers, or
+picked off-centre from an estimate the pick camera saw obliquely) is picked up where it was seen
+and put down again, up to max_place_corrections times. The placed pose reported is where the hand
+put the object (forward kinematics of the measured joints); the camera's sighting is reported
+beside it.
 
 Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
 perception_failed, invalid, cancelled.
@@ -71,6 +75,8 @@ class PickPlaceResult:
     time_optimal_s: float = 0.0  # the same waypoints at the FR3's limits, rest to rest
     grasp_opening_m: float = 0.0  # per finger, measured after closing
     attempt_log: list[str] = field(default_factory=list)
+    placement_seen: "ObjectEstimate | None" = None  # the placed object as the camera saw it last
+    place_corrections: int = 0
 
 
 @dataclass(frozen=True)
@@ -91,6 +97,11 @@ class SkillConfig:
     pregrasp_clearance: float = 0.007
     grasp_height_fraction: float = 0.25  # grip at most this fraction of the height above the centre
     tall_grasp_height_fraction: float = 0.0  # the same for objects taller than TALL_ASPECT x their width
+    # Placement check (with a locate_placed hook): seen further than this from the target, or turned
+    # further than place_tolerance_deg (objects with an axis), the object is put down again.
+    place_tolerance_m: float = 0.002
+    place_tolerance_deg: float = 5.0
+    max_place_corrections: int = 2
 
 
 # Re-perception: the object near the old estimate, None when there is none; raises
@@ -106,10 +117,21 @@ def wrap_angle(angle: float) -> float:
 
 
 SQUARE_TOLERANCE_M = 0.005  # length and width this close: the object can be gripped either way
+AXIS_ASPECT = 1.25  # length over width from which a perceived footprint's yaw is trusted
 
 
 def is_square(size: tuple[float, float, float] | None) -> bool:
     return size is not None and abs(size[0] - size[1]) <= SQUARE_TOLERANCE_M
+
+
+def placement_offset(seen: ObjectEstimate, target: ObjectEstimate) -> tuple[float, float]:
+    """Distance (m) on the table and turn (degrees, modulo the half turn a footprint allows) between a
+    placed object as seen and its target; the turn is NaN for footprints without a clear axis."""
+    distance = math.dist(seen.position[:2], target.position[:2])
+    size = seen.size or target.size
+    if size is None or max(size[0], size[1]) < AXIS_ASPECT * min(size[0], size[1]):
+        return distance, math.nan
+    return distance, math.degrees(abs(wrap_angle(2 * (seen.yaw - target.yaw))) / 2)
 
 
 def tcp_down_rotation(yaw: float) -> np.ndarray:
@@ -123,11 +145,13 @@ class PickPlaceSkill:
     joint commands and states, finger commands and opening; objects are known through the hooks."""
 
     def __init__(self, sim: Simulation, controller: ArmController, perceive: Perceive, occupancy: Occupancy,
-                 config: SkillConfig | None = None):
+                 config: SkillConfig | None = None, locate_placed: Perceive | None = None):
         self.sim = sim
         self.controller = controller
         self.perceive = perceive
         self.occupancy = occupancy
+        # the object near its target (an estimate at the target pose), from a camera that sees it
+        self.locate_placed = locate_placed
         self.config = config or SkillConfig()
         # Hook for tests: called once after the first grasp approach is planned (e.g. to move the
         # object after perception).
@@ -234,8 +258,10 @@ class PickPlaceSkill:
                                        attempt_log=attempt_log)
             if outcome == "ok":
                 placed = self._transport_and_place(request, estimate, grasp)
-                return PickPlaceResult(True, f"placed the object after {attempts} attempt(s)", "", attempts,
-                                       placed, grasp_opening_m=grasp["measured_opening"], attempt_log=attempt_log)
+                seen, corrections, note = self._check_placement(request, attempt_log)
+                return PickPlaceResult(True, f"placed the object after {attempts} attempt(s){note}", "", attempts,
+                                       placed, grasp_opening_m=grasp["measured_opening"], attempt_log=attempt_log,
+                                       placement_seen=seen, place_corrections=corrections)
             # Failed grasp: look again where the object was believed to be.
             if cfg.clear_view_before_perceive:
                 self._go_home()
@@ -256,6 +282,42 @@ class PickPlaceSkill:
         self._go_home()
         return PickPlaceResult(False, f"grasp failed after {attempts} attempts", "grasp_failed", attempts,
                                attempt_log=attempt_log)
+
+    def _check_placement(self, request: PickPlaceRequest, attempt_log: list[str]
+                         ) -> tuple[ObjectEstimate | None, int, str]:
+        """Look for the object at its target; put it down again while it is off. Returns the last
+        sighting, the corrections made and a note for the result's message."""
+        if self.locate_placed is None:
+            return None, 0, ""
+        cfg = self.config
+        target = ObjectEstimate(tuple(float(v) for v in request.place_position), float(request.place_yaw),
+                                request.pick.size)
+        corrections = 0
+        while True:
+            self._phase("checking_placement", corrections)
+            try:
+                seen = self.locate_placed(target)
+            except PerceptionUnavailable as error:
+                return None, corrections, f"; the placement could not be checked: {error}"
+            if seen is None:
+                return None, corrections, "; the camera did not find it at its target"
+            off_m, off_deg = placement_offset(seen, target)
+            note = f"; seen {off_m * 1000:.1f} mm" + (f" and {off_deg:.1f} deg" if math.isfinite(off_deg) else "") + \
+                " from its target" + (f" after {corrections} correction(s)" if corrections else "")
+            within = off_m <= cfg.place_tolerance_m and not off_deg > cfg.place_tolerance_deg
+            if within or corrections >= cfg.max_place_corrections:
+                return seen, corrections, note
+            corrections += 1
+            self._phase("correcting", corrections)
+            pick = ObjectEstimate(seen.position, seen.yaw, seen.size or target.size)
+            outcome, reason, grasp = self._attempt_grasp(pick, 1)
+            attempt_log.append(f"correction {corrections}: {outcome}")
+            if outcome != "ok":
+                self._go_home()
+                if outcome == "unreachable":
+                    return seen, corrections, f"{note}; it could not be picked up again: {reason}"
+                continue
+            self._transport_and_place(request, pick, grasp)
 
     def _check_place(self, request: PickPlaceRequest, size, estimate: ObjectEstimate) -> PickPlaceResult | None:
         place = (float(request.place_position[0]), float(request.place_position[1]), float(request.place_position[2]))

@@ -2,8 +2,9 @@
 
 A `FrameSource` gives a fresh RGB-D frame of a named camera with its calibration (intrinsics and
 pose). The simulated cameras are one source; a driver of real cameras is another. From frames the
-skill gets its two hooks: re-perception after a failed grasp (the segmenter's detection nearest
-the old estimate) and the placement check (depth inside the target footprint).
+skill gets its hooks: re-perception after a failed grasp (the segmenter's detection nearest the
+old estimate), the check that the place is free (depth inside the target footprint) and the look
+at a placed object (the detection nearest the target, in the camera that sees it most squarely).
 """
 
 from __future__ import annotations
@@ -66,6 +67,41 @@ def segmenter_perceiver(frames: FrameSource, segmenter, camera: str, radius: flo
         return None if best is None else estimate_from_footprint(best.centroid_base, best.footprint)
 
     return perceive
+
+
+def camera_looking_down_at(point, poses: dict[str, np.ndarray], intrinsics: dict, margin_px: int = 40
+                           ) -> str | None:
+    """The camera that has point (base frame) in its image, margin_px inside the border, and looks at
+    it most nearly straight down (the least hidden by the object's own sides); None if none does."""
+    best, best_cos = None, -1.0
+    for camera, pose in poses.items():
+        k = intrinsics[camera]
+        in_camera = pose[:3, :3].T @ (np.asarray(point, float) - pose[:3, 3])
+        if in_camera[2] <= 0:
+            continue
+        u = k.fx * in_camera[0] / in_camera[2] + k.cx
+        v = k.fy * in_camera[1] / in_camera[2] + k.cy
+        if not (margin_px <= u < k.width - margin_px and margin_px <= v < k.height - margin_px):
+            continue
+        ray = np.asarray(point, float) - pose[:3, 3]
+        down = -ray[2] / np.linalg.norm(ray)
+        if down > best_cos:
+            best, best_cos = camera, down
+    return best
+
+
+def placement_locator(frames: FrameSource, segmenter, camera_for: Callable[[tuple], "str | None"],
+                      radius: float = 0.03):
+    """The look at a placed object: the detection nearest the target in the camera camera_for(target)
+    names. Raises PerceptionUnavailable when no camera sees the target."""
+
+    def locate(target: ObjectEstimate) -> ObjectEstimate | None:
+        camera = camera_for(target.position)
+        if camera is None:
+            raise PerceptionUnavailable(f"no camera sees ({target.position[0]:.3f}, {target.position[1]:.3f})")
+        return segmenter_perceiver(frames, segmenter, camera, radius)(target)
+
+    return locate
 
 
 def depth_occupancy(frames: FrameSource, cameras: Sequence[str], config: OccupancyConfig | None = None):

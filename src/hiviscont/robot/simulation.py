@@ -22,6 +22,7 @@ import mujoco
 import numpy as np
 
 from hiviscont.domains import blocks, props
+from hiviscont.domains.figurines import geom_half_extents
 from hiviscont.perception.camera import CameraIntrinsics  # one camera model for the simulator and perception
 from hiviscont.robot.world import (ARM_ACTUATORS, ARM_JOINTS, FINGER_JOINTS, GRIPPER_ACTUATOR,
                                    TCP_SITE, WorldConfig, world_xml)
@@ -68,6 +69,11 @@ class _SpawnedObject:
     object_type: str
     size_xyz: tuple[float, float, float]
     xml: str  # body fragment as first spawned (pose is overwritten from the state on rebuild)
+
+
+_GEOM_KINDS = {int(mujoco.mjtGeom.mjGEOM_SPHERE): "sphere", int(mujoco.mjtGeom.mjGEOM_CAPSULE): "capsule",
+               int(mujoco.mjtGeom.mjGEOM_ELLIPSOID): "ellipsoid", int(mujoco.mjtGeom.mjGEOM_CYLINDER): "cylinder",
+               int(mujoco.mjtGeom.mjGEOM_BOX): "box"}
 
 
 def yaw_to_quat(yaw: float) -> tuple[float, float, float, float]:
@@ -445,6 +451,33 @@ class Simulation:
             if pose.name == name:
                 return pose
         raise SimulationError(f"no such object {name!r}")
+
+    def object_box_centre(self, name: str) -> tuple[float, float, float]:
+        """Centre of the object's tight box as it lies now: along its heading (yaw), across it and
+        vertically, over all its geoms. Where a camera or a person says the object stands; it
+        differs from the body origin when the object rests tilted (a rolled dolphin)."""
+        with self.lock:
+            self._read_truth()
+            if name not in self._objects:
+                raise SimulationError(f"no such object {name!r}")
+            m, d = self.model, self.data
+            body = m.body(name).id
+            yaw = quat_to_yaw(d.xquat[body])
+            c, s = math.cos(yaw), math.sin(yaw)
+            heading = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])  # base -> heading frame
+            lows, highs = [], []
+            for g in np.flatnonzero(m.geom_bodyid == body):
+                rot = heading @ d.geom_xmat[g].reshape(3, 3)
+                kind = _GEOM_KINDS.get(int(m.geom_type[g]))
+                if kind is None:  # meshes and others: their local box turned with them
+                    half, offset = np.abs(rot) @ m.geom_aabb[g, 3:], rot @ m.geom_aabb[g, :3]
+                else:
+                    half, offset = geom_half_extents(kind, m.geom_size[g], rot), np.zeros(3)
+                centre = heading @ d.geom_xpos[g] + offset
+                lows.append(centre - half)
+                highs.append(centre + half)
+            middle = (np.min(lows, axis=0) + np.max(highs, axis=0)) / 2
+            return tuple(float(v) for v in heading.T @ middle)
 
     # ----------------------------------------------------------------- physics and the arm
     @property
