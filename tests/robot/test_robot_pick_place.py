@@ -123,7 +123,7 @@ def test_an_object_pushed_off_its_target_is_seen_there_and_put_down_again(bench)
     finally:
         bench.skill.locate_placed = locate
     assert result.success and result.place_corrections == 1, result
-    assert len(looks) == 2 and result.attempt_log[-1] == "correction 1: ok"
+    assert len(looks) == 3 and result.attempt_log[-1] == "correction 1: ok"  # two looks agree, one after
     assert "after 1 correction" in result.message
     assert math.dist(sim.object_pose("pushed").position[:2], (0.45, 0.21)) < 0.002
     assert math.dist(result.placement_seen.position[:2], (0.45, 0.21)) <= bench.skill.config.place_tolerance_m

@@ -11,7 +11,7 @@ seen off its target by more than the tolerance (pushed on release, turned in the
 picked off-centre from an estimate the pick camera saw obliquely) is picked up where it was seen
 and put down again, up to max_place_corrections times. The placed pose reported is where the hand
 put the object (forward kinematics of the measured joints); the camera's sighting is reported
-beside it.
+beside it. A sighting off the target counts only when a second look agrees (sensor noise).
 
 Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
 perception_failed, invalid, cancelled.
@@ -296,7 +296,7 @@ class PickPlaceSkill:
         while True:
             self._phase("checking_placement", corrections)
             try:
-                seen = self.locate_placed(target)
+                seen = self._sighting(target)
             except PerceptionUnavailable as error:
                 return None, corrections, f"; the placement could not be checked: {error}"
             if seen is None:
@@ -304,8 +304,7 @@ class PickPlaceSkill:
             off_m, off_deg = placement_offset(seen, target)
             note = f"; seen {off_m * 1000:.1f} mm" + (f" and {off_deg:.1f} deg" if math.isfinite(off_deg) else "") + \
                 " from its target" + (f" after {corrections} correction(s)" if corrections else "")
-            within = off_m <= cfg.place_tolerance_m and not off_deg > cfg.place_tolerance_deg
-            if within or corrections >= cfg.max_place_corrections:
+            if self._within_tolerance(seen, target) or corrections >= cfg.max_place_corrections:
                 return seen, corrections, note
             corrections += 1
             self._phase("correcting", corrections)
@@ -318,6 +317,23 @@ class PickPlaceSkill:
                     return seen, corrections, f"{note}; it could not be picked up again: {reason}"
                 continue
             self._transport_and_place(request, pick, grasp)
+
+    def _within_tolerance(self, seen: ObjectEstimate, target: ObjectEstimate) -> bool:
+        off_m, off_deg = placement_offset(seen, target)
+        return off_m <= self.config.place_tolerance_m and not off_deg > self.config.place_tolerance_deg
+
+    def _sighting(self, target: ObjectEstimate) -> ObjectEstimate | None:
+        """The placed object as seen; seen off its target, a second look must agree before it counts
+        as off (a noisy camera's single frame can be a few millimetres out), and the two positions
+        are averaged. Identical frames (exact sensors) agree by themselves."""
+        first = self.locate_placed(target)
+        if first is None or self._within_tolerance(first, target):
+            return first
+        second = self.locate_placed(target)
+        if second is None or self._within_tolerance(second, target):
+            return second if second is not None else first
+        middle = tuple((a + b) / 2 for a, b in zip(first.position, second.position))
+        return ObjectEstimate(middle, second.yaw, second.size or first.size)
 
     def _check_place(self, request: PickPlaceRequest, size, estimate: ObjectEstimate) -> PickPlaceResult | None:
         place = (float(request.place_position[0]), float(request.place_position[1]), float(request.place_position[2]))
