@@ -3,8 +3,8 @@
 Seeded scenes of 5-12 house blocks (and, separately, zoo figurines) at least 0.025 m apart are
 spawned in the pick and task areas of the robot's Simulation and seen by both cameras at 640x480.
 Scores: mask IoU of matched objects, recall, precision, centroid error against the centre of
-the object's tight box as it lies (Simulation.object_box_centre), yaw error of non-square objects (modulo 180
-degrees) and the segmenter's wall-clock latency per frame.
+the object's tight box as it lies (Simulation.object_box_centre), yaw error of non-square
+objects (modulo 180 degrees) and the segmenter's wall-clock latency per frame.
 """
 
 from __future__ import annotations

@@ -7,8 +7,10 @@ the project's segmenter and pick what it found (its centroid and footprint; the 
 asked), place it at a random task-area pose. The skill's own hooks see only camera frames. After
 the trial the simulator's ground truth scores it: distance between the placed object's centre
 (the centre of its tight box as it lies, which is the body origin for an upright block but not
-for a figurine resting tilted) and the target, and yaw difference modulo 180 degrees (a footprint has no front), 90 for square blocks, and none
-for the round flora (a square footprint without an axis).
+for a figurine resting tilted) and the target, and yaw difference modulo 180 degrees (a
+footprint has no front), 90 for square blocks, and none for the round flora (a square footprint
+without an axis). With the placement check on, a placed object seen off its target is put down
+again (`place_correction_rate`).
 """
 
 from __future__ import annotations
