@@ -129,6 +129,20 @@ def test_an_object_pushed_off_its_target_is_seen_there_and_put_down_again(bench)
     assert math.dist(result.placement_seen.position[:2], (0.45, 0.21)) <= bench.skill.config.place_tolerance_m
 
 
+def test_an_object_lost_from_the_fingers_on_the_way_fails_as_dropped(bench):
+    sim = bench.sim
+    fresh_scene(bench, SpawnRequest("lost", "blue_square_block", (0.47, -0.25, 0.0), 0.1))
+    estimate = perceived(bench, (0.47, -0.25))
+
+    def lose_it(phase: str, attempt: int) -> None:
+        if phase == "transporting":  # lifted and held: it slips out and lands back in the pick area
+            sim.set_object_pose("lost", (0.52, -0.30, estimate.position[2]), 0.0)
+
+    result = bench.skill.run(PickPlaceRequest(estimate, (0.45, 0.21, estimate.size[2] / 2), 0.0), on_phase=lose_it)
+    assert not result.success and result.failure_reason == "dropped", result
+    assert "fell from the fingers" in result.message
+
+
 def test_failure_reasons(bench):
     fresh_scene(bench, SpawnRequest("a", "red_square_block", (0.46, -0.22, 0.0), 0.0),
                 SpawnRequest("b", "blue_square_block", (0.42, 0.20, 0.0), 0.0))

@@ -14,7 +14,7 @@ put the object (forward kinematics of the measured joints); the camera's sightin
 beside it. A sighting off the target counts only when a second look agrees (sensor noise).
 
 Failure reasons (for people): unreachable, no_object, grasp_failed, placement_blocked,
-perception_failed, invalid, cancelled.
+perception_failed, dropped (the fingers closed on nothing during transport), invalid, cancelled.
 """
 
 from __future__ import annotations
@@ -39,6 +39,10 @@ HOLD_SLIP_M = 0.002  # the fingers closing this much further during the lift: th
 
 class CancelledMotion(RuntimeError):
     """The caller cancelled; raised between motions, never with an object in the hand."""
+
+
+class DroppedObject(RuntimeError):
+    """The fingers closed on nothing while carrying: the object fell on the way."""
 
 
 class PerceptionUnavailable(RuntimeError):
@@ -216,6 +220,9 @@ class PickPlaceSkill:
         except MotionError as error:
             self._go_home_safely()
             result = PickPlaceResult(False, f"motion failed: {error}", "unreachable")
+        except DroppedObject as dropped:
+            self._go_home_safely()
+            result = PickPlaceResult(False, f"{dropped}; the arm went home", "dropped")
         result.sim_time_s = self.sim.time - sim_start
         result.wall_time_s = time.perf_counter() - wall_start
         result.time_optimal_s = self.controller.log.time_optimal_s(first_waypoint)
@@ -425,6 +432,10 @@ class PickPlaceSkill:
         tcp_now = ctrl.tcp_target_pose()[:3, 3]
         ctrl.move_line(pose_matrix((tcp_now[0], tcp_now[1], carry_z), grasp["rotation"]), gripper=0.0, converge=False)
         ctrl.move_to(pose_matrix((px, py, carry_z), rotation), gripper=0.0, converge=False)
+        held = self.sim.gripper_opening()
+        if held < MIN_GRASP_OPENING:
+            raise DroppedObject(f"the object fell from the fingers on the way to the place (opening "
+                                f"{grasp['measured_opening'] * 1000:.1f} -> {held * 1000:.1f} mm)")
         self._phase("placing", 0)
         ctrl.move_line(place, gripper=0.0)
         # Where the hand put the object: the measured joints' forward kinematics, less the grasp offset.
