@@ -659,6 +659,14 @@ def is_figurine(leaf: str) -> bool:
     return leaf in FIGURINES
 
 
+def _above_ground_bounds(boxes) -> tuple[np.ndarray, np.ndarray]:
+    """The union of (low, high) boxes; parts sunk below the ground plane do not count (none should)."""
+    lows, highs = zip(*boxes)
+    low, high = np.min(lows, axis=0), np.max(highs, axis=0)
+    low[2] = max(low[2], 0.0)
+    return low, high
+
+
 @functools.lru_cache(maxsize=None)
 def figurine_model(leaf: str) -> FigurineModel:
     """The figurine scaled to its target size, body frame at the bounding-box centre (metres)."""
@@ -667,13 +675,9 @@ def figurine_model(leaf: str) -> FigurineModel:
     spec = FIGURINES[leaf]
     figure = Figure()
     spec.build(figure)
-    lows, highs = zip(*(p.aabb() for p in figure.parts))
-    low, high = np.min(lows, axis=0), np.max(highs, axis=0)
-    low[2] = max(low[2], 0.0)  # parts sunk below the ground plane do not count (none should)
+    low, high = _above_ground_bounds([p.aabb() for p in figure.parts])
     scale = spec.target_size_cm / float(np.max(high - low)) * CM
-    lows, highs = zip(*(p.exact_aabb() for p in figure.parts))
-    low, high = np.min(lows, axis=0), np.max(highs, axis=0)
-    low[2] = max(low[2], 0.0)
+    low, high = _above_ground_bounds([p.exact_aabb() for p in figure.parts])
     centre = (low + high) / 2
     parts = []
     for p in figure.parts:

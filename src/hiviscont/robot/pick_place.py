@@ -311,7 +311,7 @@ class PickPlaceSkill:
             off_m, off_deg = placement_offset(seen, target)
             note = f"; seen {off_m * 1000:.1f} mm" + (f" and {off_deg:.1f} deg" if math.isfinite(off_deg) else "") + \
                 " from its target" + (f" after {corrections} correction(s)" if corrections else "")
-            if self._within_tolerance(seen, target) or corrections >= cfg.max_place_corrections:
+            if self._within_tolerance(off_m, off_deg) or corrections >= cfg.max_place_corrections:
                 return seen, corrections, note
             corrections += 1
             self._phase("correcting", corrections)
@@ -325,19 +325,21 @@ class PickPlaceSkill:
                 continue
             self._transport_and_place(request, pick, grasp)
 
-    def _within_tolerance(self, seen: ObjectEstimate, target: ObjectEstimate) -> bool:
-        off_m, off_deg = placement_offset(seen, target)
+    def _within_tolerance(self, off_m: float, off_deg: float) -> bool:
         return off_m <= self.config.place_tolerance_m and not off_deg > self.config.place_tolerance_deg
+
+    def _seen_within(self, seen: ObjectEstimate, target: ObjectEstimate) -> bool:
+        return self._within_tolerance(*placement_offset(seen, target))
 
     def _sighting(self, target: ObjectEstimate) -> ObjectEstimate | None:
         """The placed object as seen; seen off its target, a second look must agree before it counts
         as off (a noisy camera's single frame can be a few millimetres out), and the two positions
         are averaged. Identical frames (exact sensors) agree by themselves."""
         first = self.locate_placed(target)
-        if first is None or self._within_tolerance(first, target):
+        if first is None or self._seen_within(first, target):
             return first
         second = self.locate_placed(target)
-        if second is None or self._within_tolerance(second, target):
+        if second is None or self._seen_within(second, target):
             return second if second is not None else first
         middle = tuple((a + b) / 2 for a, b in zip(first.position, second.position))
         return ObjectEstimate(middle, second.yaw, second.size or first.size)

@@ -76,14 +76,14 @@ def camera_looking_down_at(point, poses: dict[str, np.ndarray], intrinsics: dict
     best, best_cos = None, -1.0
     for camera, pose in poses.items():
         k = intrinsics[camera]
-        in_camera = pose[:3, :3].T @ (np.asarray(point, float) - pose[:3, 3])
+        ray = np.asarray(point, float) - pose[:3, 3]
+        in_camera = pose[:3, :3].T @ ray
         if in_camera[2] <= 0:
             continue
         u = k.fx * in_camera[0] / in_camera[2] + k.cx
         v = k.fy * in_camera[1] / in_camera[2] + k.cy
         if not (margin_px <= u < k.width - margin_px and margin_px <= v < k.height - margin_px):
             continue
-        ray = np.asarray(point, float) - pose[:3, 3]
         down = -ray[2] / np.linalg.norm(ray)
         if down > best_cos:
             best, best_cos = camera, down
