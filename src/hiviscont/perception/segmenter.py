@@ -72,6 +72,12 @@ class TablePlane:
     noise_m: float                        # robust spread of the inlier residuals
     colour_rgb: np.ndarray                # median table colour in this image, float32 0..255
     inlier_fraction: float
+    # spread of the (median-filtered) height image the thresholds apply to; None: noise_m
+    height_noise_m: float | None = None
+
+    @property
+    def threshold_noise_m(self) -> float:
+        return self.noise_m if self.height_noise_m is None else self.height_noise_m
 
     def height(self, points: np.ndarray) -> np.ndarray:
         return points @ self.normal.astype(points.dtype) + np.asarray(self.offset, dtype=points.dtype)
@@ -103,6 +109,10 @@ class SegmenterConfig:
     low_part_height_m: float = 0.0005
     low_part_reach_px: int = 12
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
+    # Depth noisier than colour_noise_floor_m is median-filtered over this many pixels (3 or 5;
+    # 0: off) before heights are taken: seeds, rims, depth jumps and footprints read the filtered
+    # depth, and their thresholds scale with its spread, not the raw one.
+    depth_median_px: int = 5
     # Instances on a top-down grid of the table plane.
     grid_cell_m: float = 0.002
     grid_dilation_cells: int = 2          # 4 mm: bridges sparse sampling, keeps 25 mm gaps open
@@ -383,6 +393,22 @@ class DepthView:
         values += e
         return values
 
+    def median_filtered(self, table: TablePlane, size_px: int) -> "DepthView":
+        """This view with depth median-filtered over size_px; invalid pixels enter the filter as
+        the table's depth (the projector's shadow falls on the far surface) and stay invalid."""
+        a, b, c, e = self._linear_coefficients(table.normal, table.offset)
+        valid = np.isfinite(self.z)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            table_z = -e / (self.x_over_z * a + self.y_over_z * b + c)
+        filled = np.where(valid, self.z, np.where(np.isfinite(table_z) & (table_z > 0), table_z, 0.0))
+        smoothed = cv2.medianBlur(filled.astype(np.float32).reshape(self.shape), size_px).reshape(-1)
+        smoothed[~valid] = np.nan
+        view = DepthView.__new__(DepthView)
+        view.z, view.shape = smoothed, self.shape
+        view.x_over_z, view.y_over_z = self.x_over_z, self.y_over_z
+        view.rotation, view.translation = self.rotation, self.translation
+        return view
+
     def height_image(self, table: TablePlane) -> np.ndarray:
         """Height above the table plane of every pixel, (H, W) float32, in one fused pass."""
         return self.linear(table.normal, table.offset).reshape(self.shape)
@@ -424,7 +450,8 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
     nearest[:-1, :] = np.minimum(nearest[:-1, :], z[1:, :])
     nearest[:, 1:] = np.minimum(nearest[:, 1:], z[:, :-1])
     nearest[:, :-1] = np.minimum(nearest[:, :-1], z[:, 1:])
-    cut = z - nearest > jump_m
+    with np.errstate(invalid="ignore"):  # inf - inf where neither pixel has depth: no cut
+        cut = z - nearest > jump_m
     if rgb is not None and chroma_step > 0:
         colour = cv2.blur(rgb, (3, 3)).astype(np.float32)  # sensor noise is not an edge
         chroma = colour / np.maximum(colour.sum(axis=2, keepdims=True), 1.0)
@@ -501,6 +528,8 @@ class TableSegmenter:
         self.config = config or SegmenterConfig()
         if self.config.top_median_px not in (0, 3, 5):
             raise ValueError(f"top_median_px must be 0 (off), 3 or 5, not {self.config.top_median_px}")
+        if self.config.depth_median_px not in (0, 3, 5):
+            raise ValueError(f"depth_median_px must be 0 (off), 3 or 5, not {self.config.depth_median_px}")
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
@@ -531,6 +560,9 @@ class TableSegmenter:
             if len(self._plane_cache) >= 8:
                 self._plane_cache.clear()
             self._plane_cache[key] = table
+        if config.depth_median_px and table.noise_m > config.colour_noise_floor_m:
+            view = view.median_filtered(table, config.depth_median_px)
+            table = replace(table, height_noise_m=self._height_spread(table, view))
         self.last_table = table
         height = view.height_image(table)  # NaN where depth is invalid
 
@@ -601,6 +633,16 @@ class TableSegmenter:
         colour = np.median(rgb.reshape(-1, 3)[index[inliers]].astype(np.float32), axis=0)
         return replace(table, noise_m=spread, colour_rgb=colour, inlier_fraction=fraction)
 
+    def _height_spread(self, table: TablePlane, view: "DepthView") -> float:
+        """Robust spread of a sparse sample's heights near the table plane."""
+        config = self.config
+        heights = view.linear(table.normal, table.offset, view.strided_index(2 * config.plane_pixel_stride))
+        with np.errstate(invalid="ignore"):
+            near = heights[np.abs(heights) < config.plane_inlier_m].astype(np.float64)
+        if near.size < config.min_table_points // 4:
+            return table.noise_m
+        return float(1.4826 * np.median(np.abs(near - np.median(near))))
+
     def _rays(self, intrinsics: CameraIntrinsics) -> tuple[np.ndarray, np.ndarray]:
         if self._ray_cache is None or self._ray_cache[0] != intrinsics:
             xz, yz = pixel_rays(intrinsics)
@@ -612,8 +654,9 @@ class TableSegmenter:
 
     def _thresholds(self, table: TablePlane) -> tuple[float, float]:
         config = self.config
-        return (max(config.min_object_height_m, config.noise_factor * 2.0 * table.noise_m),
-                max(config.rim_height_m, config.noise_factor * table.noise_m))
+        noise = table.threshold_noise_m
+        return (max(config.min_object_height_m, config.noise_factor * 2.0 * noise),
+                max(config.rim_height_m, config.noise_factor * noise))
 
     def _foreground(self, rgb: np.ndarray, view: "DepthView", height: np.ndarray,
                     table: TablePlane) -> tuple[np.ndarray, np.ndarray]:
@@ -684,7 +727,7 @@ class TableSegmenter:
         occupied[grid_ij[:, 1], grid_ij[:, 0]] = True
         if config.split_close_objects and r > 0:
             # a jump must stand out of the depth noise measured on the table
-            jump = max(config.depth_jump_m, 4.0 * table.noise_m)
+            jump = max(config.depth_jump_m, 4.0 * table.threshold_noise_m)
             pieces = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
                                   config.chroma_step).reshape(-1)[seed_index]
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
