@@ -170,6 +170,13 @@ class Segmenter(Protocol):
 
 
 @runtime_checkable
+class SeamDetector(Protocol):
+    """Finds where two objects meet in one view: (H, W) bool of pixels on such a boundary."""
+
+    def boundaries(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray) -> np.ndarray: ...
+
+
+@runtime_checkable
 class MaskRefiner(Protocol):
     """Hook for a promptable mask model (SAM-style): one refined mask per prompt box."""
 
@@ -425,11 +432,14 @@ class DepthView:
 
 
 def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None = None,
-                 chroma_step: float = 0.0) -> np.ndarray:
+                 chroma_step: float = 0.0, boundaries: np.ndarray | None = None) -> np.ndarray:
     """Labels of the seeds' 8-connected pieces in the image once every pixel just beyond a depth
     jump (a neighbour nearer by more than jump_m: where one surface hides another) is cut out,
     and, with `rgb`, every pixel whose chromaticity differs from a neighbour's by more than
-    chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one)."""
+    chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one);
+    `boundaries` (bool, H x W): further pixels to cut, where objects meet (a SeamDetector's)."""
+    if boundaries is not None:
+        seeds = seeds & ~boundaries
     rows, cols = np.flatnonzero(seeds.any(axis=1)), np.flatnonzero(seeds.any(axis=0))
     pieces = np.zeros(seeds.shape, dtype=np.int32)
     if rows.size == 0:
@@ -524,8 +534,10 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
 class TableSegmenter:
     """Default segmenter: depth height above the calibrated table plane, plus table colour."""
 
-    def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None):
+    def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None,
+                 seams: SeamDetector | None = None):
         self.config = config or SegmenterConfig()
+        self.seams = seams
         if self.config.top_median_px not in (0, 3, 5):
             raise ValueError(f"top_median_px must be 0 (off), 3 or 5, not {self.config.top_median_px}")
         if self.config.depth_median_px not in (0, 3, 5):
@@ -538,10 +550,31 @@ class TableSegmenter:
         self._plane_cache: dict[tuple[bytes, CameraIntrinsics], TablePlane] = {}
 
     def with_config(self, **changes) -> "TableSegmenter":
-        return TableSegmenter(replace(self.config, **changes), self.refiner)
+        return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams)
 
     def segment(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                 ) -> list[ObjectDetection]:
+        view, table, height = self._heights(rgb, depth, intrinsics, camera_pose)
+        seeds, candidates = self._foreground(rgb, view, height, table)
+        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height)
+        if count == 0:
+            return []
+        low_index = self._low_parts(height, table, labels, seeds)
+        seed_index = np.flatnonzero(seeds)
+        if low_index.size:
+            seed_index = np.concatenate([seed_index, low_index])
+            seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
+        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
+
+    def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
+                          ) -> tuple[np.ndarray, np.ndarray]:
+        """The height image (NaN without depth) and the object seeds segment() starts from: what a
+        SeamDetector is given, exposed for training one."""
+        view, table, height = self._heights(rgb, depth, intrinsics, camera_pose)
+        return height, self._foreground(rgb, view, height, table)[0]
+
+    def _heights(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
+                 ) -> tuple["DepthView", TablePlane, np.ndarray]:
         config = self.config
         intrinsics = validate_inputs(rgb, depth, intrinsics)
         try:
@@ -564,18 +597,7 @@ class TableSegmenter:
             view = view.median_filtered(table, config.depth_median_px)
             table = replace(table, height_noise_m=self._height_spread(table, view))
         self.last_table = table
-        height = view.height_image(table)  # NaN where depth is invalid
-
-        seeds, candidates = self._foreground(rgb, view, height, table)
-        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb)
-        if count == 0:
-            return []
-        low_index = self._low_parts(height, table, labels, seeds)
-        seed_index = np.flatnonzero(seeds)
-        if low_index.size:
-            seed_index = np.concatenate([seed_index, low_index])
-            seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
-        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
+        return view, table, view.height_image(table)  # heights NaN where depth is invalid
 
     def _low_parts(self, height: np.ndarray, table: TablePlane, labels: np.ndarray, seeds: np.ndarray
                    ) -> np.ndarray:
@@ -634,14 +656,16 @@ class TableSegmenter:
         return replace(table, noise_m=spread, colour_rgb=colour, inlier_fraction=fraction)
 
     def _height_spread(self, table: TablePlane, view: "DepthView") -> float:
-        """Robust spread of a sparse sample's heights near the table plane."""
+        """Spread of a sparse sample's heights within plane_inlier_m of the table plane: the
+        standard deviation, as filtered depth keeps the sensor's quantisation steps and a table
+        square to the camera sits on one step (its median deviation reads 0)."""
         config = self.config
         heights = view.linear(table.normal, table.offset, view.strided_index(2 * config.plane_pixel_stride))
         with np.errstate(invalid="ignore"):
             near = heights[np.abs(heights) < config.plane_inlier_m].astype(np.float64)
         if near.size < config.min_table_points // 4:
             return table.noise_m
-        return float(1.4826 * np.median(np.abs(near - np.median(near))))
+        return float(near.std())
 
     def _rays(self, intrinsics: CameraIntrinsics) -> tuple[np.ndarray, np.ndarray]:
         if self._ray_cache is None or self._ray_cache[0] != intrinsics:
@@ -701,7 +725,8 @@ class TableSegmenter:
         return seeds, candidates
 
     def _instances(self, view: "DepthView", table: TablePlane, seeds: np.ndarray,
-                   candidates: np.ndarray, rgb: np.ndarray | None = None) -> tuple[np.ndarray, int, np.ndarray]:
+                   candidates: np.ndarray, rgb: np.ndarray | None = None, height: np.ndarray | None = None
+                   ) -> tuple[np.ndarray, int, np.ndarray]:
         """Label image (0 = background) from components of the seeds' top-down footprints, the
         number of labels and the seeds' table-plane coordinates (in flatnonzero(seeds) order)."""
         config = self.config
@@ -728,8 +753,11 @@ class TableSegmenter:
         if config.split_close_objects and r > 0:
             # a jump must stand out of the depth noise measured on the table
             jump = max(config.depth_jump_m, 4.0 * table.threshold_noise_m)
+            boundaries = None
+            if self.seams is not None and rgb is not None and height is not None:
+                boundaries = self.seams.boundaries(rgb, height, seeds)
             pieces = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
-                                  config.chroma_step).reshape(-1)[seed_index]
+                                  config.chroma_step, boundaries).reshape(-1)[seed_index]
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
                                                  int(round(config.min_split_piece_m2 / (cell * cell))),
                                                  config.max_piece_overlap)
