@@ -59,6 +59,9 @@ class PerceptionNode(Node):
             self.declare_parameter(name, getattr(defaults, name))
         self.declare_parameter("segmenter", "table")
         self.declare_parameter("sam_model_dir", "")
+        # where touching objects meet: the shipped seam network unless seam_model_dir names another
+        self.declare_parameter("seams", True)
+        self.declare_parameter("seam_model_dir", "")
         self._lock = threading.Lock()
         self._views: dict[str, CameraView] = {}
         self._segmenter = self._make_segmenter(defaults)
@@ -84,15 +87,31 @@ class PerceptionNode(Node):
         self.get_logger().info(f"perception ready for cameras: {', '.join(self._views)}")
 
     def _make_segmenter(self, config: SegmenterConfig) -> TableSegmenter:
+        seams = self._load_seams()
         kind = str(self.get_parameter("segmenter").value)
         if kind == "sam":
             try:
-                return make_segmenter("sam", config, model_dir=str(self.get_parameter("sam_model_dir").value))
+                return make_segmenter("sam", config, model_dir=str(self.get_parameter("sam_model_dir").value),
+                                      seams=seams)
             except (OSError, ValueError, ImportError) as error:
                 self.get_logger().error(f"SAM segmenter unavailable ({error}); using the table segmenter")
         elif kind != "table":
             self.get_logger().error(f"unknown segmenter {kind!r} (table or sam); using the table segmenter")
-        return TableSegmenter(config)
+        return TableSegmenter(config, seams=seams)
+
+    def _load_seams(self):
+        if not bool(self.get_parameter("seams").value):
+            return None
+        from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
+
+        directory = str(self.get_parameter("seam_model_dir").value) or str(shipped_model_dir())
+        try:
+            seams = LearnedSeams.load(directory)
+        except (OSError, ValueError, ImportError) as error:
+            self.get_logger().error(f"seam model unavailable ({error}); touching objects of one colour may merge")
+            return None
+        self.get_logger().info(f"seam model from {directory}")
+        return seams
 
     # -- topics -----------------------------------------------------------------------------
 
@@ -164,7 +183,7 @@ class PerceptionNode(Node):
         config = self._segmenter_config()
         segmenter = self._segmenter
         if config != segmenter.config:
-            segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner)
+            segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner, segmenter.seams)
         return segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
 
     @staticmethod
@@ -191,8 +210,11 @@ def _seconds(stamp) -> float:
 
 
 def main(args=None) -> None:
-    # Frames are small and the machine's cores are shared: OpenCV's thread pool costs more than it gains.
+    # Frames are small and the machine's cores are shared: OpenCV's and torch's thread pools cost
+    # more than they gain.
     cv2.setNumThreads(1)
+    import torch
+    torch.set_num_threads(1)
     rclpy.init(args=args)
     node = None
     try:

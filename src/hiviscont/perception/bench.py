@@ -18,10 +18,12 @@ from pathlib import Path
 
 import cv2
 import numpy as np
+import torch
 from tqdm import tqdm
 
 from hiviscont.perception.evaluation import (sample_layout, sample_touching_layout, score_frame, summary,
                                              yaw_error_deg)
+from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
 from hiviscont.perception.segmenter import SegmenterConfig, TableSegmenter
 from hiviscont.workcell import DEFAULT_WORKCELL
 
@@ -157,12 +159,35 @@ def _plot(out_dir: Path, collector: _Collector, example) -> list[str]:
     return written
 
 
+def scene_requests(rng: np.random.Generator, types: list[str], sizes: dict[str, tuple[float, float, float]],
+                   count_range: tuple[int, int], gap_m: float, clutter_key: list[int] | None = None,
+                   close: bool = False) -> list:
+    """SpawnRequests for one scene: in each camera's area, count_range objects of types drawn by
+    rng; with clutter_key, up to two props of no domain per area (a lab table's clutter, drawn
+    from their own generator); close: objects touching or up to 5 mm apart (the simulator spawns
+    footprints no closer than SPAWN_CLEARANCE), else at least gap_m apart."""
+    from hiviscont.domains.props import prop_types
+    from hiviscont.robot.simulation import SPAWN_CLEARANCE, SpawnRequest
+
+    requests = []
+    for area in CAMERA_AREAS.values():
+        count = int(rng.integers(count_range[0], count_range[1] + 1))
+        chosen = [types[i] for i in rng.integers(0, len(types), size=count)]
+        if clutter_key is not None:
+            clutter = np.random.default_rng([*clutter_key, len(requests)])
+            chosen += [str(t) for t in clutter.choice(prop_types(), size=int(clutter.integers(0, 3)))]
+        layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=SPAWN_CLEARANCE + 0.0001) if close
+                  else sample_layout(rng, chosen, sizes, area, gap=gap_m))
+        requests += [SpawnRequest("", placed.object_type, (placed.x, placed.y, 0.0), placed.yaw) for placed in layout]
+    return requests
+
+
 def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config: BenchConfig,
                 collectors: dict[str, _Collector], seed_offset: int, progress, sensor=None) -> tuple | None:
     """`sensor` (a robot.sensor_model.SensorModel): each scene gets its own lighting and table
     colour, and every frame the camera's noise, before the segmenter sees it."""
     from hiviscont.robot.sensor_model import SceneAppearance, SimulatedCamera
-    from hiviscont.robot.simulation import SPAWN_CLEARANCE, SpawnRequest, object_size
+    from hiviscont.robot.simulation import object_size
 
     from hiviscont.domains.props import prop_types
 
@@ -175,21 +200,10 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
         sim.reset()
         if sensor is not None:
             sim.set_appearance(SceneAppearance.draw(np.random.default_rng([config.seed, seed_offset, scene, 1])))
-        requests = []
-        for camera, area in CAMERA_AREAS.items():
-            count = int(rng.integers(config.min_objects, most + 1))
-            chosen = [types[i] for i in rng.integers(0, len(types), size=count)]
-            if sensor is not None:  # a lab table's clutter: up to two props of no domain per area
-                clutter = np.random.default_rng([config.seed, seed_offset, scene, 3, len(requests)])
-                chosen += [str(t) for t in clutter.choice(prop_types(), size=int(clutter.integers(0, 3)))]
-            # realistic scenes: every other one laid out close, objects touching or up to 5 mm apart
-            # (the simulator spawns footprints no closer than SPAWN_CLEARANCE)
-            layout = (sample_touching_layout(rng, chosen, sizes, area, min_gap=SPAWN_CLEARANCE + 0.0001)
-                      if sensor is not None and scene % 2 == 1
-                      else sample_layout(rng, chosen, sizes, area, gap=config.gap_m))
-            for placed in layout:
-                requests.append(SpawnRequest("", placed.object_type, (placed.x, placed.y, 0.0), placed.yaw))
-        sim.spawn(requests)
+        # realistic scenes: clutter, and every other one laid out close
+        sim.spawn(scene_requests(rng, types, sizes, (config.min_objects, most), config.gap_m,
+                                 clutter_key=[config.seed, seed_offset, scene, 3] if sensor is not None else None,
+                                 close=sensor is not None and scene % 2 == 1))
         truth_poses = {pose.name: pose for pose in sim.ground_truth()}
         # where each object stands: its tight box's centre (a tilted figurine's body origin is not)
         truth_centres = {name: sim.object_box_centre(name) for name in truth_poses}
@@ -241,11 +255,13 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     config = BenchConfig.quick() if quick else BenchConfig()
-    segmenter = TableSegmenter(SegmenterConfig())
+    segmenter = TableSegmenter(SegmenterConfig(), seams=LearnedSeams.load(shipped_model_dir()))
     sim = Simulation()
-    # Measure as the perception node runs: OpenCV single-threaded (perception_node.main does the same).
-    cv2_threads = cv2.getNumThreads()
+    # Measure as the perception node runs: OpenCV and torch single-threaded (perception_node.main
+    # does the same).
+    cv2_threads, torch_threads = cv2.getNumThreads(), torch.get_num_threads()
     cv2.setNumThreads(1)
+    torch.set_num_threads(1)
     collectors: dict[str, _Collector] = {}
     zoo_available = True
     try:
@@ -266,6 +282,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     sim.set_appearance(None)
     sim.close()
     cv2.setNumThreads(cv2_threads)
+    torch.set_num_threads(torch_threads)
 
     house = collectors["house"].metrics()
     result = {

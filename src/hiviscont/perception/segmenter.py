@@ -894,14 +894,16 @@ SEGMENTERS = ("table", "sam")
 
 
 def make_segmenter(name: str = "table", config: SegmenterConfig | None = None,
-                   refiner: MaskRefiner | None = None, model_dir=None) -> Segmenter:
+                   refiner: MaskRefiner | None = None, model_dir=None, seams: SeamDetector | None = None
+                   ) -> Segmenter:
     """The segmenter called name: "table" (depth + colour), or "sam": the same with masks refined
-    by a local SAM checkpoint in model_dir (hiviscont.perception.sam; never downloads)."""
+    by a local SAM checkpoint in model_dir (hiviscont.perception.sam; never downloads). `seams`:
+    where touching objects meet (hiviscont.perception.seams.LearnedSeams), or None."""
     if name == "table":
-        return TableSegmenter(config, refiner)
+        return TableSegmenter(config, refiner, seams)
     if name == "sam":
         if model_dir is None:
             raise ValueError("the sam segmenter needs model_dir, a local SAM checkpoint directory")
         from hiviscont.perception.sam import SamBoxRefiner
-        return TableSegmenter(config, SamBoxRefiner(model_dir))
+        return TableSegmenter(config, SamBoxRefiner(model_dir), seams)
     raise ValueError(f"unknown segmenter {name!r}; known: {', '.join(SEGMENTERS)}")

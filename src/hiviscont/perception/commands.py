@@ -1,0 +1,35 @@
+"""`hiviscont train-seams`: train the seam network the segmenter cuts touching objects apart with."""
+
+from __future__ import annotations
+
+import argparse
+import json
+from dataclasses import replace
+from pathlib import Path
+
+
+def _train_seams(args: argparse.Namespace) -> int:
+    from hiviscont.perception.seam_training import SeamTrainingConfig, train
+
+    config = SeamTrainingConfig.tiny() if args.tiny else SeamTrainingConfig()
+    changes = {name: getattr(args, name) for name in ("scenes", "validation_scenes", "steps", "threads", "seed")
+               if getattr(args, name) is not None}
+    config = replace(config, **changes)
+    if config.scenes < 1 or config.steps < 1 or config.threads < 1:
+        raise SystemExit("train-seams: --scenes, --steps and --threads must be at least 1")
+    metrics = train(config, Path(args.out))
+    print(json.dumps(metrics, indent=2))
+    print(f"train-seams: wrote {Path(args.out) / 'model.safetensors'} and config.json")
+    return 0
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("train-seams", help="train the network that finds where touching objects meet")
+    parser.add_argument("--out", required=True, help="directory for config.json, model.safetensors, training_loss.png")
+    parser.add_argument("--scenes", type=int, help="training scenes (two views each)")
+    parser.add_argument("--validation-scenes", dest="validation_scenes", type=int, help="held-out scenes")
+    parser.add_argument("--steps", type=int, help="optimiser steps")
+    parser.add_argument("--threads", type=int, help="torch threads")
+    parser.add_argument("--seed", type=int, help="scene seed (the benchmarks use 2024)")
+    parser.add_argument("--tiny", action="store_true", help="a few scenes and steps, for smoke runs")
+    parser.set_defaults(handler=_train_seams)
