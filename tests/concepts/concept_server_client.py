@@ -17,6 +17,9 @@ def image_msg(array: np.ndarray, encoding: str = "rgb8"):
     return Image(height=height, width=width, encoding=encoding, step=width * 3, data=array.tobytes())
 
 
+READ_ONLY_SERVICES = frozenset({"list", "classify", "history"})
+
+
 @dataclass
 class ConceptServerClient:
     memory: Path
@@ -26,7 +29,9 @@ class ConceptServerClient:
 
 def start_concept_server(start_node, ros_context, ros_executor, tmp_path: Path, model: str, services: dict,
                          *parameters: str) -> ConceptServerClient:
-    """services: {short name: (srv type, service name)}; `call(short name, request)` answers within 30 s."""
+    """services: {short name: (srv type, service name)}; `call(short name, request)` answers within 30 s.
+    A read-only request unanswered after 10 s is sent again: DDS can drop a request sent before the
+    server has matched the client's reply reader; a teach, forget or revert is sent once."""
     import torch
     from rclpy.node import Node
 
@@ -47,8 +52,15 @@ def start_concept_server(start_node, ros_context, ros_executor, tmp_path: Path, 
         assert client.wait_for_service(timeout_sec=60.0), f"{name} missing\n{process.output()}"
 
     def call(name, request):
-        future = clients[name].call_async(request)
-        wait_until(future.done, 30.0, what=f"{name}\n{process.output()}")
-        return future.result()
+        sends = 3 if name in READ_ONLY_SERVICES else 1
+        for attempt in range(sends):
+            future = clients[name].call_async(request)
+            try:
+                wait_until(future.done, 30.0 / sends, what=f"{name}\n{process.output()}")
+                return future.result()
+            except AssertionError:
+                clients[name].remove_pending_request(future)
+                if attempt == sends - 1:
+                    raise
 
     return ConceptServerClient(memory, process, call)

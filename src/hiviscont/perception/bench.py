@@ -36,6 +36,8 @@ GOALS = {  # metric path -> (comparison, target)
     "yaw_error_deg.p95": ("<=", 5.0),
     "latency_ms.median": ("<=", 50.0),
 }
+# a real RGB-D camera's noise, light and touching objects (issue 25): 98 % found and right
+REALISTIC_GOALS = {**GOALS, "recall": (">=", 0.98), "precision": (">=", 0.98)}
 
 
 @dataclass(frozen=True)
@@ -108,9 +110,9 @@ def _lookup(metrics: dict, path: str):
     return value
 
 
-def _goals(metrics: dict) -> dict:
+def _goals(metrics: dict, goals: dict = GOALS) -> dict:
     out = {}
-    for path, (comparison, target) in GOALS.items():
+    for path, (comparison, target) in goals.items():
         value = _lookup(metrics, path)
         met = value is not None and (value >= target if comparison == ">=" else value <= target)
         out[path] = {"target": f"{comparison} {target}", "value": value, "met": bool(met)}
@@ -317,11 +319,12 @@ def run(out_dir: Path, quick: bool = False) -> dict:
                        "lighting and table colour, up to two clutter props of no domain per area "
                        "(hiviscont.domains.props, scored as objects); every other scene laid out close "
                        "(sides 0.2-5 mm apart: touching, as far as a camera can tell)",
-        **realistic_house, "goals": _goals(realistic_house),
+        **realistic_house, "goals": _goals(realistic_house, REALISTIC_GOALS),
         "by_camera": {name.split("/")[1]: c.metrics() for name, c in realistic.items() if name.startswith("house/")},
     }
     if "zoo" in realistic:
-        result["realistic"]["zoo"] = realistic["zoo"].metrics()
+        realistic_zoo = realistic["zoo"].metrics()
+        result["realistic"]["zoo"] = {**realistic_zoo, "goals": _goals(realistic_zoo, REALISTIC_GOALS)}
     result["machine"] = {"cpus": os.cpu_count(), "load_average_1_5_15": [round(v, 2) for v in os.getloadavg()],
                          "latency_note": "latency_ms = best of latency_repeats runs per frame (wall clock), "
                                          "median/p95 over frames; cpu_ms = process CPU time of the best run; "
