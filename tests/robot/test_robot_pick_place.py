@@ -193,6 +193,26 @@ def test_grasp_between_neighbours_one_inch_away_leaves_them_in_place(bench):
         assert abs(after.yaw - pose.yaw) < math.radians(1.0), name
 
 
+def test_square_tile_touching_its_row_is_gripped_across_the_row(bench):
+    """A square looks the same turned by 90 degrees, so its perceived yaw may put the jaws along a
+    row of touching objects; the finger zones seen in depth turn the grip across the row."""
+    sim = bench.sim
+    x, y = 0.50, -0.22
+    fresh_scene(bench, SpawnRequest("tile", "blue_square_tile", (x, y, 0.0), 0.0),
+                SpawnRequest("left", "green_curve_block", (x - 0.015 - 0.001 - 0.03, y, 0.0), 0.0),
+                SpawnRequest("right", "red_short_rectangular_block", (x + 0.015 + 0.002 + 0.03, y, 0.0), 0.0))
+    before = {name: sim.object_pose(name) for name in ("left", "right")}
+    seen = perceived(bench, (x, y))
+    length, width, height = seen.size
+    along_row = ObjectEstimate(seen.position, seen.yaw + math.pi / 2, (width, length, height))
+    assert bench.skill._finger_zones_blocked(along_row, turned=False)
+    assert not bench.skill._finger_zones_blocked(along_row, turned=True)
+    result = bench.skill.run(PickPlaceRequest(along_row, (0.46, 0.20, 0.005), 0.0))
+    assert result.success and result.attempts == 1, result
+    for name, pose in before.items():  # 1-2 mm away: nudged at most, never gripped or dragged
+        assert math.dist(sim.object_pose(name).position, pose.position) < 0.003, name
+
+
 def test_moves_stay_within_the_fr3_limits_and_lines_stay_straight(bench):
     from hiviscont.robot.ik import pose_matrix
     from hiviscont.robot.pick_place import tcp_down_rotation

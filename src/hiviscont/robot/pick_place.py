@@ -35,6 +35,8 @@ FINGERTIP_CLEARANCE = 0.002  # keep the fingertips this far above the table
 MIN_GRASP_OPENING = 0.003  # a finger closing further than this holds nothing (m per finger)
 TALL_ASPECT = 1.5  # height over footprint width above which an object counts as tall
 HOLD_SLIP_M = 0.002  # the fingers closing this much further during the lift: the object slipped out
+FINGER_WIDTH = 0.020  # a finger's extent along the jaw (fr3.xml finger box, 2 x 0.01)
+FINGER_THICKNESS = 0.010  # and in the closing direction (2 x 0.005)
 
 
 class CancelledMotion(RuntimeError):
@@ -112,7 +114,8 @@ class SkillConfig:
 # PerceptionUnavailable when it cannot tell.
 Perceive = Callable[[ObjectEstimate], "ObjectEstimate | None"]
 PhaseHook = Callable[[str, int], None]  # (phase, attempt)
-# Placement check: (centre, yaw, size (l, w, h), object being picked) -> why it is blocked, or "".
+# Occupancy of a footprint (the place, or where a finger goes down): (centre, yaw, size (l, w, h),
+# object being picked) -> why something stands in it, or "".
 Occupancy = Callable[[tuple[float, float, float], float, tuple[float, float, float], "ObjectEstimate | None"], str]
 
 
@@ -185,6 +188,34 @@ class PickPlaceSkill:
             return GRIPPER_OPEN
         across = estimate.size[0] if turned else estimate.size[1]
         return min(GRIPPER_OPEN, across / 2 + self.config.pregrasp_clearance)
+
+    def _finger_zones_blocked(self, estimate: ObjectEstimate, turned: bool) -> str:
+        """Why the table beside the object, where the two open fingers go down to grip across its
+        width (or across its length if turned), is not free; "" when both sides are free."""
+        across = estimate.size[0] if turned else estimate.size[1]
+        reach = self._pregrasp_opening(estimate, turned) - across / 2 + FINGER_THICKNESS
+        closing_yaw = estimate.yaw if turned else estimate.yaw + math.pi / 2
+        x, y, z = estimate.position
+        for side in (1.0, -1.0):
+            offset = side * (across / 2 + reach / 2)
+            centre = (x + offset * math.cos(closing_yaw), y + offset * math.sin(closing_yaw), z)
+            blocked = self.occupancy(centre, closing_yaw, (reach, FINGER_WIDTH, estimate.size[2]), estimate)
+            if blocked:
+                return blocked
+        return ""
+
+    def _grip_turned(self, estimate: ObjectEstimate, attempt: int) -> bool:
+        """A square object can be gripped across either pair of sides: first across the pair whose
+        finger zones are free (objects set touching in a row leave room only across the row), and
+        each retry across the other pair (a neighbour a few millimetres away on one side, so close
+        that a finger lands on it, is rarely as close on the other)."""
+        if not is_square(estimate.size):
+            return False
+        retry = attempt % 2 == 0
+        blocked, blocked_turned = (bool(self._finger_zones_blocked(estimate, t)) for t in (False, True))
+        if blocked != blocked_turned:
+            return blocked != retry
+        return retry
 
     def _hand_yaw_for(self, object_yaw: float, reference: float = 0.0) -> float:
         """Hand yaw aligned with the object, the 180-degree twin closest to reference."""
@@ -367,13 +398,8 @@ class PickPlaceSkill:
         ctrl = self.controller
         x, y, _ = estimate.position
         grasp_z = self._grasp_tcp_z(estimate)
-        preferred = self._hand_yaw_for(estimate.yaw)
-        turned = attempt % 2 == 0 and is_square(estimate.size)
-        if turned:
-            # A square object can be gripped across either pair of sides. A retry turns the jaws by
-            # 90 degrees: a neighbour a few millimetres away on one side (so close that a finger
-            # lands on it) is rarely as close on the other.
-            preferred = self._hand_yaw_for(estimate.yaw + math.pi / 2)
+        turned = self._grip_turned(estimate, attempt)
+        preferred = self._hand_yaw_for(estimate.yaw + (math.pi / 2 if turned else 0.0))
         # Either jaw orientation grips a block; try the other one if the first is out of reach.
         reason = ""
         for hand_yaw in (preferred, wrap_angle(preferred + math.pi)):
