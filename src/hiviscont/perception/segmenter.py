@@ -538,10 +538,9 @@ class TableSegmenter:
                  seams: SeamDetector | None = None):
         self.config = config or SegmenterConfig()
         self.seams = seams
-        if self.config.top_median_px not in (0, 3, 5):
-            raise ValueError(f"top_median_px must be 0 (off), 3 or 5, not {self.config.top_median_px}")
-        if self.config.depth_median_px not in (0, 3, 5):
-            raise ValueError(f"depth_median_px must be 0 (off), 3 or 5, not {self.config.depth_median_px}")
+        for name in ("top_median_px", "depth_median_px"):
+            if getattr(self.config, name) not in (0, 3, 5):
+                raise ValueError(f"{name} must be 0 (off), 3 or 5, not {getattr(self.config, name)}")
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None

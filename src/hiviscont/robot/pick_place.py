@@ -212,9 +212,9 @@ class PickPlaceSkill:
         if not is_square(estimate.size):
             return False
         retry = attempt % 2 == 0
-        blocked, blocked_turned = (bool(self._finger_zones_blocked(estimate, t)) for t in (False, True))
-        if blocked != blocked_turned:
-            return blocked != retry
+        # only a blocked first pair with a free other pair swaps the order
+        if self._finger_zones_blocked(estimate, False) and not self._finger_zones_blocked(estimate, True):
+            return not retry
         return retry
 
     def _hand_yaw_for(self, object_yaw: float, reference: float = 0.0) -> float:
