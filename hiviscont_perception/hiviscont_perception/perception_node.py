@@ -34,7 +34,7 @@ DEFAULT_CAMERAS = ["pick_camera", "task_camera"]
 TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height_cap_m",
            "colour_chroma_distance", "colour_brightness_ratio", "colour_noise_floor_m", "rim_radius_px",
            "grid_cell_m", "grid_dilation_cells", "separation_m", "min_footprint_area_m2", "min_area_px",
-           "table_prior_band_m", "plane_inlier_m", "height_quantile", "rect_fill_min", "crop_size",
+           "table_prior_band_m", "plane_inlier_m", "height_quantile", "noisy_height_quantile", "rect_fill_min", "crop_size",
            "crop_padding", "top_median_px")
 
 

@@ -29,3 +29,22 @@ def test_close_objects_merge_on_the_grid_and_split_in_pieces():
         for box in boxes:
             nearest = min(split, key=lambda d: math.dist(d.centroid_base[:2], box.centre_xy))
             assert math.dist(nearest.centroid_base[:2], box.centre_xy) < 0.006
+
+
+def test_cut_seeds_beside_a_piece_rejoin_the_nearest_one():
+    import numpy as np
+
+    from hiviscont.perception.segmenter import image_pieces
+
+    seeds = np.zeros((30, 50), dtype=bool)
+    seeds[5:25, 5:45] = True
+    seam = np.zeros_like(seeds)
+    seam[:, 23:28] = True  # a 5 px line of cut pixels parts the seeds
+    depth = np.full(seeds.shape, 0.5, dtype=np.float32)
+    plain = image_pieces(seeds, depth, 0.003, boundaries=seam)
+    grown = image_pieces(seeds, depth, 0.003, boundaries=seam, regrow_px=1)
+    assert len(np.unique(plain[seeds])) == 3 and len(np.unique(grown[seeds])) == 3  # two pieces and the cut
+    left, right = plain[10, 10], plain[10, 40]
+    assert (grown[5:25, 23] == left).all() and (grown[5:25, 27] == right).all()
+    assert (grown[5:25, 24:27] == 0).all()  # farther than a pixel: still cut
+    assert (grown[~seeds] == 0).all()

@@ -243,3 +243,42 @@ def test_a_flat_part_lower_than_the_seed_height_joins_its_object():
         assert math.dist(found.centroid_base[:2], (x - 0.006, y)) < 0.0015, found.centroid_base
         (body_only,) = TableSegmenter(SegmenterConfig(low_part_reach_px=0)).segment(rgb, depth, cam, pose)
         assert abs(body_only.footprint.length - 0.04) < 0.002
+
+
+def test_with_noisy_depth_a_few_taller_pixels_do_not_set_an_objects_top():
+    # A 10 mm tile whose mask holds a 6 mm square of something 30 mm tall (a neighbour's corner
+    # caught in a touching tile's mask): with noisy depth the top is the 90 % quantile of its
+    # heights, the tile's; with exact depth the maximum, as a figurine's head needs.
+    cam, pose = intrinsics(), task_camera_pose()
+    tile = Box((0.45, 0.22), (0.05, 0.025, 0.010), 0.3, (200, 60, 50))
+    corner = Box((0.45 + 0.02 * math.cos(0.3), 0.22 + 0.02 * math.sin(0.3)), (0.006, 0.006, 0.030), 0.3,
+                 (200, 60, 50))
+    rgb, depth, _ = render([tile, corner], pose, cam)
+    (exact,) = TableSegmenter().segment(rgb, depth, cam, pose)
+    assert abs(exact.footprint.height - 0.030) < 0.001, exact.footprint
+    rng = np.random.default_rng(3)
+    noisy = (depth + rng.normal(0.0, 0.0008, depth.shape)).astype(np.float32)
+    (found,) = TableSegmenter().segment(rgb, noisy, cam, pose)
+    assert abs(found.footprint.height - 0.010) < 0.0015, found.footprint
+    (maximum,) = TableSegmenter(SegmenterConfig(noisy_height_quantile=1.0)).segment(rgb, noisy, cam, pose)
+    assert maximum.footprint.height > 0.025, maximum.footprint
+    with pytest.raises(ValueError, match="noisy_height_quantile"):
+        TableSegmenter(SegmenterConfig(noisy_height_quantile=0.0))
+
+
+def test_a_touching_object_cut_by_the_image_frame_is_parted_from_the_one_in_view():
+    # a green tile touching a red one, 8 mm of it inside the frame (2 cm^2, below the size from
+    # which pieces of touching objects split): its strip is an object of its own
+    cam, pose = intrinsics(), task_camera_pose()
+    inside = Box((0.668, 0.22), (0.05, 0.025, 0.010), 0.0, (200, 60, 50))
+    cut = Box((0.668 + 0.0502, 0.22), (0.05, 0.025, 0.010), 0.0, (50, 170, 60))
+    rgb, depth, ids = render([inside, cut], pose, cam)
+    assert ids[0].any() and 100 < (ids == 1).sum() < 400
+    rng = np.random.default_rng(3)
+    noisy = (depth + rng.normal(0.0, 0.0008, depth.shape)).astype(np.float32)
+    for frame in (depth, noisy):
+        found = TableSegmenter().segment(rgb, frame, cam, pose)
+        assert len(found) == 2
+        assert math.dist(match(found, [inside])[0].centroid_base[:2], inside.centre_xy) < 0.0015
+        (merged,) = TableSegmenter(SegmenterConfig(min_border_piece_m2=0.0)).segment(rgb, frame, cam, pose)
+        assert math.dist(merged.centroid_base[:2], inside.centre_xy) > 0.003

@@ -126,6 +126,10 @@ class SegmenterConfig:
     chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
     min_split_piece_m2: float = 2.5e-4  # 2.5 cm^2: pieces of objects set touching, not a figurine's leg
     max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
+    min_border_piece_m2: float = 1.0e-4   # pieces cut by the image frame split from this size (0: as others)
+    # Cut seeds this close to a piece count as its own when its size is taken: a seam line
+    # eats both sides of a thin strip (a tile mostly hidden behind a block); 0 turns it off.
+    regrow_cut_px: int = 1
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -138,7 +142,10 @@ class SegmenterConfig:
     # Region of interest on the table (base frame x, y); None = the work-cell table.
     roi_min_xy: tuple[float, float] | None = None
     roi_max_xy: tuple[float, float] | None = None
-    height_quantile: float = 1.0          # 1.0 = max height; lower it for noisy sensors
+    height_quantile: float = 1.0          # of the seeds' heights, read as the top (1.0 = max) with exact depth
+    # With noisy depth: a few pixels of a taller neighbour in a touching object's mask would
+    # make the maximum theirs; exact depth keeps the maximum (a figurine's head is few pixels).
+    noisy_height_quantile: float = 0.9
     # The top is read from the height image median-filtered over this many pixels (0: unfiltered):
     # the maximum of raw noisy depth is the noise's upper tail, a median keeps a flat top's level.
     top_median_px: int = 3
@@ -432,12 +439,14 @@ class DepthView:
 
 
 def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None = None,
-                 chroma_step: float = 0.0, boundaries: np.ndarray | None = None) -> np.ndarray:
+                 chroma_step: float = 0.0, boundaries: np.ndarray | None = None, regrow_px: int = 0) -> np.ndarray:
     """Labels of the seeds' 8-connected pieces in the image once every pixel just beyond a depth
     jump (a neighbour nearer by more than jump_m: where one surface hides another) is cut out,
     and, with `rgb`, every pixel whose chromaticity differs from a neighbour's by more than
     chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one);
-    `boundaries` (bool, H x W): further pixels to cut, where objects meet (a SeamDetector's)."""
+    `boundaries` (bool, H x W): further pixels to cut, where objects meet (a SeamDetector's).
+    regrow_px > 0: cut seeds within regrow_px of a piece then join the nearest piece."""
+    all_seeds = seeds
     if boundaries is not None:
         seeds = seeds & ~boundaries
     rows, cols = np.flatnonzero(seeds.any(axis=1)), np.flatnonzero(seeds.any(axis=0))
@@ -449,6 +458,14 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, seeds.shape[1])
     pieces[r0:r1, c0:c1] = _pieces_in_box(seeds[r0:r1, c0:c1], depth[r0:r1, c0:c1], jump_m,
                                           None if rgb is None else rgb[r0:r1, c0:c1], chroma_step)
+    if regrow_px > 0:  # cut seeds within regrow_px of a piece rejoin the nearest one
+        from scipy import ndimage
+
+        box = (slice(r0, r1), slice(c0, c1))
+        local = pieces[box]
+        distance, (ni, nj) = ndimage.distance_transform_edt(local == 0, return_indices=True)
+        rejoin = all_seeds[box] & (local == 0) & (distance <= regrow_px)
+        local[rejoin] = local[ni[rejoin], nj[rejoin]]
     return pieces
 
 
@@ -478,9 +495,10 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
 
 
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
-                    min_piece_cells: int, max_overlap: float) -> tuple[int, np.ndarray]:
+                    min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None
+                    ) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
-    pieces (at least min_piece_cells occupied cells) are grouped when their cells overlap by more
+    pieces (at least min_piece_cells occupied cells, or piece_min_cells[piece]) are grouped when their cells overlap by more
     than max_overlap of the smaller (parts of one object seen apart, e.g. under an arch); with two
     or more groups, every cell of the component goes to the nearest group. Returns (count, labels)."""
     from scipy import ndimage
@@ -492,7 +510,7 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     bounds = np.searchsorted(pieces[order], np.arange(pieces.max() + 2))
     for piece in range(1, int(pieces.max()) + 1):
         cells = np.unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
-        if cells.size >= min_piece_cells:
+        if cells.size >= (min_piece_cells if piece_min_cells is None else piece_min_cells[piece]):
             cells_of[piece] = cells
     by_component: dict[int, list[int]] = {}
     for piece, cells in cells_of.items():
@@ -541,6 +559,9 @@ class TableSegmenter:
         for name in ("top_median_px", "depth_median_px"):
             if getattr(self.config, name) not in (0, 3, 5):
                 raise ValueError(f"{name} must be 0 (off), 3 or 5, not {getattr(self.config, name)}")
+        for name in ("height_quantile", "noisy_height_quantile"):
+            if not 0.0 < getattr(self.config, name) <= 1.0:
+                raise ValueError(f"{name} must be in (0, 1], not {getattr(self.config, name)}")
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
@@ -755,11 +776,18 @@ class TableSegmenter:
             boundaries = None
             if self.seams is not None and rgb is not None and height is not None:
                 boundaries = self.seams.boundaries(rgb, height, seeds)
-            pieces = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
-                                  config.chroma_step, boundaries).reshape(-1)[seed_index]
-            count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces,
-                                                 int(round(config.min_split_piece_m2 / (cell * cell))),
-                                                 config.max_piece_overlap)
+            piece_image = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
+                                       config.chroma_step, boundaries, config.regrow_cut_px)
+            pieces = piece_image.reshape(-1)[seed_index]
+            split_cells = int(round(config.min_split_piece_m2 / (cell * cell)))
+            piece_min_cells = None
+            if config.min_border_piece_m2 > 0:
+                # a piece the image frame cuts shows only part of its object's footprint
+                piece_min_cells = np.full(int(piece_image.max()) + 1, split_cells, dtype=np.int64)
+                frame = np.concatenate([piece_image[0], piece_image[-1], piece_image[:, 0], piece_image[:, -1]])
+                piece_min_cells[np.unique(frame)] = int(round(config.min_border_piece_m2 / (cell * cell)))
+            count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces, split_cells,
+                                                 config.max_piece_overlap, piece_min_cells)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
@@ -807,6 +835,8 @@ class TableSegmenter:
             flat_height = height.reshape(-1)
         width = labels.shape[1]
         min_height, _ = self._thresholds(table)
+        quantile = config.noisy_height_quantile if table.noise_m > config.colour_noise_floor_m \
+            else config.height_quantile
 
         # Seed pixels (with their table-plane coordinates from _instances) grouped by label.
         seed_labels = flat_labels[seed_index]
@@ -823,8 +853,7 @@ class TableSegmenter:
             if seed_pixels.size < 3:
                 continue
             heights = flat_height[seed_pixels]
-            top = float(np.quantile(heights, config.height_quantile)) if config.height_quantile < 1 \
-                else float(heights.max())
+            top = float(np.quantile(heights, quantile)) if quantile < 1 else float(heights.max())
             if top > config.max_object_height_m:
                 continue  # the arm or another tall fixture standing on the table
             centre_ab, length, breadth, yaw = footprint_of_points(
