@@ -445,7 +445,7 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     and, with `rgb`, every pixel whose chromaticity differs from a neighbour's by more than
     chroma_step (L1; shading changes brightness, not chromaticity, so an object's faces stay one);
     `boundaries` (bool, H x W): further pixels to cut, where objects meet (a SeamDetector's).
-    regrow_px > 0: cut seeds within regrow_px of a piece then join the nearest piece."""
+    regrow_px > 0: cut seeds within regrow_px 4-connected steps of a piece then join it."""
     all_seeds = seeds
     if boundaries is not None:
         seeds = seeds & ~boundaries
@@ -458,15 +458,26 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, seeds.shape[1])
     pieces[r0:r1, c0:c1] = _pieces_in_box(seeds[r0:r1, c0:c1], depth[r0:r1, c0:c1], jump_m,
                                           None if rgb is None else rgb[r0:r1, c0:c1], chroma_step)
-    if regrow_px > 0:  # cut seeds within regrow_px of a piece rejoin the nearest one
-        from scipy import ndimage
-
-        box = (slice(r0, r1), slice(c0, c1))
-        local = pieces[box]
-        distance, (ni, nj) = ndimage.distance_transform_edt(local == 0, return_indices=True)
-        rejoin = all_seeds[box] & (local == 0) & (distance <= regrow_px)
-        local[rejoin] = local[ni[rejoin], nj[rejoin]]
+    for _ in range(regrow_px):
+        _rejoin_step(pieces, all_seeds)
     return pieces
+
+
+def _rejoin_step(pieces: np.ndarray, seeds: np.ndarray) -> None:
+    """Cut seeds (seeds with piece 0) beside a piece (4-connected) join it, in place; beside
+    several, the first of up, down, left, right."""
+    ys, xs = np.nonzero(seeds & (pieces == 0))
+    if ys.size == 0:
+        return
+    height, width = pieces.shape
+    joined = np.zeros(ys.size, dtype=pieces.dtype)
+    for dy, dx in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+        y, x = ys + dy, xs + dx
+        inside = (y >= 0) & (y < height) & (x >= 0) & (x < width)
+        neighbour = np.zeros(ys.size, dtype=pieces.dtype)
+        neighbour[inside] = pieces[y[inside], x[inside]]
+        joined = np.where(joined == 0, neighbour, joined)
+    pieces[ys, xs] = joined
 
 
 def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None,
