@@ -205,6 +205,10 @@ def test_bad_inputs_are_answered_not_crashed_on(perception):
     call.set_parameter("min_object_height_m", -1.0)
     refused = call("pick_camera")
     assert not refused.success and "out of range" in refused.message
+    call.set_parameter("min_object_height_m", 0.004)
+    call.set_parameter("noisy_height_quantile", 1.5)
+    refused = call("pick_camera")
+    assert not refused.success and "quantiles" in refused.message
 
 
 def test_segment_simulated_scenes_against_ground_truth(perception):

@@ -509,9 +509,10 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
                     min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None
                     ) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
-    pieces (at least min_piece_cells occupied cells, or piece_min_cells[piece]) are grouped when their cells overlap by more
-    than max_overlap of the smaller (parts of one object seen apart, e.g. under an arch); with two
-    or more groups, every cell of the component goes to the nearest group. Returns (count, labels)."""
+    pieces (at least min_piece_cells occupied cells, or piece_min_cells[piece]) are grouped when
+    their cells overlap by more than max_overlap of the smaller (parts of one object seen apart,
+    e.g. under an arch); with two or more groups, every cell of the component goes to the nearest
+    group. Returns (count, labels)."""
     from scipy import ndimage
 
     shape = labels.shape
