@@ -480,6 +480,12 @@ def _rejoin_step(pieces: np.ndarray, seeds: np.ndarray) -> None:
     pieces[ys, xs] = joined
 
 
+def _channel_sum(image: np.ndarray) -> np.ndarray:
+    """Sum over the last axis of three channels, in the order sum(axis=2) adds them: numpy's
+    reduction over a trailing axis of three is several times slower than two additions."""
+    return image[..., 0] + image[..., 1] + image[..., 2]
+
+
 def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None,
                    chroma_step: float) -> np.ndarray:
     z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32)
@@ -492,10 +498,10 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
         cut = z - nearest > jump_m
     if rgb is not None and chroma_step > 0:
         colour = cv2.blur(rgb, (3, 3)).astype(np.float32)  # sensor noise is not an edge
-        chroma = colour / np.maximum(colour.sum(axis=2, keepdims=True), 1.0)
+        chroma = colour / np.maximum(_channel_sum(colour), 1.0)[..., None]
         step = np.zeros(seeds.shape, dtype=np.float32)
-        right = np.abs(chroma[:, 1:] - chroma[:, :-1]).sum(axis=2)
-        down = np.abs(chroma[1:, :] - chroma[:-1, :]).sum(axis=2)
+        right = _channel_sum(np.abs(chroma[:, 1:] - chroma[:, :-1]))
+        down = _channel_sum(np.abs(chroma[1:, :] - chroma[:-1, :]))
         step[:, 1:] = np.maximum(step[:, 1:], right)
         step[:, :-1] = np.maximum(step[:, :-1], right)
         step[1:, :] = np.maximum(step[1:, :], down)
