@@ -458,8 +458,11 @@ def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.nd
     c0, c1 = max(cols[0] - 1, 0), min(cols[-1] + 2, seeds.shape[1])
     pieces[r0:r1, c0:c1] = _pieces_in_box(seeds[r0:r1, c0:c1], depth[r0:r1, c0:c1], jump_m,
                                           None if rgb is None else rgb[r0:r1, c0:c1], chroma_step)
-    for _ in range(regrow_px):
-        _rejoin_step(pieces, all_seeds)
+    if regrow_px > 0:  # each step reaches a pixel further out than the box of uncut seeds
+        reach = (slice(max(r0 - regrow_px + 1, 0), r1 + regrow_px - 1),
+                 slice(max(c0 - regrow_px + 1, 0), c1 + regrow_px - 1))
+        for _ in range(regrow_px):
+            _rejoin_step(pieces[reach], all_seeds[reach])
     return pieces
 
 
@@ -631,7 +634,7 @@ class TableSegmenter:
             if len(self._plane_cache) >= 8:
                 self._plane_cache.clear()
             self._plane_cache[key] = table
-        if config.depth_median_px and table.noise_m > config.colour_noise_floor_m:
+        if config.depth_median_px and not self._exact_depth(table):
             view = view.median_filtered(table, config.depth_median_px)
             table = replace(table, height_noise_m=self._height_spread(table, view))
         self.last_table = table
@@ -647,7 +650,7 @@ class TableSegmenter:
         reach = config.low_part_reach_px
         # only where depth is exact: with a noisy sensor a millimetre above the table is as likely
         # a flying pixel or the noise's tail (measured: footprints grew onto the table)
-        if reach <= 0 or table.noise_m > config.colour_noise_floor_m:
+        if reach <= 0 or not self._exact_depth(table):
             return np.zeros(0, dtype=np.int64)
         floor = max(config.low_part_height_m, config.noise_factor * table.noise_m)
         rows, cols = np.nonzero(labels)
@@ -692,6 +695,10 @@ class TableSegmenter:
         spread = float(1.4826 * np.median(np.abs(residual - np.median(residual))))
         colour = np.median(rgb.reshape(-1, 3)[index[inliers]].astype(np.float32), axis=0)
         return replace(table, noise_m=spread, colour_rgb=colour, inlier_fraction=fraction)
+
+    def _exact_depth(self, table: TablePlane) -> bool:
+        """Depth as exact as a render's: the plane's noise within colour_noise_floor_m."""
+        return table.noise_m <= self.config.colour_noise_floor_m
 
     def _height_spread(self, table: TablePlane, view: "DepthView") -> float:
         """Spread of a sparse sample's heights within plane_inlier_m of the table plane: the
@@ -738,7 +745,7 @@ class TableSegmenter:
         # two neighbours are enough: a line one pixel wide is a thin part (a fin seen edge-on).
         neighbours = cv2.boxFilter(raised.view(np.uint8), cv2.CV_8U, (3, 3), normalize=False,
                                    borderType=cv2.BORDER_CONSTANT)
-        exact = table.noise_m <= config.colour_noise_floor_m
+        exact = self._exact_depth(table)
         seeds = raised & (neighbours >= (3 if exact else 4))
         radius = config.rim_radius_px
         near = cv2.dilate(seeds.view(np.uint8),
@@ -753,7 +760,7 @@ class TableSegmenter:
                 # height inside the noise band. With exact depth, colour at the table's edge of
                 # an object is only antialiasing blend, and the pixel is table.
                 undecided = np.isnan(rim_height_values)
-                if table.noise_m > config.colour_noise_floor_m:
+                if not exact:
                     undecided |= ~(rim_height_values < -rim_height)
             keep = above
             if undecided.any():
@@ -853,8 +860,7 @@ class TableSegmenter:
             flat_height = height.reshape(-1)
         width = labels.shape[1]
         min_height, _ = self._thresholds(table)
-        quantile = config.noisy_height_quantile if table.noise_m > config.colour_noise_floor_m \
-            else config.height_quantile
+        quantile = config.height_quantile if self._exact_depth(table) else config.noisy_height_quantile
 
         # Seed pixels (with their table-plane coordinates from _instances) grouped by label.
         seed_labels = flat_labels[seed_index]
