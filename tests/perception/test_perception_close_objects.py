@@ -1,10 +1,12 @@
 """Objects set closer than the instance grid's dilation: the grid alone merges them; the
-image-piece split (SegmenterConfig.split_close_objects, on by default) parts them by colour edges
-and depth jumps."""
+image-piece split (SegmenterConfig.split_close_objects, on by default) parts them by colour edges,
+depth jumps and steps in height seen from above."""
 
 from __future__ import annotations
 
 import math
+
+import pytest
 
 from perception_synthetic import Box, intrinsics, pick_camera_pose, render, task_camera_pose
 
@@ -48,3 +50,24 @@ def test_cut_seeds_beside_a_piece_rejoin_the_nearest_one():
     assert (grown[5:25, 23] == left).all() and (grown[5:25, 27] == right).all()
     assert (grown[5:25, 24:27] == 0).all()  # farther than a pixel: still cut
     assert (grown[~seeds] == 0).all()
+
+
+def test_a_tile_running_into_the_face_of_the_block_it_touches_is_parted_by_height():
+    # Same colour, the tile on the pick camera's side of the block: the tile's top runs into the
+    # block's face with neither a depth jump nor a colour edge, but from above the two stand 10
+    # and 30 mm high.
+    cam, pose = intrinsics(), pick_camera_pose()
+    green = (60, 170, 60)
+    block = Box((0.48, -0.22), (0.03, 0.03, 0.03), 0.0, green)
+    tile = Box((0.4497, -0.22), (0.03, 0.03, 0.01), 0.0, green)
+    rgb, depth, _ = render([block, tile], pose, cam)
+    (merged,) = TableSegmenter(SegmenterConfig(level_step_m=0.0)).segment(rgb, depth, cam, pose)
+    found = TableSegmenter().segment(rgb, depth, cam, pose)
+    assert len(found) == 2, [d.centroid_base for d in found]
+    for box in (block, tile):
+        nearest = min(found, key=lambda d: math.dist(d.centroid_base[:2], box.centre_xy))
+        assert math.dist(nearest.centroid_base[:2], box.centre_xy) < 0.0015
+        assert abs(nearest.footprint.height - box.size_xyz[2]) < 0.0015
+    assert math.dist(merged.centroid_base[:2], block.centre_xy) > 0.01
+    with pytest.raises(ValueError, match="level_step_m"):
+        TableSegmenter(SegmenterConfig(level_step_m=-0.01))

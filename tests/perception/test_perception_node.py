@@ -209,6 +209,10 @@ def test_bad_inputs_are_answered_not_crashed_on(perception):
     call.set_parameter("noisy_height_quantile", 1.5)
     refused = call("pick_camera")
     assert not refused.success and "quantiles" in refused.message
+    call.set_parameter("noisy_height_quantile", 0.9)
+    call.set_parameter("level_reach_cells", 0)
+    refused = call("pick_camera")
+    assert not refused.success and "level_reach_cells" in refused.message
 
 
 def test_segment_simulated_scenes_against_ground_truth(perception):

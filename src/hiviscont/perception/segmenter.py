@@ -130,6 +130,12 @@ class SegmenterConfig:
     # Cut seeds this close to a piece count as its own when its size is taken: a seam line
     # eats both sides of a thin strip (a tile mostly hidden behind a block); 0 turns it off.
     regrow_cut_px: int = 1
+    # Top-down height steps: neighbouring grid cells (within level_reach_cells) whose highest
+    # seeds differ by more than level_step_m are apart, and the image pieces are parted along
+    # them: an oblique camera sees a tile's top run into the face of the block it touches, with
+    # no depth jump between them, but from above the two stand at different heights. 0: off.
+    level_step_m: float = 0.01
+    level_reach_cells: int = 2
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -514,6 +520,47 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
     return pieces
 
 
+def height_levels(grid_ij: np.ndarray, seed_heights: np.ndarray, step_m: float, reach_cells: int
+                  ) -> np.ndarray:
+    """Per seed, the label of its grid cell's level: occupied cells joined when within
+    reach_cells of each other (Chebyshev) and their highest seeds differ by at most step_m."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    cols = int(grid_ij[:, 0].max()) + 1
+    flat = grid_ij[:, 1].astype(np.int64) * cols + grid_ij[:, 0]
+    cells, cell_of_seed = np.unique(flat, return_inverse=True)
+    top = np.full(cells.size, -np.inf, dtype=np.float64)
+    np.maximum.at(top, cell_of_seed, np.nan_to_num(seed_heights.astype(np.float64), nan=-np.inf))
+    rows_n = int(grid_ij[:, 1].max()) + 1
+    index_grid = np.full((rows_n + 2 * reach_cells, cols + 2 * reach_cells), -1, dtype=np.int64)
+    cell_i, cell_j = cells // cols, cells % cols
+    index_grid[cell_i + reach_cells, cell_j + reach_cells] = np.arange(cells.size)
+    sources, targets = [], []
+    for di in range(0, reach_cells + 1):
+        for dj in range(-reach_cells, reach_cells + 1):
+            if di == 0 and dj <= 0:
+                continue  # each pair of offsets once
+            other = index_grid[cell_i + reach_cells + di, cell_j + reach_cells + dj]
+            has = other >= 0
+            a, b = np.flatnonzero(has), other[has]
+            near = np.abs(top[a] - top[b]) <= step_m
+            sources.append(a[near])
+            targets.append(b[near])
+    a, b = np.concatenate(sources), np.concatenate(targets)
+    graph = coo_matrix((np.ones(a.size, dtype=np.int8), (a, b)), shape=(cells.size, cells.size))
+    _, level_of_cell = connected_components(graph, directed=False)
+    return level_of_cell[cell_of_seed] + 1
+
+
+def part_pieces_by_level(pieces: np.ndarray, levels: np.ndarray) -> np.ndarray:
+    """Pieces (per seed, 0 = cut) subdivided where a piece spans several levels, renumbered
+    1..n with 0 kept for cut seeds."""
+    combined = np.where(pieces > 0, pieces.astype(np.int64) * (int(levels.max()) + 1) + levels, 0)
+    values, labels = np.unique(combined, return_inverse=True)
+    return (labels + (values[0] != 0)).astype(np.int32)
+
+
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
                     min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None
                     ) -> tuple[int, np.ndarray]:
@@ -583,6 +630,9 @@ class TableSegmenter:
         for name in ("height_quantile", "noisy_height_quantile"):
             if not 0.0 < getattr(self.config, name) <= 1.0:
                 raise ValueError(f"{name} must be in (0, 1], not {getattr(self.config, name)}")
+        if self.config.level_step_m < 0 or self.config.level_reach_cells < 1:
+            raise ValueError("level_step_m must be >= 0 (0: off) and level_reach_cells >= 1, not "
+                             f"{self.config.level_step_m} and {self.config.level_reach_cells}")
         self.refiner = refiner
         self.last_table: TablePlane | None = None
         self._ray_cache: tuple[CameraIntrinsics, tuple[np.ndarray, np.ndarray]] | None = None
@@ -804,13 +854,17 @@ class TableSegmenter:
             piece_image = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
                                        config.chroma_step, boundaries, config.regrow_cut_px)
             pieces = piece_image.reshape(-1)[seed_index]
+            if config.level_step_m > 0 and height is not None:
+                pieces = part_pieces_by_level(pieces, height_levels(
+                    grid_ij, height.reshape(-1)[seed_index], config.level_step_m, config.level_reach_cells))
             split_cells = int(round(config.min_split_piece_m2 / (cell * cell)))
             piece_min_cells = None
             if config.min_border_piece_m2 > 0:
                 # a piece the image frame cuts shows only part of its object's footprint
-                piece_min_cells = np.full(int(piece_image.max()) + 1, split_cells, dtype=np.int64)
-                frame = np.concatenate([piece_image[0], piece_image[-1], piece_image[:, 0], piece_image[:, -1]])
-                piece_min_cells[np.unique(frame)] = int(round(config.min_border_piece_m2 / (cell * cell)))
+                piece_min_cells = np.full(int(pieces.max()) + 1, split_cells, dtype=np.int64)
+                rows, cols = np.divmod(seed_index, seeds.shape[1])
+                on_frame = (rows == 0) | (rows == seeds.shape[0] - 1) | (cols == 0) | (cols == seeds.shape[1] - 1)
+                piece_min_cells[np.unique(pieces[on_frame])] = int(round(config.min_border_piece_m2 / (cell * cell)))
             count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces, split_cells,
                                                  config.max_piece_overlap, piece_min_cells)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
