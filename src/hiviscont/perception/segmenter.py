@@ -14,7 +14,9 @@ cheap on a CPU:
    a height inside the noise band of a noisy sensor.
 3. Instances are separated on a top-down occupancy grid of the table, not in the image: seen
    from an oblique camera, a tall object in front overlaps one behind it in the image, but on the
-   table their footprints stay apart (study objects are at least one inch apart).
+   table their footprints stay apart (study objects are at least one inch apart). Objects set
+   closer are split by image pieces: the seeds cut at depth jumps, colour edges and seam lines,
+   and parted where they span steps in height seen from above.
 4. With exact depth, parts lower than the seeds (a seal's flat flippers) are reached from each
    object's seeds through pixels a little above the plane and join it.
 5. Per object: mask, box, crops (the shared crop_pair), footprint from the object's points
