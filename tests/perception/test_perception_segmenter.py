@@ -245,6 +245,27 @@ def test_a_flat_part_lower_than_the_seed_height_joins_its_object():
         assert abs(body_only.footprint.length - 0.04) < 0.002
 
 
+def test_with_noisy_depth_a_low_part_off_the_tables_colour_joins_the_mask_not_the_footprint():
+    # the flipper of the test above, 2 mm tall, in depth noise that hides it: its colour reaches
+    # it from the body's seeds; colour and depth disagree at an object's far edge, so the
+    # footprint stays the body's
+    cam = intrinsics()
+    rng = np.random.default_rng(5)
+    for pose, (x, y) in ((task_camera_pose(), (0.44, 0.21)), (pick_camera_pose(), (0.47, -0.24))):
+        body = Box((x, y), (0.04, 0.02, 0.02), 0.0, (120, 110, 100))
+        flipper = Box((x - 0.026, y), (0.012, 0.016, 0.002), 0.0, (200, 60, 50))
+        rgb, depth, ids = render([body, flipper], pose, cam)
+        noisy = (depth + rng.normal(0.0, 0.0008, depth.shape)).astype(np.float32)
+        (found,) = TableSegmenter().segment(rgb, noisy, cam, pose)
+        (without,) = TableSegmenter(SegmenterConfig(noisy_low_part_reach_px=0)).segment(rgb, noisy, cam, pose)
+        assert (found.mask & (ids == 1)).sum() > 0.8 * (ids == 1).sum() > 0
+        assert (without.mask & (ids == 1)).sum() < 0.3 * (ids == 1).sum()
+        table = ids == -1
+        assert (found.mask & table).sum() - (without.mask & table).sum() < 0.1 * (ids == 1).sum()
+        assert abs(found.footprint.length - 0.04) < 0.003, found.footprint
+        assert math.dist(found.centroid_base[:2], without.centroid_base[:2]) < 1e-9
+
+
 def test_with_noisy_depth_a_few_taller_pixels_do_not_set_an_objects_top():
     # A 10 mm tile whose mask holds a 6 mm square of something 30 mm tall (a neighbour's corner
     # caught in a touching tile's mask): with noisy depth the top is the 90 % quantile of its

@@ -17,8 +17,9 @@ cheap on a CPU:
    table their footprints stay apart (study objects are at least one inch apart). Objects set
    closer are split by image pieces: the seeds cut at depth jumps, colour edges and seam lines,
    and parted where they span steps in height seen from above.
-4. With exact depth, parts lower than the seeds (a seal's flat flippers) are reached from each
-   object's seeds through pixels a little above the plane and join it.
+4. Parts lower than the seeds (a seal's flat flippers, a lion's tail) are reached from each
+   object's seeds through pixels a little above the plane (exact depth) or off the table's colour
+   (noisy depth, where they join the mask only) and join it.
 5. Per object: mask, box, crops (the shared crop_pair), footprint from the object's points
    projected onto the table plane (minAreaRect when box-like, else the rectangle along the
    principal axis: figurines), height above the plane (max), and the centroid as the footprint
@@ -110,6 +111,9 @@ class SegmenterConfig:
     # depth is exact (plane noise within colour_noise_floor_m); 0 turns it off.
     low_part_height_m: float = 0.0005
     low_part_reach_px: int = 12
+    # With noisy depth a low part's height is lost in the noise: off the table's colour, not above
+    # the seed height and with depth, reached from the seeds within this many pixels; 0: off.
+    noisy_low_part_reach_px: int = 12
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Depth noisier than colour_noise_floor_m is median-filtered over this many pixels (3 or 5;
     # 0: off) before heights are taken: seeds, rims, depth jumps and footprints read the filtered
@@ -652,9 +656,11 @@ class TableSegmenter:
         labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height)
         if count == 0:
             return []
-        low_index = self._low_parts(height, table, labels, seeds)
+        low_index = self._low_parts(rgb, height, table, labels, seeds)
         seed_index = np.flatnonzero(seeds)
-        if low_index.size:
+        # colour finds noisy low parts, not where they are: colour and depth disagree at an
+        # object's far edge (the table behind), so they join the mask and not the footprint
+        if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
         return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
@@ -692,35 +698,51 @@ class TableSegmenter:
         self.last_table = table
         return view, table, view.height_image(table)  # heights NaN where depth is invalid
 
-    def _low_parts(self, height: np.ndarray, table: TablePlane, labels: np.ndarray, seeds: np.ndarray
-                   ) -> np.ndarray:
+    def _low_parts(self, rgb: np.ndarray, height: np.ndarray, table: TablePlane, labels: np.ndarray,
+                   seeds: np.ndarray) -> np.ndarray:
         """Pixels of parts lower than the seed height (a seal's flippers, fins, hooves) reached from
-        an object's seeds through pixels above low_part_height_m: they join its label, and its
-        footprint. Labels is updated in place; returns the pixels' flat indices."""
+        an object's seeds: with exact depth through pixels above low_part_height_m, with noisy
+        depth through pixels off the table's colour. They join its label (and, with exact depth,
+        its footprint). Labels is updated in place; returns the pixels' flat indices."""
         config = self.config
         min_height, _ = self._thresholds(table)
-        reach = config.low_part_reach_px
-        # only where depth is exact: with a noisy sensor a millimetre above the table is as likely
-        # a flying pixel or the noise's tail (measured: footprints grew onto the table)
-        if reach <= 0 or not self._exact_depth(table):
+        exact = self._exact_depth(table)
+        # with a noisy sensor a millimetre above the table is as likely a flying pixel or the
+        # noise's tail (measured: footprints grew onto the table): there colour decides
+        reach = config.low_part_reach_px if exact else config.noisy_low_part_reach_px
+        if reach <= 0:
             return np.zeros(0, dtype=np.int64)
-        floor = max(config.low_part_height_m, config.noise_factor * table.noise_m)
         rows, cols = np.nonzero(labels)
         if rows.size == 0:
             return np.zeros(0, dtype=np.int64)
         r0, r1 = max(0, rows.min() - reach), min(labels.shape[0], rows.max() + reach + 1)
         c0, c1 = max(0, cols.min() - reach), min(labels.shape[1], cols.max() + reach + 1)
         window = height[r0:r1, c0:c1]
-        with np.errstate(invalid="ignore"):
-            allowed = (window > floor) & (window <= min_height)
+        if exact:
+            floor = max(config.low_part_height_m, config.noise_factor * table.noise_m)
+            with np.errstate(invalid="ignore"):
+                allowed = (window > floor) & (window <= min_height)
+        else:
+            near = cv2.dilate((labels[r0:r1, c0:c1] > 0).view(np.uint8), np.ones((2 * reach + 1,) * 2, np.uint8))
+            with np.errstate(invalid="ignore"):
+                allowed = near.view(bool) & (window <= min_height)
+            index = np.flatnonzero(allowed)
+            allowed.reshape(-1)[index] = colour_differs(rgb[r0:r1, c0:c1].reshape(-1, 3)[index],
+                                                         table.colour_rgb, config)
         grown = np.where(seeds[r0:r1, c0:c1], labels[r0:r1, c0:c1], 0).astype(np.uint16)
-        kernel = np.ones((3, 3), np.uint8)
-        for _ in range(reach):
-            spread = cv2.dilate(grown, kernel)
-            new = allowed & (grown == 0) & (spread > 0)
-            if not new.any():
-                break
-            grown[new] = spread[new]
+        free = allowed & (grown == 0)
+        rows, cols = np.flatnonzero(free.any(axis=1)), np.flatnonzero(free.any(axis=0))
+        if rows.size:  # growth reaches only free pixels, from labels within a pixel of them
+            box = (slice(max(rows[0] - 1, 0), rows[-1] + 2), slice(max(cols[0] - 1, 0), cols[-1] + 2))
+            grown_box, free_box = grown[box], free[box]
+            kernel = np.ones((3, 3), np.uint8)
+            for _ in range(reach):
+                spread = cv2.dilate(grown_box, kernel)
+                new = free_box & (spread > 0)
+                if not new.any():
+                    break
+                np.copyto(grown_box, spread, where=new)
+                free_box &= ~new
         low = allowed & (grown > 0)
         window_labels = labels[r0:r1, c0:c1]
         low &= (window_labels == 0) | (window_labels == grown)
