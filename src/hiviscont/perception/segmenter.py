@@ -281,13 +281,15 @@ def fit_table_plane(flat: np.ndarray, colours: np.ndarray, config: SegmenterConf
 
 def colour_differs(rgb_pixels: np.ndarray, table_colour: np.ndarray, config: SegmenterConfig) -> np.ndarray:
     """(N, 3) uint8 pixels -> bool: not the table's colour, ignoring shading (shadows stay table)."""
-    pixels = rgb_pixels.astype(np.float32) + 1.0
     table = table_colour.astype(np.float32) + 1.0
-    brightness = pixels.sum(axis=1)
-    chroma = pixels / brightness[:, None]
     table_chroma = table / table.sum()
-    distance = np.linalg.norm(chroma - table_chroma, axis=1)
-    return (distance > config.colour_chroma_distance) | (brightness > config.colour_brightness_ratio * table.sum())
+    # per channel: numpy's reductions over a trailing axis of three are slow
+    red, green, blue = (rgb_pixels[:, channel].astype(np.float32) + 1.0 for channel in range(3))
+    brightness = red + green + blue
+    distance_sq = ((red / brightness - table_chroma[0]) ** 2 + (green / brightness - table_chroma[1]) ** 2
+                   + (blue / brightness - table_chroma[2]) ** 2)
+    return ((distance_sq > np.float32(config.colour_chroma_distance) ** 2)
+            | (brightness > config.colour_brightness_ratio * table.sum()))
 
 
 def _wrap_half_turn(angle: float) -> float:
@@ -712,11 +714,11 @@ class TableSegmenter:
         reach = config.low_part_reach_px if exact else config.noisy_low_part_reach_px
         if reach <= 0:
             return np.zeros(0, dtype=np.int64)
-        rows, cols = np.nonzero(labels)
+        rows, cols = np.flatnonzero(labels.any(axis=1)), np.flatnonzero(labels.any(axis=0))
         if rows.size == 0:
             return np.zeros(0, dtype=np.int64)
-        r0, r1 = max(0, rows.min() - reach), min(labels.shape[0], rows.max() + reach + 1)
-        c0, c1 = max(0, cols.min() - reach), min(labels.shape[1], cols.max() + reach + 1)
+        r0, r1 = max(0, rows[0] - reach), min(labels.shape[0], rows[-1] + reach + 1)
+        c0, c1 = max(0, cols[0] - reach), min(labels.shape[1], cols[-1] + reach + 1)
         window = height[r0:r1, c0:c1]
         if exact:
             floor = max(config.low_part_height_m, config.noise_factor * table.noise_m)
