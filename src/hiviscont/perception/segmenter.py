@@ -535,28 +535,29 @@ def height_levels(grid_ij: np.ndarray, seed_heights: np.ndarray, step_m: float, 
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
-    cols = int(grid_ij[:, 0].max()) + 1
-    flat = grid_ij[:, 1].astype(np.int64) * cols + grid_ij[:, 0]
-    cells, cell_of_seed = np.unique(flat, return_inverse=True)
-    top = np.full(cells.size, -np.inf, dtype=np.float64)
+    # cells numbered in flat order on a grid padded by reach_cells, so offsets need no bounds checks
+    index_grid = np.full((int(grid_ij[:, 1].max()) + 1 + 2 * reach_cells,
+                          int(grid_ij[:, 0].max()) + 1 + 2 * reach_cells), -1, dtype=np.int64)
+    seed_i, seed_j = grid_ij[:, 1] + reach_cells, grid_ij[:, 0] + reach_cells
+    index_grid[seed_i, seed_j] = 0
+    cell_i, cell_j = np.nonzero(index_grid == 0)
+    index_grid[cell_i, cell_j] = np.arange(cell_i.size)
+    cell_of_seed = index_grid[seed_i, seed_j]
+    top = np.full(cell_i.size, -np.inf, dtype=np.float64)
     np.maximum.at(top, cell_of_seed, np.nan_to_num(seed_heights.astype(np.float64), nan=-np.inf))
-    rows_n = int(grid_ij[:, 1].max()) + 1
-    index_grid = np.full((rows_n + 2 * reach_cells, cols + 2 * reach_cells), -1, dtype=np.int64)
-    cell_i, cell_j = cells // cols, cells % cols
-    index_grid[cell_i + reach_cells, cell_j + reach_cells] = np.arange(cells.size)
     sources, targets = [], []
     for di in range(0, reach_cells + 1):
         for dj in range(-reach_cells, reach_cells + 1):
             if di == 0 and dj <= 0:
                 continue  # each pair of offsets once
-            other = index_grid[cell_i + reach_cells + di, cell_j + reach_cells + dj]
+            other = index_grid[cell_i + di, cell_j + dj]
             has = other >= 0
             a, b = np.flatnonzero(has), other[has]
             near = np.abs(top[a] - top[b]) <= step_m
             sources.append(a[near])
             targets.append(b[near])
     a, b = np.concatenate(sources), np.concatenate(targets)
-    graph = coo_matrix((np.ones(a.size, dtype=np.int8), (a, b)), shape=(cells.size, cells.size))
+    graph = coo_matrix((np.ones(a.size, dtype=np.int8), (a, b)), shape=(cell_i.size, cell_i.size))
     _, level_of_cell = connected_components(graph, directed=False)
     return level_of_cell[cell_of_seed] + 1
 
