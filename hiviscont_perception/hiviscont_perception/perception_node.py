@@ -36,7 +36,8 @@ TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height
            "grid_cell_m", "grid_dilation_cells", "separation_m", "min_footprint_area_m2", "min_area_px",
            "table_prior_band_m", "plane_inlier_m", "height_quantile", "noisy_height_quantile", "rect_fill_min",
            "crop_size", "crop_padding", "top_median_px", "min_border_piece_m2", "regrow_cut_px",
-           "level_step_m", "level_reach_cells", "low_part_reach_px", "noisy_low_part_reach_px")
+           "level_step_m", "level_reach_cells", "low_part_reach_px", "noisy_low_part_reach_px",
+           "small_piece_join_chroma")
 
 
 @dataclass
@@ -135,11 +136,13 @@ class PerceptionNode(Node):
                 or not all(0 < values[q] <= 1 for q in ("height_quantile", "noisy_height_quantile"))
                 or values["regrow_cut_px"] < 0 or values["min_border_piece_m2"] < 0
                 or values["level_step_m"] < 0 or values["level_reach_cells"] < 1
-                or values["low_part_reach_px"] < 0 or values["noisy_low_part_reach_px"] < 0):
+                or values["low_part_reach_px"] < 0 or values["noisy_low_part_reach_px"] < 0
+                or values["small_piece_join_chroma"] < 0):
             raise SegmentationError("perception parameters out of range: min_object_height_m must be > 0, "
                                     "min_area_px >= 1, crop_size >= 4, top_median_px 0, 3 or 5, the height "
-                                    "quantiles in (0, 1], regrow_cut_px, min_border_piece_m2, level_step_m "
-                                    "and the low-part reaches >= 0, level_reach_cells >= 1")
+                                    "quantiles in (0, 1], regrow_cut_px, min_border_piece_m2, level_step_m, "
+                                    "small_piece_join_chroma and the low-part reaches >= 0, "
+                                    "level_reach_cells >= 1")
         return SegmenterConfig(**values)
 
     def _on_segment(self, request: SegmentView.Request, response: SegmentView.Response) -> SegmentView.Response:

@@ -71,3 +71,31 @@ def test_a_tile_running_into_the_face_of_the_block_it_touches_is_parted_by_heigh
     assert math.dist(merged.centroid_base[:2], block.centre_xy) > 0.01
     with pytest.raises(ValueError, match="level_step_m"):
         TableSegmenter(SegmenterConfig(level_step_m=-0.01))
+
+
+def test_small_pieces_of_one_colour_that_touch_split_off_together():
+    import numpy as np
+
+    from hiviscont.perception.segmenter import split_by_pieces
+
+    # one grid component: a big piece (8 x 10 cells) and, beside it, a small object that a depth
+    # jump cut into two pieces of 5 x 6 cells each (below the 50-cell split size on their own)
+    labels = np.zeros((20, 30), dtype=np.int32)
+    labels[2:12, 2:24] = 1
+    cells, pieces = [], []
+    for piece, (rows, cols) in {1: (range(2, 12), range(2, 10)), 2: (range(2, 7), range(12, 18)),
+                                3: (range(7, 12), range(12, 18))}.items():
+        for i in rows:
+            for j in cols:
+                cells.append((j, i))
+                pieces.append(piece)
+    grid_ij, pieces = np.array(cells, dtype=np.int32), np.array(pieces, dtype=np.int32)
+    orange, white = [0.55, 0.36, 0.09], [0.34, 0.33, 0.33]
+    same = np.array([[0, 0, 0], white, orange, orange])
+    differ = np.array([[0, 0, 0], white, orange, white])
+    count, _ = split_by_pieces(labels, 2, grid_ij, pieces, 50, 0.2)
+    assert count == 2  # the background and one object: each small piece alone is too small
+    count, _ = split_by_pieces(labels, 2, grid_ij, pieces, 50, 0.2, piece_chroma=same, join_chroma=0.08)
+    assert count == 3
+    count, _ = split_by_pieces(labels, 2, grid_ij, pieces, 50, 0.2, piece_chroma=differ, join_chroma=0.08)
+    assert count == 2

@@ -114,6 +114,10 @@ class SegmenterConfig:
     # With noisy depth a low part's height is lost in the noise: off the table's colour, not above
     # the seed height and with depth, reached from the seeds within this many pixels; 0: off.
     noisy_low_part_reach_px: int = 12
+    # Such a low part joins the footprint too, at its raw depth, where that stands this many raw
+    # noise spreads above the table (a tail the median filter erased); nearer the table it may be
+    # the table behind the object's far edge. 0: mask only.
+    noisy_low_part_footprint_sigmas: float = 0.0
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Depth noisier than colour_noise_floor_m is median-filtered over this many pixels (3 or 5;
     # 0: off) before heights are taken: seeds, rims, depth jumps and footprints read the filtered
@@ -132,6 +136,11 @@ class SegmenterConfig:
     chroma_step: float = 0.08             # a chromaticity edge between neighbours that parts two pieces
     min_split_piece_m2: float = 2.5e-4  # 2.5 cm^2: pieces of objects set touching, not a figurine's leg
     max_piece_overlap: float = 0.2        # pieces sharing more of the smaller's cells are one object
+    # Pieces below the split size whose cells touch and whose mean chromaticities are within this
+    # (L1) count as one piece: a small figurine beside a big one, cut in two by a depth jump
+    # (a seahorse's head above its coiled tail); 0: off.
+    small_piece_join_chroma: float = 0.08
+    min_joined_piece_m2: float = 2.0e-5   # smaller pieces do not join (noise)
     min_border_piece_m2: float = 1.0e-4   # pieces cut by the image frame split from this size (0: as others)
     # Cut seeds this close to a piece count as its own when its size is taken: a seam line
     # eats both sides of a thin strip (a tile mostly hidden behind a block); 0 turns it off.
@@ -570,14 +579,47 @@ def part_pieces_by_level(pieces: np.ndarray, levels: np.ndarray) -> np.ndarray:
     return (labels + (values[0] != 0)).astype(np.int32)
 
 
+def join_small_pieces(cells_of: dict[int, np.ndarray], piece_chroma: np.ndarray, grid_shape: tuple[int, int],
+                      max_chroma: float) -> list[np.ndarray]:
+    """The cells of each union of two or more pieces whose cells touch (8-neighbours on the grid,
+    flat indices) and whose mean chromaticities are within max_chroma (L1) of a member's."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import connected_components
+
+    pieces = np.fromiter(cells_of, dtype=np.int64)
+    owner = np.full(grid_shape[0] * grid_shape[1], -1, dtype=np.int64)  # a piece per cell (any)
+    for number, piece in enumerate(pieces):
+        owner[cells_of[int(piece)]] = number
+    width = grid_shape[1]
+    sources, targets = [], []
+    for number, piece in enumerate(pieces):
+        cells = cells_of[int(piece)]
+        for offset in (1, width - 1, width, width + 1):  # half the neighbourhood: each pair once
+            neighbours = owner[np.clip(cells + offset, 0, owner.size - 1)]
+            neighbours = np.unique(neighbours[(neighbours >= 0) & (neighbours != number)])
+            sources.append(np.full(neighbours.size, number))
+            targets.append(neighbours)
+    a, b = np.concatenate(sources), np.concatenate(targets)
+    close = np.abs(piece_chroma[pieces[a]] - piece_chroma[pieces[b]]).sum(axis=1) <= max_chroma
+    graph = coo_matrix((np.ones(int(close.sum()), dtype=np.int8), (a[close], b[close])),
+                       shape=(pieces.size, pieces.size))
+    count, union_of = connected_components(graph, directed=False)
+    members = np.bincount(union_of, minlength=count)
+    return [np.unique(np.concatenate([cells_of[int(p)] for p in pieces[union_of == union]]))
+            for union in np.flatnonzero(members > 1)]
+
+
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
-                    min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None
-                    ) -> tuple[int, np.ndarray]:
+                    min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None,
+                    piece_chroma: np.ndarray | None = None, join_chroma: float = 0.0,
+                    min_join_cells: int = 1) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
     pieces (at least min_piece_cells occupied cells, or piece_min_cells[piece]) are grouped when
     their cells overlap by more than max_overlap of the smaller (parts of one object seen apart,
     e.g. under an arch); with two or more groups, every cell of the component goes to the nearest
-    group. Returns (count, labels)."""
+    group. With piece_chroma (mean chromaticity per piece) and join_chroma > 0, smaller pieces
+    (from min_join_cells) that touch and share a colour count as one piece when together they are
+    big (join_small_pieces). Returns (count, labels)."""
     from scipy import ndimage
 
     shape = labels.shape
@@ -585,10 +627,19 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     cells_of: dict[int, np.ndarray] = {}
     order = np.argsort(pieces, kind="stable")
     bounds = np.searchsorted(pieces[order], np.arange(pieces.max() + 2))
+    small_cells: dict[int, np.ndarray] = {}
     for piece in range(1, int(pieces.max()) + 1):
         cells = np.unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
         if cells.size >= (min_piece_cells if piece_min_cells is None else piece_min_cells[piece]):
             cells_of[piece] = cells
+        elif join_chroma > 0 and cells.size >= min_join_cells:
+            small_cells[piece] = cells
+    if join_chroma > 0 and piece_chroma is not None and len(small_cells) > 1:
+        next_piece = int(pieces.max()) + 1
+        for cells in join_small_pieces(small_cells, piece_chroma, shape, join_chroma):
+            if cells.size >= min_piece_cells:
+                cells_of[next_piece] = cells
+                next_piece += 1
     by_component: dict[int, list[int]] = {}
     for piece, cells in cells_of.items():
         component = int(np.bincount(labels.reshape(-1)[cells]).argmax())
@@ -666,6 +717,14 @@ class TableSegmenter:
         if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
+        elif low_index.size and self.config.noisy_low_part_footprint_sigmas > 0:
+            raw = DepthView(depth, self._rays(self._ray_cache[0]), validate_pose(camera_pose))
+            with np.errstate(invalid="ignore"):
+                raised = raw.linear(table.normal, table.offset, low_index) > \
+                    self.config.noisy_low_part_footprint_sigmas * table.noise_m
+            low_index = low_index[raised]
+            seed_index = np.concatenate([seed_index, low_index])
+            seed_ab = np.concatenate([seed_ab, raw.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
         return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
 
     def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
@@ -892,8 +951,17 @@ class TableSegmenter:
                 rows, cols = np.divmod(seed_index, seeds.shape[1])
                 on_frame = (rows == 0) | (rows == seeds.shape[0] - 1) | (cols == 0) | (cols == seeds.shape[1] - 1)
                 piece_min_cells[np.unique(pieces[on_frame])] = int(round(config.min_border_piece_m2 / (cell * cell)))
-            count, grid_labels = split_by_pieces(grid_labels, count, grid_ij, pieces, split_cells,
-                                                 config.max_piece_overlap, piece_min_cells)
+            piece_chroma = None
+            if config.small_piece_join_chroma > 0 and rgb is not None:
+                colour = rgb.reshape(-1, 3)[seed_index].astype(np.float64)
+                chroma = colour / np.maximum(colour.sum(axis=1, keepdims=True), 1.0)
+                total = np.bincount(pieces, minlength=int(pieces.max()) + 1).astype(np.float64)
+                piece_chroma = np.stack([np.bincount(pieces, weights=chroma[:, k], minlength=total.size)
+                                         for k in range(3)], axis=1) / np.maximum(total, 1.0)[:, None]
+            count, grid_labels = split_by_pieces(
+                grid_labels, count, grid_ij, pieces, split_cells, config.max_piece_overlap, piece_min_cells,
+                piece_chroma, config.small_piece_join_chroma,
+                max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))))
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
