@@ -37,7 +37,7 @@ TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height
            "table_prior_band_m", "plane_inlier_m", "height_quantile", "noisy_height_quantile", "rect_fill_min",
            "crop_size", "crop_padding", "top_median_px", "min_border_piece_m2", "regrow_cut_px",
            "level_step_m", "level_reach_cells", "low_part_reach_px", "noisy_low_part_reach_px",
-           "small_piece_join_chroma")
+           "small_piece_join_chroma", "min_joined_split_m2")
 
 
 @dataclass
@@ -137,11 +137,12 @@ class PerceptionNode(Node):
                 or values["regrow_cut_px"] < 0 or values["min_border_piece_m2"] < 0
                 or values["level_step_m"] < 0 or values["level_reach_cells"] < 1
                 or values["low_part_reach_px"] < 0 or values["noisy_low_part_reach_px"] < 0
-                or values["small_piece_join_chroma"] < 0):
+                or values["small_piece_join_chroma"] < 0 or values["min_joined_split_m2"] < 0):
             raise SegmentationError("perception parameters out of range: min_object_height_m must be > 0, "
                                     "min_area_px >= 1, crop_size >= 4, top_median_px 0, 3 or 5, the height "
                                     "quantiles in (0, 1], regrow_cut_px, min_border_piece_m2, level_step_m, "
-                                    "small_piece_join_chroma and the low-part reaches >= 0, "
+                                    "small_piece_join_chroma, min_joined_split_m2 and the low-part "
+                                    "reaches >= 0, "
                                     "level_reach_cells >= 1")
         return SegmenterConfig(**values)
 

@@ -99,3 +99,33 @@ def test_small_pieces_of_one_colour_that_touch_split_off_together():
     assert count == 3
     count, _ = split_by_pieces(labels, 2, grid_ij, pieces, 50, 0.2, piece_chroma=differ, join_chroma=0.08)
     assert count == 2
+
+
+def test_joined_pieces_below_the_split_size_split_only_when_no_other_part_has_their_colour():
+    import numpy as np
+
+    from hiviscont.perception.segmenter import split_by_pieces
+
+    # a big white piece, a small orange object cut in two (2 x 5 x 4 cells, below the 50-cell
+    # split size together) and, in one variant, a white patch of the big object beside it
+    labels = np.zeros((20, 40), dtype=np.int32)
+    labels[2:12, 2:34] = 1
+    cells, pieces = [], []
+    for piece, (rows, cols) in {1: (range(2, 12), range(2, 10)), 2: (range(2, 7), range(12, 16)),
+                                3: (range(7, 12), range(12, 16)), 4: (range(2, 6), range(26, 32))}.items():
+        for i in rows:
+            for j in cols:
+                cells.append((j, i))
+                pieces.append(piece)
+    grid_ij, pieces = np.array(cells, dtype=np.int32), np.array(pieces, dtype=np.int32)
+    orange, white, green = [0.55, 0.36, 0.09], [0.34, 0.33, 0.33], [0.2, 0.6, 0.2]
+    unique = np.array([[0, 0, 0], white, orange, orange, green])
+    shared = np.array([[0, 0, 0], white, orange, orange, orange])
+
+    def count(chroma, joined_cells):
+        return split_by_pieces(labels, 2, grid_ij, pieces, 50, 0.2, piece_chroma=chroma, join_chroma=0.08,
+                               joined_piece_cells=joined_cells)[0]
+
+    assert count(unique, 0) == 2       # 40 joined cells are below the split size
+    assert count(unique, 30) == 3      # the only orange part of the component: an object
+    assert count(shared, 30) == 2      # another orange patch on the component: a pattern

@@ -141,6 +141,9 @@ class SegmenterConfig:
     # (a seahorse's head above its coiled tail); 0: off.
     small_piece_join_chroma: float = 0.08
     min_joined_piece_m2: float = 2.0e-5   # smaller pieces do not join (noise)
+    # Joined pieces split from this size when no other piece of their component shares their
+    # colour (a patterned figurine's patches of one colour lie all over it); 0: the split size.
+    min_joined_split_m2: float = 1.5e-4
     min_border_piece_m2: float = 1.0e-4   # pieces cut by the image frame split from this size (0: as others)
     # Cut seeds this close to a piece count as its own when its size is taken: a seam line
     # eats both sides of a thin strip (a tile mostly hidden behind a block); 0 turns it off.
@@ -580,9 +583,10 @@ def part_pieces_by_level(pieces: np.ndarray, levels: np.ndarray) -> np.ndarray:
 
 
 def join_small_pieces(cells_of: dict[int, np.ndarray], piece_chroma: np.ndarray, grid_shape: tuple[int, int],
-                      max_chroma: float) -> list[np.ndarray]:
-    """The cells of each union of two or more pieces whose cells touch (8-neighbours on the grid,
-    flat indices) and whose mean chromaticities are within max_chroma (L1) of a member's."""
+                      max_chroma: float) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(cells, pieces) of each union of two or more pieces whose cells touch (8-neighbours on
+    the grid, flat indices) and whose mean chromaticities are within max_chroma (L1) of a
+    member's."""
     from scipy.sparse import coo_matrix
     from scipy.sparse.csgraph import connected_components
 
@@ -605,21 +609,22 @@ def join_small_pieces(cells_of: dict[int, np.ndarray], piece_chroma: np.ndarray,
                        shape=(pieces.size, pieces.size))
     count, union_of = connected_components(graph, directed=False)
     members = np.bincount(union_of, minlength=count)
-    return [np.unique(np.concatenate([cells_of[int(p)] for p in pieces[union_of == union]]))
-            for union in np.flatnonzero(members > 1)]
+    return [(np.unique(np.concatenate([cells_of[int(p)] for p in pieces[union_of == union]])),
+             pieces[union_of == union]) for union in np.flatnonzero(members > 1)]
 
 
 def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces: np.ndarray,
                     min_piece_cells: int, max_overlap: float, piece_min_cells: np.ndarray | None = None,
                     piece_chroma: np.ndarray | None = None, join_chroma: float = 0.0,
-                    min_join_cells: int = 1) -> tuple[int, np.ndarray]:
+                    min_join_cells: int = 1, joined_piece_cells: int = 0) -> tuple[int, np.ndarray]:
     """Split grid components that hold several objects set close: each component's big image
     pieces (at least min_piece_cells occupied cells, or piece_min_cells[piece]) are grouped when
     their cells overlap by more than max_overlap of the smaller (parts of one object seen apart,
     e.g. under an arch); with two or more groups, every cell of the component goes to the nearest
     group. With piece_chroma (mean chromaticity per piece) and join_chroma > 0, smaller pieces
     (from min_join_cells) that touch and share a colour count as one piece when together they are
-    big (join_small_pieces). Returns (count, labels)."""
+    big (join_small_pieces), or from joined_piece_cells when no other piece of their component
+    has their colour. Returns (count, labels)."""
     from scipy import ndimage
 
     shape = labels.shape
@@ -636,8 +641,21 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
             small_cells[piece] = cells
     if join_chroma > 0 and piece_chroma is not None and len(small_cells) > 1:
         next_piece = int(pieces.max()) + 1
-        for cells in join_small_pieces(small_cells, piece_chroma, shape, join_chroma):
-            if cells.size >= min_piece_cells:
+        component_of: dict[int, int] = {}
+        for cells, members in join_small_pieces(small_cells, piece_chroma, shape, join_chroma):
+            keep = cells.size >= min_piece_cells
+            if not keep and joined_piece_cells and cells.size >= joined_piece_cells:
+                # smaller, but the only part of its colour in its component: not a patch of a
+                # patterned figurine whose other patches of that colour lie elsewhere on it
+                if not component_of:
+                    component_of = {p: int(np.bincount(labels.reshape(-1)[c]).argmax())
+                                    for p, c in {**cells_of, **small_cells}.items()}
+                component, colour = component_of[int(members[0])], piece_chroma[members].mean(axis=0)
+                inside = set(int(m) for m in members)
+                keep = not any(c == component and p not in inside
+                               and np.abs(piece_chroma[p] - colour).sum() <= join_chroma
+                               for p, c in component_of.items())
+            if keep:
                 cells_of[next_piece] = cells
                 next_piece += 1
     by_component: dict[int, list[int]] = {}
@@ -961,7 +979,8 @@ class TableSegmenter:
             count, grid_labels = split_by_pieces(
                 grid_labels, count, grid_ij, pieces, split_cells, config.max_piece_overlap, piece_min_cells,
                 piece_chroma, config.small_piece_join_chroma,
-                max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))))
+                max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))),
+                int(round(config.min_joined_split_m2 / (cell * cell))))
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
