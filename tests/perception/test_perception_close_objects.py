@@ -129,3 +129,27 @@ def test_joined_pieces_below_the_split_size_split_only_when_no_other_part_has_th
     assert count(unique, 0) == 2       # 40 joined cells are below the split size
     assert count(unique, 30) == 3      # the only orange part of the component: an object
     assert count(shared, 30) == 2      # another orange patch on the component: a pattern
+
+
+def test_several_joined_pieces_in_one_component_are_checked_against_the_image_pieces_only():
+    import numpy as np
+
+    from hiviscont.perception.segmenter import split_by_pieces
+
+    # one component: a big piece and two small objects, each cut in two; the first union is big
+    # enough to split, the second is checked for its colour after the first was added as a piece
+    labels = np.zeros((30, 40), dtype=np.int32)
+    labels[2:26, 2:20] = 1
+    cells, pieces = [], []
+    layout = {1: (range(2, 12), range(2, 10)), 2: (range(2, 7), range(12, 18)), 3: (range(7, 12), range(12, 18)),
+              4: (range(16, 21), range(12, 16)), 5: (range(21, 26), range(12, 16))}
+    for piece, (rows, cols) in layout.items():
+        for i in rows:
+            for j in cols:
+                cells.append((j, i))
+                pieces.append(piece)
+    orange, white, blue = [0.55, 0.36, 0.09], [0.34, 0.33, 0.33], [0.1, 0.2, 0.7]
+    chroma = np.array([[0, 0, 0], white, orange, orange, blue, blue])
+    count, _ = split_by_pieces(labels, 2, np.array(cells, dtype=np.int32), np.array(pieces, dtype=np.int32),
+                               50, 0.2, piece_chroma=chroma, join_chroma=0.08, joined_piece_cells=30)
+    assert count == 4

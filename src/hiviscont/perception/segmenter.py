@@ -640,16 +640,16 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
         elif join_chroma > 0 and cells.size >= min_join_cells:
             small_cells[piece] = cells
     if join_chroma > 0 and piece_chroma is not None and len(small_cells) > 1:
-        next_piece = int(pieces.max()) + 1
+        next_piece = first_joined = int(pieces.max()) + 1
         component_of: dict[int, int] = {}
         for cells, members in join_small_pieces(small_cells, piece_chroma, shape, join_chroma):
             keep = cells.size >= min_piece_cells
             if not keep and joined_piece_cells and cells.size >= joined_piece_cells:
                 # smaller, but the only part of its colour in its component: not a patch of a
                 # patterned figurine whose other patches of that colour lie elsewhere on it
-                if not component_of:
+                if not component_of:  # the image pieces only, not the joined ones added here
                     component_of = {p: int(np.bincount(labels.reshape(-1)[c]).argmax())
-                                    for p, c in {**cells_of, **small_cells}.items()}
+                                    for p, c in {**cells_of, **small_cells}.items() if p < first_joined}
                 component, colour = component_of[int(members[0])], piece_chroma[members].mean(axis=0)
                 inside = set(int(m) for m in members)
                 keep = not any(c == component and p not in inside
