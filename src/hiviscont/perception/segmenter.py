@@ -591,19 +591,17 @@ def join_small_pieces(cells_of: dict[int, np.ndarray], piece_chroma: np.ndarray,
     from scipy.sparse.csgraph import connected_components
 
     pieces = np.fromiter(cells_of, dtype=np.int64)
+    all_cells = np.concatenate([cells_of[int(p)] for p in pieces])
+    number_of_cell = np.repeat(np.arange(pieces.size), [cells_of[int(p)].size for p in pieces])
     owner = np.full(grid_shape[0] * grid_shape[1], -1, dtype=np.int64)  # a piece per cell (any)
-    for number, piece in enumerate(pieces):
-        owner[cells_of[int(piece)]] = number
+    owner[all_cells] = number_of_cell
     width = grid_shape[1]
-    sources, targets = [], []
-    for number, piece in enumerate(pieces):
-        cells = cells_of[int(piece)]
-        for offset in (1, width - 1, width, width + 1):  # half the neighbourhood: each pair once
-            neighbours = owner[np.clip(cells + offset, 0, owner.size - 1)]
-            neighbours = np.unique(neighbours[(neighbours >= 0) & (neighbours != number)])
-            sources.append(np.full(neighbours.size, number))
-            targets.append(neighbours)
-    a, b = np.concatenate(sources), np.concatenate(targets)
+    pairs = []
+    for offset in (1, width - 1, width, width + 1):  # half the neighbourhood: each pair once
+        neighbour = owner[np.minimum(all_cells + offset, owner.size - 1)]
+        apart = (neighbour >= 0) & (neighbour != number_of_cell)
+        pairs.append(number_of_cell[apart] * pieces.size + neighbour[apart])
+    a, b = np.divmod(np.unique(np.concatenate(pairs)), pieces.size)
     close = np.abs(piece_chroma[pieces[a]] - piece_chroma[pieces[b]]).sum(axis=1) <= max_chroma
     graph = coo_matrix((np.ones(int(close.sum()), dtype=np.int8), (a[close], b[close])),
                        shape=(pieces.size, pieces.size))
@@ -651,10 +649,9 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
                     component_of = {p: int(np.bincount(labels.reshape(-1)[c]).argmax())
                                     for p, c in {**cells_of, **small_cells}.items() if p < first_joined}
                 component, colour = component_of[int(members[0])], piece_chroma[members].mean(axis=0)
-                inside = set(int(m) for m in members)
-                keep = not any(c == component and p not in inside
-                               and np.abs(piece_chroma[p] - colour).sum() <= join_chroma
-                               for p, c in component_of.items())
+                others = np.array([p for p, c in component_of.items() if c == component], dtype=np.int64)
+                others = others[~np.isin(others, members)]
+                keep = not bool((np.abs(piece_chroma[others] - colour).sum(axis=1) <= join_chroma).any())
             if keep:
                 cells_of[next_piece] = cells
                 next_piece += 1
