@@ -433,14 +433,20 @@ class DepthView:
         values += e
         return values
 
-    def median_filtered(self, table: TablePlane, size_px: int) -> "DepthView":
-        """This view with depth median-filtered over size_px; invalid pixels enter the filter as
-        the table's depth (the projector's shadow falls on the far surface) and stay invalid."""
+    def table_depth(self, table: TablePlane) -> np.ndarray:
+        """Depth of the table plane along every pixel's ray (0 where the ray misses it)."""
         a, b, c, e = self._linear_coefficients(table.normal, table.offset)
-        valid = np.isfinite(self.z)
         with np.errstate(divide="ignore", invalid="ignore"):
             table_z = -e / (self.x_over_z * a + self.y_over_z * b + c)
-        filled = np.where(valid, self.z, np.where(np.isfinite(table_z) & (table_z > 0), table_z, 0.0))
+        return np.where(np.isfinite(table_z) & (table_z > 0), table_z, 0.0)
+
+    def median_filtered(self, table: TablePlane, size_px: int, table_depth: np.ndarray | None = None
+                        ) -> "DepthView":
+        """This view with depth median-filtered over size_px; invalid pixels enter the filter as
+        the table's depth (the projector's shadow falls on the far surface) and stay invalid.
+        table_depth: table_depth(table), when the caller keeps it."""
+        valid = np.isfinite(self.z)
+        filled = np.where(valid, self.z, self.table_depth(table) if table_depth is None else table_depth)
         smoothed = cv2.medianBlur(filled.astype(np.float32).reshape(self.shape), size_px).reshape(-1)
         smoothed[~valid] = np.nan
         view = DepthView.__new__(DepthView)
@@ -705,6 +711,9 @@ class TableSegmenter:
         for name in ("height_quantile", "noisy_height_quantile"):
             if not 0.0 < getattr(self.config, name) <= 1.0:
                 raise ValueError(f"{name} must be in (0, 1], not {getattr(self.config, name)}")
+        if self.config.small_piece_join_chroma < 0 or self.config.min_joined_split_m2 < 0:
+            raise ValueError("small_piece_join_chroma and min_joined_split_m2 must be >= 0 (0: off), not "
+                             f"{self.config.small_piece_join_chroma} and {self.config.min_joined_split_m2}")
         if self.config.level_step_m < 0 or self.config.level_reach_cells < 1:
             raise ValueError("level_step_m must be >= 0 (0: off) and level_reach_cells >= 1, not "
                              f"{self.config.level_step_m} and {self.config.level_reach_cells}")
@@ -714,6 +723,7 @@ class TableSegmenter:
         # Table planes calibrated per camera pose: a static camera recalibrates only when a
         # frame stops agreeing with its plane.
         self._plane_cache: dict[tuple[bytes, CameraIntrinsics], TablePlane] = {}
+        self._table_depth_cache: dict[tuple, np.ndarray] = {}
 
     def with_config(self, **changes) -> "TableSegmenter":
         return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams)
@@ -770,7 +780,14 @@ class TableSegmenter:
                 self._plane_cache.clear()
             self._plane_cache[key] = table
         if config.depth_median_px and not self._exact_depth(table):
-            view = view.median_filtered(table, config.depth_median_px)
+            # the table's depth per pixel depends on the camera and the plane only: kept
+            depth_key = (key, table.normal.tobytes(), float(table.offset))
+            table_depth = self._table_depth_cache.get(depth_key)
+            if table_depth is None:
+                if len(self._table_depth_cache) >= 8:
+                    self._table_depth_cache.clear()
+                table_depth = self._table_depth_cache[depth_key] = view.table_depth(table)
+            view = view.median_filtered(table, config.depth_median_px, table_depth)
             table = replace(table, height_noise_m=self._height_spread(table, view))
         self.last_table = table
         return view, table, view.height_image(table)  # heights NaN where depth is invalid
@@ -1018,9 +1035,17 @@ class TableSegmenter:
         index = index[order]
         bounds = np.searchsorted(flat_labels[index], np.arange(1, count + 2))
         origin, e1, e2 = table.in_plane_axes()
-        if config.top_median_px:
-            filled = np.nan_to_num(height, nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
-            flat_height = cv2.medianBlur(filled, int(config.top_median_px)).reshape(-1)
+        if config.top_median_px and seed_index.size:
+            # filtered only around the seeds, the only pixels read (the same values as filtering
+            # the whole image: the window reaches half the kernel beyond them)
+            reach = int(config.top_median_px) // 2
+            seed_rows, seed_cols = np.divmod(seed_index, labels.shape[1])
+            r0, r1 = max(int(seed_rows.min()) - reach, 0), min(int(seed_rows.max()) + reach + 1, labels.shape[0])
+            c0, c1 = max(int(seed_cols.min()) - reach, 0), min(int(seed_cols.max()) + reach + 1, labels.shape[1])
+            filled = np.nan_to_num(height[r0:r1, c0:c1], nan=0.0, posinf=0.0, neginf=0.0).astype(np.float32)
+            top_image = np.zeros(labels.shape, dtype=np.float32)
+            top_image[r0:r1, c0:c1] = cv2.medianBlur(filled, int(config.top_median_px))
+            flat_height = top_image.reshape(-1)
         else:
             flat_height = height.reshape(-1)
         width = labels.shape[1]
