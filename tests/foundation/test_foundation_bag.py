@@ -179,5 +179,8 @@ def test_record_info_and_play_round_trip(ros_context, ros_executor, start_node, 
     assert statuses == sent
     assert [payload for _t, payload in chatters] == [f"chatter {i}" for i in range(10)]
     assert latched_seen == ["latched before the recorder started"]
-    # recorded timing: ten messages 0.1 s apart span about 0.9 s when replayed
-    assert chatters[-1][0] - chatters[0][0] == pytest.approx(0.9, abs=0.35)
+    # recorded timing kept: the replay is not a burst, and no slower than a busy machine makes
+    # it (the recorded span is about 0.9 s; a 2-core CI machine stretched a replay to 1.6 s)
+    recorded_s = (summary.topic(chatter).last_ns - summary.topic(chatter).first_ns) / 1e9
+    replayed_s = chatters[-1][0] - chatters[0][0]
+    assert 0.6 * recorded_s <= replayed_s <= recorded_s + 1.0, (recorded_s, replayed_s)
