@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import os
 import sys
+import threading
 import time
 from collections.abc import Iterator
 from contextlib import contextmanager
@@ -18,6 +19,7 @@ def default_node_name() -> str:
 
 # -s/--use-sim-time of the verb being run (cli.main sets it): the command's node reads /clock
 USE_SIM_TIME = False
+SHUTDOWN_WAIT_S = 5.0  # the most a verb waits for its node's teardown once its work is done
 
 
 @contextmanager
@@ -33,8 +35,18 @@ def cli_node(name: str | None = None, use_sim_time: bool | None = None) -> Itera
     try:
         yield node
     finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+        # a middleware teardown that stalls (seen on a busy 2-core machine: a verb whose work was
+        # done still running after 60 s) must not hold the command: it gets SHUTDOWN_WAIT_S
+        def teardown() -> None:
+            node.destroy_node()
+            rclpy.try_shutdown()
+
+        worker = threading.Thread(target=teardown, name="ros2-cli-teardown", daemon=True)
+        worker.start()
+        worker.join(SHUTDOWN_WAIT_S)
+        if worker.is_alive():
+            print(f"warning: the ROS 2 teardown did not finish within {SHUTDOWN_WAIT_S:g} s; exiting without it",
+                  file=sys.stderr, flush=True)
 
 
 def is_hidden_name(name: str) -> bool:
