@@ -19,13 +19,14 @@ OBJECTS = ("red_short_rectangular_block", "green_curve_block", "blue_square_tile
 TRAIN_POSES = ((0.44, -0.27, 0.3), (0.52, -0.20, 1.4), (0.47, -0.22, 2.2), (0.50, -0.29, -0.8),
                (0.45, -0.21, -2.0), (0.51, -0.25, 0.7))
 TEST_POSE = (0.46, -0.24, 0.9)
-# The tiny test configuration with a longer stage 1 (6 s here): 40 iterations do not tell the views apart.
+# The tiny test configuration with a longer stage 1: 40 iterations do not tell the views apart, and
+# with 600 one run in three ranked the unseen red block 0.14 below the blue tile (captures differ by run).
 CAPTURE_CONFIG = """name: capture-test
 seed: 0
 data_source: synthetic
 encoder: {backbone: resnet10_tiny, image_size: 32}
 learner: {hidden: 64, particles: 16, gnn_mid: 8, gnn_out: 4}
-pretrain: {iterations: 600, batch_size: 12, lr: 0.003}
+pretrain: {iterations: 1000, batch_size: 12, lr: 0.003}
 rounds: {count: 3, lr: 0.001, decay_every: 25, decay: 0.1, questions: 8}
 """
 
