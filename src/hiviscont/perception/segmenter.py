@@ -114,10 +114,6 @@ class SegmenterConfig:
     # With noisy depth a low part's height is lost in the noise: off the table's colour, not above
     # the seed height and with depth, reached from the seeds within this many pixels; 0: off.
     noisy_low_part_reach_px: int = 12
-    # Such a low part joins the footprint too, at its raw depth, where that stands this many raw
-    # noise spreads above the table (a tail the median filter erased); nearer the table it may be
-    # the table behind the object's far edge. 0: mask only.
-    noisy_low_part_footprint_sigmas: float = 0.0
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Depth noisier than colour_noise_floor_m is median-filtered over this many pixels (3 or 5;
     # 0: off) before heights are taken: seeds, rims, depth jumps and footprints read the filtered
@@ -742,14 +738,6 @@ class TableSegmenter:
         if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
-        elif low_index.size and self.config.noisy_low_part_footprint_sigmas > 0:
-            raw = DepthView(depth, self._rays(self._ray_cache[0]), validate_pose(camera_pose))
-            with np.errstate(invalid="ignore"):
-                raised = raw.linear(table.normal, table.offset, low_index) > \
-                    self.config.noisy_low_part_footprint_sigmas * table.noise_m
-            low_index = low_index[raised]
-            seed_index = np.concatenate([seed_index, low_index])
-            seed_ab = np.concatenate([seed_ab, raw.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
         return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
 
     def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
