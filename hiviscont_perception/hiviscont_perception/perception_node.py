@@ -37,7 +37,7 @@ TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height
            "table_prior_band_m", "plane_inlier_m", "height_quantile", "noisy_height_quantile", "rect_fill_min",
            "crop_size", "crop_padding", "top_median_px", "min_border_piece_m2", "regrow_cut_px",
            "level_step_m", "level_reach_cells", "low_part_reach_px", "noisy_low_part_reach_px",
-           "small_piece_join_chroma", "min_joined_split_m2")
+           "small_piece_join_chroma", "min_joined_split_m2", "noisy_low_part_without_depth")
 
 
 @dataclass
@@ -130,7 +130,9 @@ class PerceptionNode(Node):
         types = {f.name: f.type for f in fields(SegmenterConfig)}
         for name in TUNABLE:
             value = self.get_parameter(name).value
-            values[name] = int(value) if types[name] in ("int", int) else float(value)
+            kind = types[name]
+            values[name] = int(value) if kind in ("int", int) else bool(value) if kind in ("bool", bool) \
+                else float(value)
         if (values["min_object_height_m"] <= 0 or values["min_area_px"] < 1 or values["crop_size"] < 4
                 or values["top_median_px"] not in (0, 3, 5)
                 or not all(0 < values[q] <= 1 for q in ("height_quantile", "noisy_height_quantile"))

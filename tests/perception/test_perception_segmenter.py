@@ -266,6 +266,26 @@ def test_with_noisy_depth_a_low_part_off_the_tables_colour_joins_the_mask_not_th
         assert math.dist(found.centroid_base[:2], without.centroid_base[:2]) < 1e-9
 
 
+def test_with_noisy_depth_a_low_part_without_depth_joins_the_mask_by_its_colour():
+    # a sensor drops the depth of thin parts at their edges: the flipper above with no depth at
+    # all still joins its body's mask; with the option off it stays out, and the footprint is
+    # the body's either way
+    cam = intrinsics()
+    rng = np.random.default_rng(6)
+    pose, (x, y) = pick_camera_pose(), (0.47, -0.24)
+    body = Box((x, y), (0.04, 0.02, 0.02), 0.0, (120, 110, 100))
+    flipper = Box((x - 0.026, y), (0.012, 0.016, 0.002), 0.0, (200, 60, 50))
+    rgb, depth, ids = render([body, flipper], pose, cam)
+    noisy = (depth + rng.normal(0.0, 0.0008, depth.shape)).astype(np.float32)
+    noisy[ids == 1] = np.nan
+    (found,) = TableSegmenter().segment(rgb, noisy, cam, pose)
+    (without,) = TableSegmenter(SegmenterConfig(noisy_low_part_without_depth=False)).segment(rgb, noisy, cam, pose)
+    assert (found.mask & (ids == 1)).sum() > 0.8 * (ids == 1).sum() > 0
+    assert (without.mask & (ids == 1)).sum() < 0.3 * (ids == 1).sum()
+    assert (found.mask & (ids == -1)).sum() - (without.mask & (ids == -1)).sum() < 0.1 * (ids == 1).sum()
+    assert math.dist(found.centroid_base[:2], without.centroid_base[:2]) < 1e-9
+
+
 def test_with_noisy_depth_a_few_taller_pixels_do_not_set_an_objects_top():
     # A 10 mm tile whose mask holds a 6 mm square of something 30 mm tall (a neighbour's corner
     # caught in a touching tile's mask): with noisy depth the top is the 90 % quantile of its

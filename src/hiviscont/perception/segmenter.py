@@ -112,8 +112,10 @@ class SegmenterConfig:
     low_part_height_m: float = 0.0005
     low_part_reach_px: int = 12
     # With noisy depth a low part's height is lost in the noise: off the table's colour, not above
-    # the seed height and with depth, reached from the seeds within this many pixels; 0: off.
+    # the seed height, reached from the seeds within this many pixels; 0: off.
     noisy_low_part_reach_px: int = 12
+    # Those parts may also lack depth: a sensor invalidates thin tails and legs at their edges.
+    noisy_low_part_without_depth: bool = True
     colour_noise_floor_m: float = 0.0002  # depth noisier than this: colour settles near-table pixels
     # Depth noisier than colour_noise_floor_m is median-filtered over this many pixels (3 or 5;
     # 0: off) before heights are taken: seeds, rims, depth jumps and footprints read the filtered
@@ -807,7 +809,10 @@ class TableSegmenter:
         else:
             near = cv2.dilate((labels[r0:r1, c0:c1] > 0).view(np.uint8), np.ones((2 * reach + 1,) * 2, np.uint8))
             with np.errstate(invalid="ignore"):
-                allowed = near.view(bool) & (window <= min_height)
+                allowed = window <= min_height
+                if config.noisy_low_part_without_depth:
+                    allowed |= np.isnan(window)
+                allowed &= near.view(bool)
             index = np.flatnonzero(allowed)
             allowed.reshape(-1)[index] = colour_differs(rgb[r0:r1, c0:c1].reshape(-1, 3)[index],
                                                          table.colour_rgb, config)
