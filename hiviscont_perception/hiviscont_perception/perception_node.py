@@ -37,7 +37,8 @@ TUNABLE = ("min_object_height_m", "rim_height_m", "max_object_height_m", "height
            "table_prior_band_m", "plane_inlier_m", "height_quantile", "noisy_height_quantile", "rect_fill_min",
            "crop_size", "crop_padding", "top_median_px", "min_border_piece_m2", "regrow_cut_px",
            "level_step_m", "level_reach_cells", "low_part_reach_px", "noisy_low_part_reach_px",
-           "small_piece_join_chroma", "min_joined_split_m2", "noisy_low_part_without_depth")
+           "small_piece_join_chroma", "min_joined_split_m2", "noisy_low_part_without_depth",
+           "peak_prominence_m", "min_peak_m2")
 
 
 @dataclass
@@ -139,13 +140,13 @@ class PerceptionNode(Node):
                 or values["regrow_cut_px"] < 0 or values["min_border_piece_m2"] < 0
                 or values["level_step_m"] < 0 or values["level_reach_cells"] < 1
                 or values["low_part_reach_px"] < 0 or values["noisy_low_part_reach_px"] < 0
-                or values["small_piece_join_chroma"] < 0 or values["min_joined_split_m2"] < 0):
+                or values["small_piece_join_chroma"] < 0 or values["min_joined_split_m2"] < 0
+                or values["peak_prominence_m"] < 0 or values["min_peak_m2"] < 0):
             raise SegmentationError("perception parameters out of range: min_object_height_m must be > 0, "
                                     "min_area_px >= 1, crop_size >= 4, top_median_px 0, 3 or 5, the height "
                                     "quantiles in (0, 1], regrow_cut_px, min_border_piece_m2, level_step_m, "
-                                    "small_piece_join_chroma, min_joined_split_m2 and the low-part "
-                                    "reaches >= 0, "
-                                    "level_reach_cells >= 1")
+                                    "small_piece_join_chroma, min_joined_split_m2, peak_prominence_m, "
+                                    "min_peak_m2 and the low-part reaches >= 0, level_reach_cells >= 1")
         return SegmenterConfig(**values)
 
     def _on_segment(self, request: SegmentView.Request, response: SegmentView.Response) -> SegmentView.Response:

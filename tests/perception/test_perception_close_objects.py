@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 import pytest
 
 from perception_synthetic import Box, intrinsics, pick_camera_pose, render, task_camera_pose
@@ -153,3 +154,34 @@ def test_several_joined_pieces_in_one_component_are_checked_against_the_image_pi
     count, _ = split_by_pieces(labels, 2, np.array(cells, dtype=np.int32), np.array(pieces, dtype=np.int32),
                                50, 0.2, piece_chroma=chroma, join_chroma=0.08, joined_piece_cells=30)
     assert count == 4
+
+
+def _two_humps(valley_m: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    # a top-down grid (2 mm cells) of one component: a 40 mm and a 30 mm summit, 30 mm apart,
+    # joined by a ridge valley_m high
+    rows, cols = np.mgrid[0:20, 0:40]
+    first = 0.040 * np.exp(-((cols - 10) ** 2 + (rows - 10) ** 2) / 30.0)
+    second = 0.030 * np.exp(-((cols - 28) ** 2 + (rows - 10) ** 2) / 30.0)
+    height = np.maximum(np.maximum(first, second), valley_m * (np.abs(rows - 10) < 4) * (cols > 5) * (cols < 33))
+    occupied = height > 0.002
+    labels = occupied.astype(np.int32)
+    grid_ij = np.stack([cols[occupied], rows[occupied]], axis=1)
+    return labels, grid_ij, height[occupied], occupied
+
+
+def test_two_summits_with_a_deep_valley_between_split_a_shallow_one_does_not():
+    from hiviscont.perception.segmenter import split_by_height_peaks
+
+    labels, grid_ij, heights, occupied = _two_humps(0.012)  # the lower summit stands 18 mm above the pass
+    count, split = split_by_height_peaks(labels, 2, grid_ij, heights, occupied, 0.01, 12, 2)
+    assert count == 3
+    assert split[10, 10] != split[10, 28] and split[10, 10] > 0 and split[10, 28] > 0
+    labels, grid_ij, heights, occupied = _two_humps(0.024)  # 6 mm: one object's head and back
+    count, same = split_by_height_peaks(labels, 2, grid_ij, heights, occupied, 0.01, 12, 2)
+    assert count == 2 and (same == labels).all()
+    # too small a summit (fewer cells within the prominence of its top than asked) does not split
+    labels, grid_ij, heights, occupied = _two_humps(0.012)
+    count, _ = split_by_height_peaks(labels, 2, grid_ij, heights, occupied, 0.01, 400, 2)
+    assert count == 2
+    with pytest.raises(ValueError, match="peak_prominence_m"):
+        TableSegmenter(SegmenterConfig(peak_prominence_m=-0.01))

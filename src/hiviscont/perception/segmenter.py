@@ -152,6 +152,11 @@ class SegmenterConfig:
     # no depth jump between them, but from above the two stand at different heights. 0: off.
     level_step_m: float = 0.01
     level_reach_cells: int = 2
+    # Two summits on one component's top-down height map, each standing this high above the pass
+    # between them, with this much area within that height of its summit, are two objects
+    # (figurines set touching: a seahorse beside a pig); 0: off.
+    peak_prominence_m: float = 0.01
+    min_peak_m2: float = 0.5e-4
     min_area_px: int = 25
     # Table plane fit.
     table_prior_band_m: float = 0.03      # |z| of candidate table points around the prior z = 0
@@ -696,6 +701,70 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     return int(nonzero.size + 1), remap[out]
 
 
+def split_by_height_peaks(labels: np.ndarray, count: int, grid_ij: np.ndarray, seed_heights: np.ndarray,
+                          occupied: np.ndarray, min_prominence_m: float, min_peak_cells: int,
+                          reach_cells: int) -> tuple[int, np.ndarray]:
+    """Split grid components whose top-down height map (the highest seed per occupied cell) holds
+    two or more peaks that each stand at least min_prominence_m above the pass to any higher
+    peak, with at least min_peak_cells within min_prominence_m of their summit: two figurines set
+    touching, seen from above as two summits with a valley between. The peaks are the domes of
+    the h-maxima transform (morphological reconstruction of the map lowered by the prominence
+    under the map); cells within reach_cells (Chebyshev) are neighbours, which bridges cells an
+    oblique camera does not see. Every cell of the component goes to the nearest peak.
+    Returns (count, labels)."""
+    from scipy import ndimage
+
+    shape = labels.shape
+    top = np.zeros(shape, dtype=np.float32)
+    np.maximum.at(top, (grid_ij[:, 1], grid_ij[:, 0]),
+                  np.maximum(np.nan_to_num(seed_heights.astype(np.float32), nan=0.0), 0.0))
+    kernel = np.ones((2 * reach_cells + 1,) * 2, np.uint8)
+    out = labels.copy()
+    next_label = count
+    for component, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        inside = labels[box] == component
+        cells = inside & occupied[box]
+        if int(cells.sum()) < 2 * min_peak_cells:
+            continue
+        height = np.where(cells, top[box], 0.0).astype(np.float32)
+        reconstructed = np.maximum(height - np.float32(min_prominence_m), 0.0)
+        for _ in range(4 * max(height.shape)):  # reconstruction by dilation, to stability
+            grown = np.minimum(cv2.dilate(reconstructed, kernel), height)
+            if np.array_equal(grown, reconstructed):
+                break
+            reconstructed = grown
+        dome = height - reconstructed
+        domes = cells & (dome > 1e-6)
+        count_domes, dome_labels = cv2.connectedComponents(
+            cv2.dilate(domes.view(np.uint8), kernel), connectivity=8)
+        dome_labels = np.where(domes, dome_labels, 0)
+        sizes = np.bincount(dome_labels.reshape(-1), minlength=count_domes)
+        summit = np.zeros(count_domes, dtype=np.float32)
+        np.maximum.at(summit, dome_labels.reshape(-1), dome.reshape(-1))
+        peaks = [d for d in range(1, count_domes)
+                 if summit[d] >= min_prominence_m - 1e-6 and sizes[d] >= min_peak_cells]
+        if len(peaks) < 2:
+            continue
+        marks = np.zeros(inside.shape, dtype=np.int32)
+        for number, d in enumerate(peaks, start=1):
+            marks[dome_labels == d] = number
+        _, (ni, nj) = ndimage.distance_transform_edt(marks == 0, return_indices=True)
+        nearest = marks[ni, nj]
+        region = out[box]
+        for number in range(1, len(peaks) + 1):
+            region[inside & (nearest == number)] = next_label
+            next_label += 1
+    if next_label == count:
+        return count, labels
+    used = np.unique(out)
+    remap = np.zeros(next_label, dtype=np.int32)
+    nonzero = used[used > 0]
+    remap[nonzero] = np.arange(1, nonzero.size + 1, dtype=np.int32)
+    return int(nonzero.size + 1), remap[out]
+
+
 class TableSegmenter:
     """Default segmenter: depth height above the calibrated table plane, plus table colour."""
 
@@ -712,6 +781,9 @@ class TableSegmenter:
         if self.config.small_piece_join_chroma < 0 or self.config.min_joined_split_m2 < 0:
             raise ValueError("small_piece_join_chroma and min_joined_split_m2 must be >= 0 (0: off), not "
                              f"{self.config.small_piece_join_chroma} and {self.config.min_joined_split_m2}")
+        if self.config.peak_prominence_m < 0 or self.config.min_peak_m2 < 0:
+            raise ValueError("peak_prominence_m and min_peak_m2 must be >= 0 (0: off), not "
+                             f"{self.config.peak_prominence_m} and {self.config.min_peak_m2}")
         if self.config.level_step_m < 0 or self.config.level_reach_cells < 1:
             raise ValueError("level_step_m must be >= 0 (0: off) and level_reach_cells >= 1, not "
                              f"{self.config.level_step_m} and {self.config.level_reach_cells}")
@@ -988,6 +1060,10 @@ class TableSegmenter:
                 piece_chroma, config.small_piece_join_chroma,
                 max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))),
                 int(round(config.min_joined_split_m2 / (cell * cell))))
+        if config.peak_prominence_m > 0 and r > 0 and height is not None:
+            count, grid_labels = split_by_height_peaks(
+                grid_labels, count, grid_ij, height.reshape(-1)[seed_index], occupied, config.peak_prominence_m,
+                max(1, int(round(config.min_peak_m2 / (cell * cell)))), config.level_reach_cells)
         area_cells = np.bincount(grid_labels[occupied], minlength=count)
         min_cells = config.min_footprint_area_m2 / (cell * cell)
         keep = np.zeros(count, dtype=bool)
