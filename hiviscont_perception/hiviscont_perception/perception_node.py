@@ -65,6 +65,9 @@ class PerceptionNode(Node):
         # where touching objects meet: the shipped seam network unless seam_model_dir names another
         self.declare_parameter("seams", True)
         self.declare_parameter("seam_model_dir", "")
+        # where irregular objects stand: the shipped footprint network unless footprint_model_dir names another
+        self.declare_parameter("footprints", True)
+        self.declare_parameter("footprint_model_dir", "")
         self._lock = threading.Lock()
         self._views: dict[str, CameraView] = {}
         self._segmenter = self._make_segmenter(defaults)
@@ -90,17 +93,31 @@ class PerceptionNode(Node):
         self.get_logger().info(f"perception ready for cameras: {', '.join(self._views)}")
 
     def _make_segmenter(self, config: SegmenterConfig) -> TableSegmenter:
-        seams = self._load_seams()
+        seams, footprints = self._load_seams(), self._load_footprints()
         kind = str(self.get_parameter("segmenter").value)
         if kind == "sam":
             try:
                 return make_segmenter("sam", config, model_dir=str(self.get_parameter("sam_model_dir").value),
-                                      seams=seams)
+                                      seams=seams, footprints=footprints)
             except (OSError, ValueError, ImportError) as error:
                 self.get_logger().error(f"SAM segmenter unavailable ({error}); using the table segmenter")
         elif kind != "table":
             self.get_logger().error(f"unknown segmenter {kind!r} (table or sam); using the table segmenter")
-        return TableSegmenter(config, seams=seams)
+        return TableSegmenter(config, seams=seams, footprints=footprints)
+
+    def _load_footprints(self):
+        if not bool(self.get_parameter("footprints").value):
+            return None
+        from hiviscont.perception.footprint_net import LearnedFootprints, shipped_model_dir
+
+        directory = str(self.get_parameter("footprint_model_dir").value) or str(shipped_model_dir())
+        try:
+            footprints = LearnedFootprints.load(directory)
+        except (OSError, ValueError, ImportError) as error:
+            self.get_logger().error(f"footprint model unavailable ({error}); figurines keep their visible footprints")
+            return None
+        self.get_logger().info(f"footprint model from {directory}")
+        return footprints
 
     def _load_seams(self):
         if not bool(self.get_parameter("seams").value):
@@ -197,7 +214,8 @@ class PerceptionNode(Node):
         config = self._segmenter_config()
         segmenter = self._segmenter
         if config != segmenter.config:
-            segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner, segmenter.seams)
+            segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner, segmenter.seams,
+                                                         segmenter.footprints)
         return segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
 
     @staticmethod

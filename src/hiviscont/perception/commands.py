@@ -1,4 +1,5 @@
-"""`hiviscont train-seams`: train the seam network the segmenter cuts touching objects apart with."""
+"""`hiviscont train-seams` and `hiviscont train-footprints`: train the seam network the segmenter
+cuts touching objects apart with, and the network that places irregular objects' footprints."""
 
 from __future__ import annotations
 
@@ -23,8 +24,22 @@ def _train_seams(args: argparse.Namespace) -> int:
     return 0
 
 
-def register(subparsers) -> None:
-    parser = subparsers.add_parser("train-seams", help="train the network that finds where touching objects meet")
+def _train_footprints(args: argparse.Namespace) -> int:
+    from hiviscont.perception.footprint_training import FootprintTrainingConfig, train
+
+    config = FootprintTrainingConfig.tiny() if args.tiny else FootprintTrainingConfig()
+    changes = {name: getattr(args, name) for name in ("scenes", "validation_scenes", "steps", "threads", "seed")
+               if getattr(args, name) is not None}
+    config = replace(config, **changes)
+    if config.scenes < 1 or config.steps < 1 or config.threads < 1:
+        raise SystemExit("train-footprints: --scenes, --steps and --threads must be at least 1")
+    metrics = train(config, Path(args.out))
+    print(json.dumps(metrics, indent=2))
+    print(f"train-footprints: wrote {Path(args.out) / 'model.safetensors'} and config.json")
+    return 0
+
+
+def _add_training_arguments(parser) -> None:
     parser.add_argument("--out", required=True, help="directory for config.json, model.safetensors, training_loss.png")
     parser.add_argument("--scenes", type=int, help="training scenes (two views each)")
     parser.add_argument("--validation-scenes", dest="validation_scenes", type=int, help="held-out scenes")
@@ -32,4 +47,13 @@ def register(subparsers) -> None:
     parser.add_argument("--threads", type=int, help="torch threads")
     parser.add_argument("--seed", type=int, help="scene seed (the benchmarks use 2024)")
     parser.add_argument("--tiny", action="store_true", help="a few scenes and steps, for smoke runs")
+
+
+def register(subparsers) -> None:
+    parser = subparsers.add_parser("train-seams", help="train the network that finds where touching objects meet")
+    _add_training_arguments(parser)
     parser.set_defaults(handler=_train_seams)
+    parser = subparsers.add_parser("train-footprints",
+                                   help="train the network that places irregular objects' footprints")
+    _add_training_arguments(parser)
+    parser.set_defaults(handler=_train_footprints)

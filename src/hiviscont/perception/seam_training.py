@@ -192,7 +192,7 @@ def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     return metrics
 
 
-def _plot_losses(path: Path, losses: list[float]) -> None:
+def _plot_losses(path: Path, losses: list[float], title: str = "SeamNet training", ylabel: str = "weighted BCE") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -203,9 +203,9 @@ def _plot_losses(path: Path, losses: list[float]) -> None:
     ax.plot(losses, color="tab:blue", alpha=0.3, lw=0.8, label="batch")
     ax.plot(np.arange(len(smooth)) + window - 1, smooth, color="tab:blue", label=f"mean of {window}")
     ax.set_xlabel("step")
-    ax.set_ylabel("weighted BCE")
+    ax.set_ylabel(ylabel)
     ax.set_yscale("log" if min(losses) > 0 and max(losses) / max(min(losses), 1e-9) > 20 else "linear")
-    ax.set_title("SeamNet training")
+    ax.set_title(title)
     ax.legend()
     fig.tight_layout()
     fig.savefig(path, dpi=90)

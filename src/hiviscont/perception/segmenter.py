@@ -211,6 +211,14 @@ class SeamDetector(Protocol):
 
 
 @runtime_checkable
+class FootprintRefiner(Protocol):
+    """Where irregular objects stand, from their visible points: (centre_ab, yaw) per query
+    (hiviscont.perception.footprint_net)."""
+
+    def refine(self, queries: list) -> list[tuple[np.ndarray, float]]: ...
+
+
+@runtime_checkable
 class MaskRefiner(Protocol):
     """Hook for a promptable mask model (SAM-style): one refined mask per prompt box."""
 
@@ -340,6 +348,13 @@ def _row_extremes(plane_ab: np.ndarray, row_m: float = 0.00025) -> np.ndarray:
     y = (np.flatnonzero(occupied) + 0.5) * row_m + points[:, 1].min()
     return np.ascontiguousarray(np.concatenate([np.stack([low[occupied], y], axis=1),
                                                 np.stack([high[occupied], y], axis=1)]), dtype=np.float32)
+
+
+def box_like(plane_ab: np.ndarray, min_fill: float = 0.9) -> bool:
+    """Whether footprint_of_points takes the points' minimum-area rectangle (a block's)."""
+    hull = cv2.convexHull(_row_extremes(plane_ab).reshape(-1, 1, 2))
+    _, length, width, _ = _min_area_rect(hull)
+    return bool(cv2.contourArea(hull) >= min_fill * length * width or len(plane_ab) < 10)
 
 
 ISOTROPIC_RATIO = 0.8  # footprint second moments this close: no principal axis
@@ -719,39 +734,48 @@ def split_by_height_peaks(labels: np.ndarray, count: int, grid_ij: np.ndarray, s
     np.maximum.at(top, (grid_ij[:, 1], grid_ij[:, 0]),
                   np.maximum(np.nan_to_num(seed_heights.astype(np.float32), nan=0.0), 0.0))
     kernel = np.ones((2 * reach_cells + 1,) * 2, np.uint8)
+    boxes = [(component, box) for component, box in enumerate(ndimage.find_objects(labels), start=1)
+             if box is not None and int(((labels[box] == component) & occupied[box]).sum()) >= 2 * min_peak_cells]
     out = labels.copy()
     next_label = count
-    for component, box in enumerate(ndimage.find_objects(labels), start=1):
-        if box is None:
-            continue
-        inside = labels[box] == component
-        cells = inside & occupied[box]
-        if int(cells.sum()) < 2 * min_peak_cells:
-            continue
-        height = np.where(cells, top[box], 0.0).astype(np.float32)
-        reconstructed = np.maximum(height - np.float32(min_prominence_m), 0.0)
-        for _ in range(4 * max(height.shape)):  # reconstruction by dilation, to stability
-            grown = np.minimum(cv2.dilate(reconstructed, kernel), height)
-            if np.array_equal(grown, reconstructed):
-                break
-            reconstructed = grown
-        dome = height - reconstructed
-        domes = cells & (dome > 1e-6)
-        count_domes, dome_labels = cv2.connectedComponents(
-            cv2.dilate(domes.view(np.uint8), kernel), connectivity=8)
-        dome_labels = np.where(domes, dome_labels, 0)
-        sizes = np.bincount(dome_labels.reshape(-1), minlength=count_domes)
-        summit = np.zeros(count_domes, dtype=np.float32)
-        np.maximum.at(summit, dome_labels.reshape(-1), dome.reshape(-1))
-        peaks = [d for d in range(1, count_domes)
-                 if summit[d] >= min_prominence_m - 1e-6 and sizes[d] >= min_peak_cells]
+    if not boxes:
+        return count, labels
+    # every component's map side by side on one canvas, far enough apart that no dilation reaches
+    # across: one reconstruction for all of them
+    gap = 2 * reach_cells + 2
+    offsets = np.cumsum([0] + [box[1].stop - box[1].start + gap for _, box in boxes])
+    canvas = np.zeros((max(box[0].stop - box[0].start for _, box in boxes), int(offsets[-1])), np.float32)
+    for (component, box), offset in zip(boxes, offsets):
+        h, w = box[0].stop - box[0].start, box[1].stop - box[1].start
+        cells = (labels[box] == component) & occupied[box]
+        canvas[:h, offset:offset + w] = np.where(cells, top[box], 0.0)
+    reconstructed = np.maximum(canvas - np.float32(min_prominence_m), 0.0)
+    for step in range(4 * max(canvas.shape)):  # reconstruction by dilation, to stability
+        grown = np.minimum(cv2.dilate(reconstructed, kernel), canvas)
+        if step % 4 == 3 and np.array_equal(grown, reconstructed):
+            break
+        reconstructed = grown
+    dome = canvas - reconstructed
+    domes = (canvas > 0) & (dome > 1e-6)
+    count_domes, dome_labels = cv2.connectedComponents(cv2.dilate(domes.view(np.uint8), kernel), connectivity=8)
+    dome_labels = np.where(domes, dome_labels, 0)
+    sizes = np.bincount(dome_labels.reshape(-1), minlength=count_domes)
+    summit = np.zeros(count_domes, dtype=np.float32)
+    np.maximum.at(summit, dome_labels.reshape(-1), dome.reshape(-1))
+    prominent = (summit >= min_prominence_m - 1e-6) & (sizes >= min_peak_cells)
+    prominent[0] = False
+    for (component, box), offset in zip(boxes, offsets):
+        h, w = box[0].stop - box[0].start, box[1].stop - box[1].start
+        local = dome_labels[:h, offset:offset + w]
+        peaks = [d for d in np.unique(local) if prominent[d]]
         if len(peaks) < 2:
             continue
-        marks = np.zeros(inside.shape, dtype=np.int32)
+        marks = np.zeros(local.shape, dtype=np.int32)
         for number, d in enumerate(peaks, start=1):
-            marks[dome_labels == d] = number
+            marks[local == d] = number
         _, (ni, nj) = ndimage.distance_transform_edt(marks == 0, return_indices=True)
         nearest = marks[ni, nj]
+        inside = labels[box] == component
         region = out[box]
         for number in range(1, len(peaks) + 1):
             region[inside & (nearest == number)] = next_label
@@ -769,9 +793,10 @@ class TableSegmenter:
     """Default segmenter: depth height above the calibrated table plane, plus table colour."""
 
     def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None,
-                 seams: SeamDetector | None = None):
+                 seams: SeamDetector | None = None, footprints: FootprintRefiner | None = None):
         self.config = config or SegmenterConfig()
         self.seams = seams
+        self.footprints = footprints
         for name in ("top_median_px", "depth_median_px"):
             if getattr(self.config, name) not in (0, 3, 5):
                 raise ValueError(f"{name} must be 0 (off), 3 or 5, not {getattr(self.config, name)}")
@@ -796,7 +821,7 @@ class TableSegmenter:
         self._table_depth_cache: dict[tuple, np.ndarray] = {}
 
     def with_config(self, **changes) -> "TableSegmenter":
-        return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams)
+        return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams, self.footprints)
 
     def segment(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                 ) -> list[ObjectDetection]:
@@ -812,7 +837,7 @@ class TableSegmenter:
         if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
-        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab)
+        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab, view.translation)
 
     def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                           ) -> tuple[np.ndarray, np.ndarray]:
@@ -1096,7 +1121,8 @@ class TableSegmenter:
         return labels.reshape(seeds.shape), int(keep.sum()), seed_ab
 
     def _describe(self, rgb: np.ndarray, height: np.ndarray, table: TablePlane, labels: np.ndarray,
-                  count: int, seed_index: np.ndarray, seed_ab: np.ndarray) -> list[ObjectDetection]:
+                  count: int, seed_index: np.ndarray, seed_ab: np.ndarray, camera_position: np.ndarray
+                  ) -> list[ObjectDetection]:
         config = self.config
         flat_labels = labels.reshape(-1)
         index = np.flatnonzero(flat_labels)
@@ -1128,6 +1154,12 @@ class TableSegmenter:
         seed_bounds = np.searchsorted(seed_labels[seed_order], np.arange(1, count + 2))
 
         found: list[tuple[tuple[float, float], dict]] = []
+        queries: list[tuple[int, "FootprintQuery"]] = []
+        if self.footprints is not None:
+            from hiviscont.perception.footprint_net import FootprintQuery
+            camera = camera_position.astype(np.float64) - origin
+            camera_ab = np.array([camera @ e1, camera @ e2])
+            camera_height = float(table.height(camera_position.astype(np.float64)))
         for label in range(1, count + 1):
             pixels = index[bounds[label - 1]:bounds[label]]
             if pixels.size < config.min_area_px:
@@ -1139,8 +1171,10 @@ class TableSegmenter:
             top = float(np.quantile(heights, quantile)) if quantile < 1 else float(heights.max())
             if top > config.max_object_height_m:
                 continue  # the arm or another tall fixture standing on the table
-            centre_ab, length, breadth, yaw = footprint_of_points(
-                seed_ab[seed_bounds[label - 1]:seed_bounds[label]], config.grid_cell_m, config.rect_fill_min)
+            label_ab = seed_ab[seed_bounds[label - 1]:seed_bounds[label]]
+            centre_ab, length, breadth, yaw = footprint_of_points(label_ab, config.grid_cell_m, config.rect_fill_min)
+            if self.footprints is not None and not box_like(label_ab, config.rect_fill_min):
+                queries.append((len(found), FootprintQuery(label_ab, heights, centre_ab, yaw, camera_ab, camera_height)))
             centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
             cols = pixels % width
             # pixels are sorted (flat order), so the first and last give the row range.
@@ -1153,6 +1187,13 @@ class TableSegmenter:
                 footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
                 confidence=max(confidence, 0.05))))
 
+        if queries:
+            for (number, query), (centre_ab, yaw) in zip(queries, self.footprints.refine([q for _, q in queries])):
+                item = found[number][1]
+                top = item["footprint"].height
+                centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
+                item["centroid"], item["footprint"] = centroid, replace(item["footprint"], yaw=float(yaw))
+                found[number] = ((float(centroid[0]), float(centroid[1])), item)
         # Stable ids: sorted by base x then y (rounded to a centimetre so jitter does not reorder).
         found.sort(key=lambda item: (round(item[0][0], 2), round(item[0][1], 2)))
         masks = []
@@ -1205,16 +1246,17 @@ SEGMENTERS = ("table", "sam")
 
 
 def make_segmenter(name: str = "table", config: SegmenterConfig | None = None,
-                   refiner: MaskRefiner | None = None, model_dir=None, seams: SeamDetector | None = None
-                   ) -> Segmenter:
+                   refiner: MaskRefiner | None = None, model_dir=None, seams: SeamDetector | None = None,
+                   footprints: FootprintRefiner | None = None) -> Segmenter:
     """The segmenter called name: "table" (depth + colour), or "sam": the same with masks refined
     by a local SAM checkpoint in model_dir (hiviscont.perception.sam; never downloads). `seams`:
-    where touching objects meet (hiviscont.perception.seams.LearnedSeams), or None."""
+    where touching objects meet (hiviscont.perception.seams.LearnedSeams), or None; `footprints`:
+    where irregular objects stand (hiviscont.perception.footprint_net.LearnedFootprints), or None."""
     if name == "table":
-        return TableSegmenter(config, refiner, seams)
+        return TableSegmenter(config, refiner, seams, footprints)
     if name == "sam":
         if model_dir is None:
             raise ValueError("the sam segmenter needs model_dir, a local SAM checkpoint directory")
         from hiviscont.perception.sam import SamBoxRefiner
-        return TableSegmenter(config, SamBoxRefiner(model_dir), seams)
+        return TableSegmenter(config, SamBoxRefiner(model_dir), seams, footprints)
     raise ValueError(f"unknown segmenter {name!r}; known: {', '.join(SEGMENTERS)}")
