@@ -74,26 +74,38 @@ def elevation(query: FootprintQuery) -> float:
 def footprint_features(query: FootprintQuery, config: FootprintNetConfig) -> tuple[np.ndarray, np.ndarray]:
     """(3, cells, cells) raster in the view frame around the visible centre and (2,) scalars
     (sine and cosine of the camera's elevation)."""
-    rotation = view_frame(query)
-    local = (np.asarray(query.points_ab, np.float64) - np.asarray(query.centre_ab, np.float64)) @ rotation
-    half = config.cells // 2
-    ij = np.floor(local / config.cell_m).astype(np.int64) + half
-    inside = (ij >= 0).all(axis=1) & (ij < config.cells).all(axis=1)
-    ij, heights = ij[inside], np.asarray(query.heights, np.float64)[inside]
-    flat = ij[:, 1] * config.cells + ij[:, 0]   # rows across the view, columns along it
-    size = config.cells * config.cells
-    count = np.bincount(flat, minlength=size).astype(np.float32)
-    top = np.zeros(size, dtype=np.float64)
-    np.maximum.at(top, flat, np.clip(np.nan_to_num(heights, nan=0.0), 0.0, None))
-    raster = np.stack([(count > 0).astype(np.float32), (top / HEIGHT_SCALE_M).astype(np.float32),
-                       np.minimum(count / DENSITY_SCALE, 1.0)]).reshape(len(FEATURES), config.cells, config.cells)
-    angle = elevation(query)
-    return raster, np.array([math.sin(angle), math.cos(angle)], dtype=np.float32)
+    rasters, scalars = batch_features([query], config)
+    return rasters[0], scalars[0]
+
+
+def batch_features(queries: list[FootprintQuery], config: FootprintNetConfig) -> tuple[np.ndarray, np.ndarray]:
+    """footprint_features of many queries at once: (n, 3, cells, cells) and (n, 2)."""
+    cells, size = config.cells, config.cells * config.cells
+    local, owner, heights = [], [], []
+    for number, query in enumerate(queries):
+        points = np.asarray(query.points_ab, np.float64) - np.asarray(query.centre_ab, np.float64)
+        local.append(points @ view_frame(query))
+        owner.append(np.full(len(points), number, dtype=np.int64))
+        heights.append(np.asarray(query.heights, np.float64))
+    local, owner, heights = np.concatenate(local), np.concatenate(owner), np.concatenate(heights)
+    ij = np.floor(local / config.cell_m).astype(np.int64) + cells // 2
+    inside = (ij >= 0).all(axis=1) & (ij < cells).all(axis=1)
+    # rows across the view, columns along it
+    flat = owner[inside] * size + ij[inside, 1] * cells + ij[inside, 0]
+    count = np.bincount(flat, minlength=len(queries) * size).astype(np.float32)
+    top = np.zeros(len(queries) * size, dtype=np.float64)
+    np.maximum.at(top, flat, np.clip(np.nan_to_num(heights[inside], nan=0.0), 0.0, None))
+    rasters = np.stack([(count > 0).astype(np.float32), (top / HEIGHT_SCALE_M).astype(np.float32),
+                        np.minimum(count / DENSITY_SCALE, 1.0)]).reshape(len(FEATURES), len(queries), cells, cells)
+    rasters = np.ascontiguousarray(rasters.transpose(1, 0, 2, 3))
+    angles = np.array([elevation(q) for q in queries])
+    return rasters, np.stack([np.sin(angles), np.cos(angles)], axis=1).astype(np.float32)
 
 
 def build_network(config: FootprintNetConfig):
-    """Three 3x3 conv + pool stages, then the elevation joins a small MLP: 4 outputs (centre
-    offset along and across the view in cm, cos and sin of twice the heading in the view frame)."""
+    """A stride-2 4x4 stem and two 3x3 conv + pool stages (32 -> 4 cells), then the elevation
+    joins a small MLP: 4 outputs (centre offset along and across the view in cm, cos and sin of
+    twice the heading in the view frame)."""
     import torch
     import torch.nn as nn
 
@@ -103,7 +115,7 @@ def build_network(config: FootprintNetConfig):
         def __init__(self) -> None:
             super().__init__()
             self.features = nn.Sequential(
-                nn.Conv2d(len(FEATURES), c, 3, padding=1), nn.ReLU(), nn.MaxPool2d(2),
+                nn.Conv2d(len(FEATURES), c, 4, stride=2, padding=1), nn.ReLU(),
                 nn.Conv2d(c, c, 3, padding=1), nn.ReLU(), nn.MaxPool2d(2),
                 nn.Conv2d(c, c, 3, padding=1), nn.ReLU(), nn.MaxPool2d(2),
                 nn.Flatten())
@@ -142,10 +154,9 @@ class LearnedFootprints:
 
         if not queries:
             return []
-        inputs = [footprint_features(q, self.config) for q in queries]
+        rasters, scalars = batch_features(queries, self.config)
         with torch.inference_mode():
-            outputs = self.network(torch.from_numpy(np.stack([i[0] for i in inputs])),
-                                   torch.from_numpy(np.stack([i[1] for i in inputs]))).numpy()
+            outputs = self.network(torch.from_numpy(rasters), torch.from_numpy(scalars)).numpy()
         return decode(outputs, queries, self.config)
 
     def save(self, directory: Path, metadata: dict | None = None) -> None:

@@ -350,19 +350,20 @@ def _row_extremes(plane_ab: np.ndarray, row_m: float = 0.00025) -> np.ndarray:
                                                 np.stack([high[occupied], y], axis=1)]), dtype=np.float32)
 
 
-def box_like(plane_ab: np.ndarray, min_fill: float = 0.9) -> bool:
-    """Whether footprint_of_points takes the points' minimum-area rectangle (a block's)."""
-    hull = cv2.convexHull(_row_extremes(plane_ab).reshape(-1, 1, 2))
-    _, length, width, _ = _min_area_rect(hull)
-    return bool(cv2.contourArea(hull) >= min_fill * length * width or len(plane_ab) < 10)
-
-
 ISOTROPIC_RATIO = 0.8  # footprint second moments this close: no principal axis
 
 
 def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: float = 0.9
                         ) -> tuple[np.ndarray, float, float, float]:
-    """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis.
+    """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis
+    (footprint_and_shape without the shape)."""
+    return footprint_and_shape(plane_ab, cell_m, min_fill)[:4]
+
+
+def footprint_and_shape(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: float = 0.9
+                        ) -> tuple[np.ndarray, float, float, float, bool]:
+    """Footprint of in-plane points -> centre (2,), length >= width, yaw of the length axis, and
+    whether it is box-like.
 
     Box-like footprints (the convex hull fills at least min_fill of the minimum-area rectangle,
     whatever the sampling density) use that rectangle, exact for blocks. Irregular ones
@@ -374,7 +375,7 @@ def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     hull = cv2.convexHull(_row_extremes(plane_ab).reshape(-1, 1, 2))
     centre, length, width, yaw = _min_area_rect(hull)
     if cv2.contourArea(hull) >= min_fill * length * width or len(plane_ab) < 10:
-        return centre, length, width, yaw
+        return centre, length, width, yaw, True
     cells = np.floor(plane_ab / cell_m).astype(np.int64)
     first = cells.min(axis=0)
     cells -= first
@@ -387,7 +388,7 @@ def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     if values[0] >= ISOTROPIC_RATIO * values[1]:
         # As long as it is wide (a square block whose noisy outline fills less of its rectangle):
         # no principal axis to follow, the rectangle's sides are the better heading.
-        return centre, length, width, yaw
+        return centre, length, width, yaw, False
     axis = vectors[:, 1]
     principal = float(np.arctan2(axis[1], axis[0]))
     rotation = np.array([[np.cos(principal), -np.sin(principal)], [np.sin(principal), np.cos(principal)]])
@@ -397,7 +398,7 @@ def footprint_of_points(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     extent = hi - lo
     if extent[1] > extent[0]:
         principal += np.pi / 2
-    return centre, float(extent.max()), float(extent.min()), _wrap_half_turn(principal)
+    return centre, float(extent.max()), float(extent.min()), _wrap_half_turn(principal), False
 
 
 class DepthView:
@@ -734,8 +735,14 @@ def split_by_height_peaks(labels: np.ndarray, count: int, grid_ij: np.ndarray, s
     np.maximum.at(top, (grid_ij[:, 1], grid_ij[:, 0]),
                   np.maximum(np.nan_to_num(seed_heights.astype(np.float32), nan=0.0), 0.0))
     kernel = np.ones((2 * reach_cells + 1,) * 2, np.uint8)
-    boxes = [(component, box) for component, box in enumerate(ndimage.find_objects(labels), start=1)
-             if box is not None and int(((labels[box] == component) & occupied[box]).sum()) >= 2 * min_peak_cells]
+    boxes = []
+    for component, box in enumerate(ndimage.find_objects(labels), start=1):
+        if box is None:
+            continue
+        cells = (labels[box] == component) & occupied[box]
+        # two domes need cells min_prominence_m apart in height (a tile's map spans less)
+        if int(cells.sum()) >= 2 * min_peak_cells and float(np.ptp(top[box][cells])) >= min_prominence_m:
+            boxes.append((component, box))
     out = labels.copy()
     next_label = count
     if not boxes:
@@ -1172,8 +1179,9 @@ class TableSegmenter:
             if top > config.max_object_height_m:
                 continue  # the arm or another tall fixture standing on the table
             label_ab = seed_ab[seed_bounds[label - 1]:seed_bounds[label]]
-            centre_ab, length, breadth, yaw = footprint_of_points(label_ab, config.grid_cell_m, config.rect_fill_min)
-            if self.footprints is not None and not box_like(label_ab, config.rect_fill_min):
+            centre_ab, length, breadth, yaw, box = footprint_and_shape(label_ab, config.grid_cell_m,
+                                                                      config.rect_fill_min)
+            if self.footprints is not None and not box:
                 queries.append((len(found), FootprintQuery(label_ab, heights, centre_ab, yaw, camera_ab, camera_height)))
             centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
             cols = pixels % width
