@@ -120,18 +120,30 @@ class PerceptionNode(Node):
         return footprints
 
     def _load_seams(self):
-        if not bool(self.get_parameter("seams").value):
-            return None
         from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
 
-        directory = str(self.get_parameter("seam_model_dir").value) or str(shipped_model_dir())
-        try:
-            seams = LearnedSeams.load(directory)
-        except (OSError, ValueError, ImportError) as error:
-            self.get_logger().error(f"seam model unavailable ({error}); touching objects of one colour may merge")
+        return self._load_model("seams", "seam_model_dir", LearnedSeams, shipped_model_dir(), "seam",
+                                "touching objects of one colour may merge")
+
+    def _load_footprints(self):
+        from hiviscont.perception.footprint_net import LearnedFootprints, shipped_model_dir
+
+        return self._load_model("footprints", "footprint_model_dir", LearnedFootprints, shipped_model_dir(),
+                                "footprint", "figurines keep their visible footprints")
+
+    def _load_model(self, switch: str, directory_parameter: str, model_class, shipped, what: str, without: str):
+        """The model in the directory parameter (else the shipped one) when the switch is on; None
+        when off or unavailable, with the error logged."""
+        if not bool(self.get_parameter(switch).value):
             return None
-        self.get_logger().info(f"seam model from {directory}")
-        return seams
+        directory = str(self.get_parameter(directory_parameter).value) or str(shipped)
+        try:
+            model = model_class.load(directory)
+        except (OSError, ValueError, ImportError) as error:
+            self.get_logger().error(f"{what} model unavailable ({error}); {without}")
+            return None
+        self.get_logger().info(f"{what} model from {directory}")
+        return model
 
     # -- topics -----------------------------------------------------------------------------
 

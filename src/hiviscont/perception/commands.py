@@ -9,34 +9,29 @@ from dataclasses import replace
 from pathlib import Path
 
 
-def _train_seams(args: argparse.Namespace) -> int:
-    from hiviscont.perception.seam_training import SeamTrainingConfig, train
-
-    config = SeamTrainingConfig.tiny() if args.tiny else SeamTrainingConfig()
+def _run_training(args: argparse.Namespace, command: str, config_class, train) -> int:
+    config = config_class.tiny() if args.tiny else config_class()
     changes = {name: getattr(args, name) for name in ("scenes", "validation_scenes", "steps", "threads", "seed")
                if getattr(args, name) is not None}
     config = replace(config, **changes)
     if config.scenes < 1 or config.steps < 1 or config.threads < 1:
-        raise SystemExit("train-seams: --scenes, --steps and --threads must be at least 1")
+        raise SystemExit(f"{command}: --scenes, --steps and --threads must be at least 1")
     metrics = train(config, Path(args.out))
     print(json.dumps(metrics, indent=2))
-    print(f"train-seams: wrote {Path(args.out) / 'model.safetensors'} and config.json")
+    print(f"{command}: wrote {Path(args.out) / 'model.safetensors'} and config.json")
     return 0
+
+
+def _train_seams(args: argparse.Namespace) -> int:
+    from hiviscont.perception.seam_training import SeamTrainingConfig, train
+
+    return _run_training(args, "train-seams", SeamTrainingConfig, train)
 
 
 def _train_footprints(args: argparse.Namespace) -> int:
     from hiviscont.perception.footprint_training import FootprintTrainingConfig, train
 
-    config = FootprintTrainingConfig.tiny() if args.tiny else FootprintTrainingConfig()
-    changes = {name: getattr(args, name) for name in ("scenes", "validation_scenes", "steps", "threads", "seed")
-               if getattr(args, name) is not None}
-    config = replace(config, **changes)
-    if config.scenes < 1 or config.steps < 1 or config.threads < 1:
-        raise SystemExit("train-footprints: --scenes, --steps and --threads must be at least 1")
-    metrics = train(config, Path(args.out))
-    print(json.dumps(metrics, indent=2))
-    print(f"train-footprints: wrote {Path(args.out) / 'model.safetensors'} and config.json")
-    return 0
+    return _run_training(args, "train-footprints", FootprintTrainingConfig, train)
 
 
 def _add_training_arguments(parser) -> None:

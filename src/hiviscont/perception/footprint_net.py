@@ -15,12 +15,13 @@ hiviscont.perception.footprint_training); weights are safetensors with a JSON co
 
 from __future__ import annotations
 
-import json
 import math
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import numpy as np
+
+from hiviscont.perception.model_files import load_network, save_network
 
 FEATURES = ("occupied", "top_height", "point_density")
 HEIGHT_SCALE_M = 0.01    # heights and offsets enter and leave the network in centimetres
@@ -161,38 +162,11 @@ class LearnedFootprints:
 
     def save(self, directory: Path, metadata: dict | None = None) -> None:
         """config.json and model.safetensors in directory, written atomically file by file."""
-        from safetensors.torch import save_file
-
-        directory = Path(directory)
-        directory.mkdir(parents=True, exist_ok=True)
-        state = {k: v.detach().contiguous() for k, v in self.network.state_dict().items()}
-        weights = directory / "model.safetensors.tmp"
-        save_file(state, str(weights))
-        weights.replace(directory / "model.safetensors")
-        text = json.dumps({"footprint_net": asdict(self.config), "features": list(FEATURES),
-                           **(metadata or {})}, indent=2) + "\n"
-        tmp = directory / "config.json.tmp"
-        tmp.write_text(text)
-        tmp.replace(directory / "config.json")
+        save_network(directory, self.network, {"footprint_net": asdict(self.config), "features": list(FEATURES),
+                                                **(metadata or {})})
 
     @classmethod
     def load(cls, directory: Path) -> "LearnedFootprints":
         """Raises FileNotFoundError without a model, ValueError when it does not fit this code."""
-        from safetensors.torch import load_file
-
-        directory = Path(directory)
-        config_path, weights_path = directory / "config.json", directory / "model.safetensors"
-        if not config_path.is_file() or not weights_path.is_file():
-            raise FileNotFoundError(f"no footprint model in {directory} (config.json and model.safetensors)")
-        meta = json.loads(config_path.read_text())
-        if list(meta.get("features", [])) != list(FEATURES):
-            raise ValueError(f"footprint model in {directory} reads features {meta.get('features')}, "
-                             f"this code gives {list(FEATURES)}")
-        config = FootprintNetConfig.from_dict(meta.get("footprint_net", {}))
-        network = build_network(config)
-        try:
-            network.load_state_dict(load_file(str(weights_path)))
-        except RuntimeError as error:
-            raise ValueError(f"footprint model in {directory} does not match its configuration: {error}") from error
-        network.eval()
+        network, config = load_network(directory, "footprint", FEATURES, "footprint_net", FootprintNetConfig.from_dict, build_network)
         return cls(network=network, config=config)

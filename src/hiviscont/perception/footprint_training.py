@@ -184,17 +184,12 @@ def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
     import torch
 
-    from hiviscont.perception.seam_training import _plot_losses
+    from hiviscont.perception.seam_training import plot_losses, render_training_sets
     from hiviscont.provenance import source_commit
 
     out_dir = Path(out_dir)
-    torch.manual_seed(config.seed)
-    torch.set_num_threads(config.threads)
-    started = time.perf_counter()
-    with tqdm(total=config.scenes + config.validation_scenes, desc="footprint training scenes") as progress:
-        examples = render_examples(config, config.scenes, 0, progress)
-        held_out = render_examples(config, config.validation_scenes, 1, progress)
-    render_seconds = time.perf_counter() - started
+    examples, held_out, started, render_seconds = render_training_sets(config, render_examples,
+                                                                       "footprint training scenes")
     if not examples:
         raise ValueError("no irregular footprints matched in the training scenes")
     network = build_network(config.network)
@@ -226,5 +221,5 @@ def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
         "training": footprint_errors(footprints, examples[: max(1, len(examples) // 4)]),
     }
     footprints.save(out_dir, {"training": {"settings": asdict(config), "commit": source_commit(), "metrics": metrics}})
-    _plot_losses(out_dir / "training_loss.png", losses, "FootprintNet training", "smooth L1 + heading")
+    plot_losses(out_dir / "training_loss.png", losses, "FootprintNet training", "smooth L1 + heading")
     return metrics

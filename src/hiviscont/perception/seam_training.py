@@ -132,6 +132,21 @@ def boundary_scores(seams: LearnedSeams, examples: list[ViewExample]) -> dict:
             "boundary_pixels": actual}
 
 
+def render_training_sets(config, render, description: str) -> tuple[list, list, float, float]:
+    """Torch seeded and threaded from config; render(config, scenes, seed_offset, progress) for
+    config.scenes training and config.validation_scenes held-out scenes. Returns (training,
+    held-out, start time, seconds spent rendering)."""
+    import torch
+
+    torch.manual_seed(config.seed)
+    torch.set_num_threads(config.threads)
+    started = time.perf_counter()
+    with tqdm(total=config.scenes + config.validation_scenes, desc=description) as progress:
+        examples = render(config, config.scenes, 0, progress)
+        held_out = render(config, config.validation_scenes, 1, progress)
+    return examples, held_out, started, time.perf_counter() - started
+
+
 def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
     import torch
@@ -139,13 +154,7 @@ def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     from hiviscont.provenance import source_commit
 
     out_dir = Path(out_dir)
-    torch.manual_seed(config.seed)
-    torch.set_num_threads(config.threads)
-    started = time.perf_counter()
-    with tqdm(total=config.scenes + config.validation_scenes, desc="seam training scenes") as progress:
-        examples = render_examples(config, config.scenes, 0, progress)
-        held_out = render_examples(config, config.validation_scenes, 1, progress)
-    render_seconds = time.perf_counter() - started
+    examples, held_out, started, render_seconds = render_training_sets(config, render_examples, "seam training scenes")
     if not examples:
         raise ValueError("no seed regions in the training scenes")
     positives = sum(int((e.target & e.counted).sum()) for e in examples)
@@ -188,11 +197,11 @@ def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     }
     settings = asdict(config)
     seams.save(out_dir, {"training": {"settings": settings, "commit": source_commit(), "metrics": metrics}})
-    _plot_losses(out_dir / "training_loss.png", losses)
+    plot_losses(out_dir / "training_loss.png", losses)
     return metrics
 
 
-def _plot_losses(path: Path, losses: list[float], title: str = "SeamNet training", ylabel: str = "weighted BCE") -> None:
+def plot_losses(path: Path, losses: list[float], title: str = "SeamNet training", ylabel: str = "weighted BCE") -> None:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt

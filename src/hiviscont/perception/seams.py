@@ -13,12 +13,13 @@ hiviscont.perception.seam_training); weights are safetensors with a JSON configu
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 
 import cv2
 import numpy as np
+
+from hiviscont.perception.model_files import load_network, save_network
 
 FEATURES = ("red", "green", "blue", "height", "seed", "no_depth")
 HEIGHT_SCALE_M = 0.01   # heights enter the network in centimetres
@@ -140,40 +141,14 @@ class LearnedSeams:
 
     def save(self, directory: Path, metadata: dict | None = None) -> None:
         """config.json and model.safetensors in directory, written atomically file by file."""
-        from safetensors.torch import save_file
-
-        directory = Path(directory)
-        directory.mkdir(parents=True, exist_ok=True)
-        state = {k: v.detach().contiguous() for k, v in self.network.state_dict().items()}
-        weights = directory / "model.safetensors.tmp"
-        save_file(state, str(weights))
-        weights.replace(directory / "model.safetensors")
-        text = json.dumps({"seam_net": asdict(self.config), "features": list(FEATURES),
-                           **(metadata or {})}, indent=2) + "\n"
-        tmp = directory / "config.json.tmp"
-        tmp.write_text(text)
-        tmp.replace(directory / "config.json")
+        save_network(directory, self.network, {"seam_net": asdict(self.config), "features": list(FEATURES),
+                                                **(metadata or {})})
 
     @classmethod
     def load(cls, directory: Path) -> "LearnedSeams":
         """Raises FileNotFoundError without a model, ValueError when it does not fit this code."""
         import torch
-        from safetensors.torch import load_file
 
-        directory = Path(directory)
-        config_path, weights_path = directory / "config.json", directory / "model.safetensors"
-        if not config_path.is_file() or not weights_path.is_file():
-            raise FileNotFoundError(f"no seam model in {directory} (config.json and model.safetensors)")
-        meta = json.loads(config_path.read_text())
-        if list(meta.get("features", [])) != list(FEATURES):
-            raise ValueError(f"seam model in {directory} reads features {meta.get('features')}, "
-                             f"this code gives {list(FEATURES)}")
-        config = SeamNetConfig.from_dict(meta.get("seam_net", {}))
-        network = build_network(config)
-        try:
-            network.load_state_dict(load_file(str(weights_path)))
-        except RuntimeError as error:
-            raise ValueError(f"seam model in {directory} does not match its configuration: {error}") from error
-        network.eval()
+        network, config = load_network(directory, "seam", FEATURES, "seam_net", SeamNetConfig.from_dict, build_network)
         network.to(memory_format=torch.channels_last)
         return cls(network=network, config=config)

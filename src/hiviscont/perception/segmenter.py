@@ -708,6 +708,12 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
         for number in range(1, len(groups) + 1):
             out[inside & (nearest == number)] = next_label
             next_label += 1
+    return _renumbered(labels, count, out, next_label)
+
+
+def _renumbered(labels: np.ndarray, count: int, out: np.ndarray, next_label: int) -> tuple[int, np.ndarray]:
+    """(count, labels) of a split: the labels unchanged when nothing split, else out renumbered
+    1..n (0 kept)."""
     if next_label == count:
         return count, labels
     used = np.unique(out)
@@ -787,13 +793,7 @@ def split_by_height_peaks(labels: np.ndarray, count: int, grid_ij: np.ndarray, s
         for number in range(1, len(peaks) + 1):
             region[inside & (nearest == number)] = next_label
             next_label += 1
-    if next_label == count:
-        return count, labels
-    used = np.unique(out)
-    remap = np.zeros(next_label, dtype=np.int32)
-    nonzero = used[used > 0]
-    remap[nonzero] = np.arange(1, nonzero.size + 1, dtype=np.int32)
-    return int(nonzero.size + 1), remap[out]
+    return _renumbered(labels, count, out, next_label)
 
 
 class TableSegmenter:
