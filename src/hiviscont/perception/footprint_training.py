@@ -65,16 +65,11 @@ class _RecordingRefiner:
         return [(q.centre_ab, q.yaw) for q in queries]
 
 
-def _heading_error_deg(a: float, b: float) -> float:
-    d = (a - b + math.pi / 2) % math.pi - math.pi / 2
-    return abs(math.degrees(d))
-
-
 def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: int, progress=None
                     ) -> list[FootprintExample]:
     from hiviscont.domains.props import prop_types
     from hiviscont.perception.bench import CAMERA_AREAS, _house_types, _is_elongated, _zoo_types, scene_requests
-    from hiviscont.perception.evaluation import score_frame
+    from hiviscont.perception.evaluation import score_frame, yaw_error_deg
     from hiviscont.perception.seams import LearnedSeams
     from hiviscont.perception.seams import shipped_model_dir as seam_model_dir
     from hiviscont.perception.segmenter import TableSegmenter
@@ -118,10 +113,11 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
                 score = score_frame([d.mask for d in detections], sim.render_instance_masks(camera))
                 for match in score.matches:
                     c = detections[match.detection].centroid_base - origin
-                    nearest = int(np.argmin(np.linalg.norm(query_centres - [c @ e1, c @ e2], axis=1)))
-                    query = recorder.queries[nearest]
-                    if np.linalg.norm(query_centres[nearest] - [c @ e1, c @ e2]) > 1e-5:
+                    distances = np.linalg.norm(query_centres - [c @ e1, c @ e2], axis=1)
+                    nearest = int(np.argmin(distances))
+                    if distances[nearest] > 1e-5:
                         continue  # a box-like footprint: not refined
+                    query = recorder.queries[nearest]
                     truth = centres[match.name] - origin
                     truth_ab = np.array([truth @ e1, truth @ e2])
                     rotation = view_frame(query)
@@ -133,7 +129,7 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
                     examples.append(FootprintExample(
                         raster, scalars, np.array([*offset, math.cos(relative), math.sin(relative)], np.float32),
                         elongated, (float(np.linalg.norm(truth_ab - query.centre_ab)),
-                                    _heading_error_deg(query.yaw, poses[match.name].yaw))))
+                                    yaw_error_deg(query.yaw, poses[match.name].yaw))))
             if progress is not None:
                 progress.update(1)
     finally:
