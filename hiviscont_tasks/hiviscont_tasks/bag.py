@@ -203,15 +203,17 @@ def play(path: str, rate: float = 1.0, topics: Iterable[str] | None = None, dela
             f"{len(publishers)} topics over {summary.duration_s / rate:.1f} s (rate {rate:g})")
         time.sleep(delay_s)  # discovery: a volatile topic's first messages would reach nobody
         started = time.monotonic()
-        published = 0
+        published, scheduled_s, published_s = 0, 0.0, 0.0
         for offset, message in playback_offsets(read_messages(summary.path, list(publishers)), rate):
             wait = started + offset - time.monotonic()
             if wait > 0:
                 time.sleep(wait)
             publishers[message.topic].publish(message.data)
             published += 1
+            scheduled_s, published_s = offset, time.monotonic() - started
         time.sleep(linger_s)  # reliable delivery of the last messages, latched ones to late joiners
-        log(f"bag play: published {published} messages in {time.monotonic() - started:.1f} s")
+        log(f"bag play: published {published} messages over {published_s:.3f} s "
+            f"(scheduled {scheduled_s:.3f} s)")
     except KeyboardInterrupt:
         log("bag play: interrupted")
         return 130

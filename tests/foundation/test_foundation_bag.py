@@ -5,6 +5,7 @@ play` (their own processes) back onto the graph, the sequence and its timing kep
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 import threading
@@ -179,8 +180,14 @@ def test_record_info_and_play_round_trip(ros_context, ros_executor, start_node, 
     assert statuses == sent
     assert [payload for _t, payload in chatters] == [f"chatter {i}" for i in range(10)]
     assert latched_seen == ["latched before the recorder started"]
-    # recorded timing kept: the replay is not a burst, and no slower than a busy machine makes
-    # it (the recorded span is about 0.9 s; a 2-core CI machine stretched a replay to 1.6 s)
-    recorded_s = (summary.topic(chatter).last_ns - summary.topic(chatter).first_ns) / 1e9
+    # recorded timing kept: the player keeps to its schedule, and what arrives is not a burst
+    # (arrival times also carry this test's executor, which a busy 2-core machine delays by seconds)
+    recorded_s = (max(t.last_ns for t in summary.topics) - min(t.first_ns for t in summary.topics)) / 1e9
+    report = re.search(r"published 15 messages over ([0-9.]+) s \(scheduled ([0-9.]+) s\)", player.stdout)
+    assert report, player.stdout
+    published_s, scheduled_s = float(report[1]), float(report[2])
+    assert scheduled_s == pytest.approx(recorded_s, abs=1e-3)
+    assert scheduled_s <= published_s <= scheduled_s + 0.5, (scheduled_s, published_s)
     replayed_s = chatters[-1][0] - chatters[0][0]
-    assert 0.6 * recorded_s <= replayed_s <= recorded_s + 1.0, (recorded_s, replayed_s)
+    chatter_recorded_s = (summary.topic(chatter).last_ns - summary.topic(chatter).first_ns) / 1e9
+    assert replayed_s >= 0.6 * chatter_recorded_s, (chatter_recorded_s, replayed_s)
