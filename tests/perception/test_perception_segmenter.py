@@ -10,10 +10,10 @@ import pytest
 from perception_synthetic import (Box, intrinsics, pick_camera_pose, random_boxes, render,
                                   task_camera_pose)
 
-from hiviscont.perception.crops import crop_pair
+from hiviscont.perception.crops import crop_pair, median_colour
 from hiviscont.perception.evaluation import yaw_error_deg
 from hiviscont.perception.segmenter import (ObjectDetection, SegmentationError, Segmenter, SegmenterConfig,
-                                            TableSegmenter, make_segmenter)
+                                            TableSegmenter, linear_quantile, make_segmenter)
 
 CAM = intrinsics()
 AREAS = {"pick": ((0.48, -0.24), (0.28, 0.30)), "task": ((0.45, 0.22), (0.30, 0.30))}
@@ -210,6 +210,43 @@ def test_other_objects_are_painted_out_of_the_context_crop_only():
     # painted with the surface colour around the object, never over the object itself
     assert np.abs(painted.context_rgb[16, -1].astype(int) - table).sum() < 6
     np.testing.assert_array_equal(painted.context_rgb[16, 16], red)
+
+
+def test_fast_quantile_and_median_colour_equal_numpys():
+    rng = np.random.default_rng(4)
+    for trial in range(300):
+        values = (rng.random(int(rng.integers(1, 300))) * 0.05).astype(np.float32 if trial % 2 else np.float64)
+        if trial % 5 == 0:
+            values = np.round(values, 3)  # ties
+        q = float(rng.choice([0.0, 0.5, 0.9, 0.95, 1.0, rng.random()]))
+        assert linear_quantile(values, q) == float(np.quantile(values, q))
+        h, w = (int(v) for v in rng.integers(1, 40, 2))
+        image = rng.integers(0, 256, (h + 2, w + 2, 3), dtype=np.uint8)[1:-1, 1:-1]  # a view, as in crops
+        where = rng.random((h, w)) < 0.5
+        if where.any():
+            np.testing.assert_array_equal(median_colour(image, where),
+                                          np.median(image[where], axis=0).astype(np.uint8))
+    assert math.isnan(linear_quantile(np.array([0.01, np.nan, 0.02]), 0.9))
+
+
+class KeepingRefiner:
+    """A mask model that returns the coarse masks: the segmenter's refined-mask path, unchanged masks."""
+
+    def refine(self, rgb, boxes_xyxy, coarse_masks):
+        return [m.copy() for m in coarse_masks]
+
+
+def test_context_crops_paint_out_the_same_neighbours_with_and_without_a_mask_refiner():
+    rng = np.random.default_rng(12)
+    boxes = random_boxes(rng, 8, *AREAS["pick"])
+    rgb, depth, _ = render(boxes, POSES["pick"], CAM)
+    plain = TableSegmenter().segment(rgb, depth, CAM, POSES["pick"])
+    kept = TableSegmenter(refiner=KeepingRefiner()).segment(rgb, depth, CAM, POSES["pick"])
+    assert len(plain) == len(kept) == 8
+    for a, b in zip(plain, kept):
+        np.testing.assert_array_equal(a.mask, b.mask)
+        np.testing.assert_array_equal(a.crops.context_rgb, b.crops.context_rgb)
+        np.testing.assert_array_equal(a.crops.object_rgb, b.crops.object_rgb)
 
 
 def test_a_square_footprint_below_the_box_fill_keeps_its_rectangle_heading():

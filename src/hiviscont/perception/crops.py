@@ -93,5 +93,19 @@ def _paint_out(context: np.ndarray, inside: np.ndarray, others: np.ndarray) -> n
     if not background.any():
         return context
     painted = context.copy()
-    painted[grown] = np.median(context[background], axis=0).astype(np.uint8)
+    painted[grown] = median_colour(context, background)
     return painted
+
+
+def median_colour(image: np.ndarray, where: np.ndarray) -> np.ndarray:
+    """(3,) uint8: np.median(image[where], axis=0) truncated to uint8, from per-channel histograms
+    (one pass over the window each, instead of gathering and partitioning the pixels)."""
+    selected = where.view(np.uint8) if where.dtype == bool else where.astype(np.uint8)
+    count = int(np.count_nonzero(selected))
+    ranks = np.array([(count - 1) // 2, count // 2])  # the middle one, or the two middle ones
+    colour = np.empty(3, dtype=np.uint8)
+    for channel in range(3):
+        cumulative = np.cumsum(cv2.calcHist([image], [channel], selected, [256], [0, 256]).ravel())
+        low, high = np.searchsorted(cumulative, ranks + 1)
+        colour[channel] = (int(low) + int(high)) // 2
+    return colour

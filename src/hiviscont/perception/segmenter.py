@@ -34,7 +34,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, replace
-from typing import Protocol, runtime_checkable
+from typing import Callable, Protocol, runtime_checkable
 
 import cv2
 import numpy as np
@@ -313,6 +313,22 @@ def colour_differs(rgb_pixels: np.ndarray, table_colour: np.ndarray, config: Seg
                    + (blue / brightness - table_chroma[2]) ** 2)
     return ((distance_sq > np.float32(config.colour_chroma_distance) ** 2)
             | (brightness > config.colour_brightness_ratio * table.sum()))
+
+
+def linear_quantile(values: np.ndarray, q: float) -> float:
+    """float(np.quantile(values, q)) of a non-empty 1-D array (numpy's default linear method, NaN
+    if any value is), without the general function's overhead, paid once per object and frame."""
+    last = values.size - 1
+    virtual = last * q
+    below = int(np.floor(virtual))
+    above = min(below + 1, last)
+    ordered = np.partition(values, sorted({0, below, above, last}))
+    if np.isnan(ordered[last]):
+        return float("nan")
+    a, b = ordered[below], ordered[above]
+    gamma = virtual - below
+    # numpy's interpolation, from the nearer end (exact at gamma 0 and 1)
+    return float(b - (b - a) * (1 - gamma)) if gamma >= 0.5 else float(a + (b - a) * gamma)
 
 
 def _wrap_half_turn(angle: float) -> float:
@@ -1121,9 +1137,13 @@ class TableSegmenter:
             no_depth = ~has_depth
             if no_depth.any():
                 radius = config.rim_radius_px
-                spread = cv2.dilate(labels.reshape(seeds.shape).astype(np.float32),
-                                    np.ones((2 * radius + 1,) * 2, np.uint8)).astype(np.int32).reshape(-1)
-                rim_labels[no_depth] = spread[rim_index[no_depth]]
+                rows, cols = np.divmod(rim_index[no_depth], seeds.shape[1])
+                # dilated only where it is read: the window reaches the radius beyond those pixels
+                r0, c0 = max(int(rows.min()) - radius, 0), max(int(cols.min()) - radius, 0)
+                r1, c1 = int(rows.max()) + radius + 1, int(cols.max()) + radius + 1
+                window = labels.reshape(seeds.shape)[r0:r1, c0:c1].astype(np.float32)
+                spread = cv2.dilate(window, np.ones((2 * radius + 1,) * 2, np.uint8)).astype(np.int32)
+                rim_labels[no_depth] = spread[rows - r0, cols - c0]
             labels[rim_index] = rim_labels
         return labels.reshape(seeds.shape), int(keep.sum()), seed_ab
 
@@ -1175,7 +1195,7 @@ class TableSegmenter:
             if seed_pixels.size < 3:
                 continue
             heights = flat_height[seed_pixels]
-            top = float(np.quantile(heights, quantile)) if quantile < 1 else float(heights.max())
+            top = linear_quantile(heights, quantile) if quantile < 1 else float(heights.max())
             if top > config.max_object_height_m:
                 continue  # the arm or another tall fixture standing on the table
             label_ab = seed_ab[seed_bounds[label - 1]:seed_bounds[label]]
@@ -1191,7 +1211,7 @@ class TableSegmenter:
             confidence = float(np.clip((top - min_height) / (2.0 * min_height), 0.0, 1.0)
                                * np.clip(pixels.size / (4.0 * config.min_area_px), 0.0, 1.0))
             found.append(((float(centroid[0]), float(centroid[1])), dict(
-                pixels=pixels, bbox=bbox, centroid=centroid, pixel_count=int(pixels.size),
+                label=label, pixels=pixels, bbox=bbox, centroid=centroid, pixel_count=int(pixels.size),
                 footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
                 confidence=max(confidence, 0.05))))
 
@@ -1213,8 +1233,21 @@ class TableSegmenter:
             refined = self.refiner.refine(rgb, [item["bbox"] for _, item in found], masks)
             masks = [m.astype(bool) if m is not None and m.any() else c for m, c in zip(refined, masks)]
 
-        # how many masks cover each pixel: "another object" is a pixel covered by a mask not its own
-        coverage = np.sum(masks, axis=0, dtype=np.int16) if masks and self.config.paint_out_others else None
+        others_in = None  # (window, own mask there) -> the other objects' pixels in the window
+        if masks and self.config.paint_out_others:
+            if self.refiner is None:
+                # masks are sets of labels here, one label a pixel: another object's pixels are
+                # those of another kept label
+                kept = np.zeros(count + 1, dtype=bool)
+                kept[[item["label"] for _, item in found]] = True
+
+                def others_in(window, own):
+                    return kept[labels[window]] & ~own
+            else:
+                coverage = np.sum(masks, axis=0, dtype=np.int16)  # refined masks may overlap
+
+                def others_in(window, own):
+                    return (coverage[window] - own) > 0
         detections = []
         for number, ((_, item), mask) in enumerate(zip(found, masks)):
             if self.refiner is None:
@@ -1224,25 +1257,26 @@ class TableSegmenter:
                 bbox = (int(xs.min()), int(ys.min()), int(xs.max()) + 1, int(ys.max()) + 1)
             detections.append(ObjectDetection(
                 id=number, bbox_xyxy=bbox, mask=mask,
-                crops=self._crops(rgb, mask, bbox, coverage),
+                crops=self._crops(rgb, mask, bbox, others_in),
                 centroid_base=np.asarray(item["centroid"], dtype=np.float64),
                 footprint=item["footprint"], confidence=item["confidence"],
                 pixel_count=item["pixel_count"] if self.refiner is None else int(mask.sum())))
         return detections
 
     def _crops(self, rgb: np.ndarray, mask: np.ndarray, bbox: tuple[int, int, int, int],
-               coverage: np.ndarray | None = None) -> CropPair:
+               others_in: Callable[[tuple[slice, slice], np.ndarray], np.ndarray] | None = None) -> CropPair:
         """crop_pair on a window around the object: the same crops as on the full image (the
         window contains the padded square and starts at even offsets, so rounding agrees),
-        without scanning the whole mask for its box. `coverage` (masks per pixel) marks the other
-        objects to paint out of the context."""
+        without scanning the whole mask for its box. `others_in(window, own mask there)` gives the
+        other objects' pixels to paint out of the context."""
         config = self.config
         height, width = mask.shape
         x0, y0, x1, y1 = square_region(bbox, (height, width), config.crop_padding)
         wx0, wy0 = max(0, x0 - 2) & ~1, max(0, y0 - 2) & ~1
         wx1, wy1 = min(width, x1 + 2), min(height, y1 + 2)
         window_mask = mask[wy0:wy1, wx0:wx1]
-        others = None if coverage is None else (coverage[wy0:wy1, wx0:wx1] - window_mask) > 0
+        window = (slice(wy0, wy1), slice(wx0, wx1))
+        others = None if others_in is None else others_in(window, window_mask)
         window = crop_pair(rgb[wy0:wy1, wx0:wx1], window_mask, size=config.crop_size,
                            padding=config.crop_padding, others=others)
         bx0, by0, bx1, by1 = window.box_xyxy
