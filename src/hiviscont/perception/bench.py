@@ -252,6 +252,27 @@ def _run_scenes(sim, segmenter: TableSegmenter, domain: str, scenes: int, config
     return example
 
 
+def machine_reference_ms(repeats: int = 7) -> float:
+    """Best-of-`repeats` milliseconds of a fixed workload like a frame's, on the threads set now: a
+    5x5 median filter of a 640x480 depth image, a 16-channel 3x3 convolution over a 120x160 map
+    and a sort of 300k values. The segmenter's code is not in it, so the ratio of latency to it
+    compares runs on different days or machines."""
+    rng = np.random.default_rng(0)
+    depth = rng.uniform(0.4, 0.9, (480, 640)).astype(np.float32)
+    values = rng.random(300_000)
+    conv = torch.nn.Conv2d(16, 16, 3, padding=1).eval()
+    features = torch.from_numpy(rng.random((1, 16, 120, 160), dtype=np.float32))
+    best = math.inf
+    with torch.inference_mode():
+        for _ in range(repeats):
+            start = time.perf_counter()
+            cv2.medianBlur(depth, 5)
+            conv(features)
+            np.sort(values)
+            best = min(best, time.perf_counter() - start)
+    return best * 1000.0
+
+
 def run(out_dir: Path, quick: bool = False) -> dict:
     from hiviscont.robot.sensor_model import SensorModel
     from hiviscont.robot.simulation import Simulation
@@ -267,6 +288,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     cv2_threads, torch_threads = cv2.getNumThreads(), torch.get_num_threads()
     cv2.setNumThreads(1)
     torch.set_num_threads(1)
+    reference_before_ms = machine_reference_ms()
     collectors: dict[str, _Collector] = {}
     zoo_available = True
     try:
@@ -284,6 +306,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
         _run_scenes(sim, segmenter, "house", config.house_scenes, config, realistic, 0, progress, SensorModel())
         if zoo_available and zoo_types:
             _run_scenes(sim, segmenter, "zoo", config.zoo_scenes, config, realistic, 1, progress, SensorModel())
+    reference_after_ms = machine_reference_ms()
     sim.set_appearance(None)
     sim.close()
     cv2.setNumThreads(cv2_threads)
@@ -329,9 +352,12 @@ def run(out_dir: Path, quick: bool = False) -> dict:
         realistic_zoo = realistic["zoo"].metrics()
         result["realistic"]["zoo"] = {**realistic_zoo, "goals": _goals(realistic_zoo, REALISTIC_GOALS)}
     result["machine"] = {"cpus": os.cpu_count(), "load_average_1_5_15": [round(v, 2) for v in os.getloadavg()],
+                         "reference_ms": {"before": round(reference_before_ms, 3), "after": round(reference_after_ms, 3)},
                          "latency_note": "latency_ms = best of latency_repeats runs per frame (wall clock), "
                                          "median/p95 over frames; cpu_ms = process CPU time of the best run; "
-                                         "OpenCV single-threaded as in the node"}
+                                         "OpenCV single-threaded as in the node; reference_ms = a fixed "
+                                         "workload (machine_reference_ms) before and after the scenes: "
+                                         "latency / reference_ms compares runs on different days"}
     result["plots"] = _plot(out_dir, collectors["house"], example)
     result["all_goals_met"] = all(goal["met"] for goal in result["goals"].values())
     return json.loads(json.dumps(result))  # plain JSON types only
