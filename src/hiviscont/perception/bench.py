@@ -256,7 +256,7 @@ def machine_reference_ms(repeats: int = 7) -> float:
     """Best-of-`repeats` milliseconds of a fixed workload like a frame's, on the threads set now: a
     5x5 median filter of a 640x480 depth image, a 16-channel 3x3 convolution over a 120x160 map
     and a sort of 300k values. The segmenter's code is not in it, so the ratio of latency to it
-    compares runs on different days or machines."""
+    compares machines."""
     rng = np.random.default_rng(0)
     depth = rng.uniform(0.4, 0.9, (480, 640)).astype(np.float32)
     values = rng.random(300_000)
@@ -357,7 +357,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
                                          "median/p95 over frames; cpu_ms = process CPU time of the best run; "
                                          "OpenCV single-threaded as in the node; reference_ms = a fixed "
                                          "workload (machine_reference_ms) before and after the scenes: "
-                                         "latency / reference_ms compares runs on different days"}
+                                         "latency / reference_ms compares machines"}
     result["plots"] = _plot(out_dir, collectors["house"], example)
     result["all_goals_met"] = all(goal["met"] for goal in result["goals"].values())
     return json.loads(json.dumps(result))  # plain JSON types only
