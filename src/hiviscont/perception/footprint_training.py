@@ -27,7 +27,7 @@ from hiviscont.perception.footprint_net import (HEIGHT_SCALE_M, FootprintNetConf
 
 @dataclass(frozen=True)
 class FootprintTrainingConfig:
-    scenes: int = 400
+    scenes: int = 1000
     validation_scenes: int = 40
     house_every: int = 2          # every other scene is a house scene, the rest zoo
     clean_every: int = 4          # every fourth scene with exact depth
