@@ -1275,8 +1275,7 @@ class TableSegmenter:
         wx0, wy0 = max(0, x0 - 2) & ~1, max(0, y0 - 2) & ~1
         wx1, wy1 = min(width, x1 + 2), min(height, y1 + 2)
         window_mask = mask[wy0:wy1, wx0:wx1]
-        window = (slice(wy0, wy1), slice(wx0, wx1))
-        others = None if others_in is None else others_in(window, window_mask)
+        others = None if others_in is None else others_in((slice(wy0, wy1), slice(wx0, wx1)), window_mask)
         window = crop_pair(rgb[wy0:wy1, wx0:wx1], window_mask, size=config.crop_size,
                            padding=config.crop_padding, others=others)
         bx0, by0, bx1, by1 = window.box_xyxy
