@@ -68,6 +68,10 @@ class PerceptionNode(Node):
         # where irregular objects stand: the shipped footprint network unless footprint_model_dir names another
         self.declare_parameter("footprints", True)
         self.declare_parameter("footprint_model_dir", "")
+        # which pieces of a view are one object: the shipped grouper network unless grouper_model_dir
+        # names another; off, the segmenter's piece rules
+        self.declare_parameter("grouper", True)
+        self.declare_parameter("grouper_model_dir", "")
         self._lock = threading.Lock()
         self._views: dict[str, CameraView] = {}
         self._segmenter = self._make_segmenter(defaults)
@@ -93,31 +97,17 @@ class PerceptionNode(Node):
         self.get_logger().info(f"perception ready for cameras: {', '.join(self._views)}")
 
     def _make_segmenter(self, config: SegmenterConfig) -> TableSegmenter:
-        seams, footprints = self._load_seams(), self._load_footprints()
+        seams, footprints, grouper = self._load_seams(), self._load_footprints(), self._load_grouper()
         kind = str(self.get_parameter("segmenter").value)
         if kind == "sam":
             try:
                 return make_segmenter("sam", config, model_dir=str(self.get_parameter("sam_model_dir").value),
-                                      seams=seams, footprints=footprints)
+                                      seams=seams, footprints=footprints, grouper=grouper)
             except (OSError, ValueError, ImportError) as error:
                 self.get_logger().error(f"SAM segmenter unavailable ({error}); using the table segmenter")
         elif kind != "table":
             self.get_logger().error(f"unknown segmenter {kind!r} (table or sam); using the table segmenter")
-        return TableSegmenter(config, seams=seams, footprints=footprints)
-
-    def _load_footprints(self):
-        if not bool(self.get_parameter("footprints").value):
-            return None
-        from hiviscont.perception.footprint_net import LearnedFootprints, shipped_model_dir
-
-        directory = str(self.get_parameter("footprint_model_dir").value) or str(shipped_model_dir())
-        try:
-            footprints = LearnedFootprints.load(directory)
-        except (OSError, ValueError, ImportError) as error:
-            self.get_logger().error(f"footprint model unavailable ({error}); figurines keep their visible footprints")
-            return None
-        self.get_logger().info(f"footprint model from {directory}")
-        return footprints
+        return TableSegmenter(config, seams=seams, footprints=footprints, grouper=grouper)
 
     def _load_seams(self):
         from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
@@ -130,6 +120,12 @@ class PerceptionNode(Node):
 
         return self._load_model("footprints", "footprint_model_dir", LearnedFootprints, shipped_model_dir(),
                                 "footprint", "figurines keep their visible footprints")
+
+    def _load_grouper(self):
+        from hiviscont.perception.piece_grouping import LearnedPieceGrouper, shipped_model_dir
+
+        return self._load_model("grouper", "grouper_model_dir", LearnedPieceGrouper, shipped_model_dir(),
+                                "piece grouper", "pieces are joined by the segmenter's rules")
 
     def _load_model(self, switch: str, directory_parameter: str, model_class, shipped, what: str, without: str):
         """The model in the directory parameter (else the shipped one) when the switch is on; None
@@ -227,7 +223,7 @@ class PerceptionNode(Node):
         segmenter = self._segmenter
         if config != segmenter.config:
             segmenter = self._segmenter = TableSegmenter(config, segmenter.refiner, segmenter.seams,
-                                                         segmenter.footprints)
+                                                         segmenter.footprints, segmenter.grouper)
         return segmenter.segment(rgb, depth, intrinsics, pose), view.image.header
 
     @staticmethod

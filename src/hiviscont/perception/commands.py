@@ -1,5 +1,6 @@
-"""`hiviscont train-seams` and `hiviscont train-footprints`: train the seam network the segmenter
-cuts touching objects apart with, and the network that places irregular objects' footprints."""
+"""`hiviscont train-seams`, `hiviscont train-grouper` and `hiviscont train-footprints`: train the
+seam network the segmenter cuts touching objects apart with, the network that joins the pieces of
+one object, and the network that places irregular objects' footprints."""
 
 from __future__ import annotations
 
@@ -28,6 +29,12 @@ def _train_seams(args: argparse.Namespace) -> int:
     return _run_training(args, "train-seams", SeamTrainingConfig, train)
 
 
+def _train_grouper(args: argparse.Namespace) -> int:
+    from hiviscont.perception.piece_grouping_training import GrouperTrainingConfig, train
+
+    return _run_training(args, "train-grouper", GrouperTrainingConfig, train)
+
+
 def _train_footprints(args: argparse.Namespace) -> int:
     from hiviscont.perception.footprint_training import FootprintTrainingConfig, train
 
@@ -48,6 +55,9 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("train-seams", help="train the network that finds where touching objects meet")
     _add_training_arguments(parser)
     parser.set_defaults(handler=_train_seams)
+    parser = subparsers.add_parser("train-grouper", help="train the network that joins the pieces of one object")
+    _add_training_arguments(parser)
+    parser.set_defaults(handler=_train_grouper)
     parser = subparsers.add_parser("train-footprints",
                                    help="train the network that places irregular objects' footprints")
     _add_training_arguments(parser)

@@ -52,48 +52,20 @@ class ViewExample:
 
 def render_examples(config: SeamTrainingConfig, scenes: int, seed_offset: int, progress=None) -> list[ViewExample]:
     """Views of `scenes` scenes cut into seed regions (hiviscont.perception.seams.seed_regions)."""
-    from hiviscont.perception.bench import CAMERA_AREAS, _house_types, _zoo_types, scene_requests
     from hiviscont.perception.segmenter import TableSegmenter
-    from hiviscont.domains.props import prop_types
-    from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
-    from hiviscont.robot.simulation import Simulation, object_size
+    from hiviscont.perception.training_scenes import SceneMix, rendered_views
 
-    house, zoo = _house_types(), _zoo_types()
-    sizes = {t: tuple(float(v) for v in object_size(t)) for t in [*house, *zoo, *prop_types()]}
-    segmenter, sensor = TableSegmenter(), SensorModel()
+    segmenter = TableSegmenter()
     net = config.network
     examples: list[ViewExample] = []
-    sim = Simulation()
-    try:
-        for scene in range(scenes):
-            rng = np.random.default_rng([config.seed, seed_offset, scene])
-            is_zoo = scene % config.zoo_every == config.zoo_every - 1
-            clean = scene % config.clean_every == config.clean_every - 1
-            sim.reset()
-            sim.set_appearance(None if clean else SceneAppearance.draw(np.random.default_rng([config.seed, seed_offset, scene, 1])))
-            sim.spawn(scene_requests(rng, zoo if is_zoo else house, sizes, (5, 8 if is_zoo else 12), 0.025,
-                                     clutter_key=[config.seed, seed_offset, scene, 3],
-                                     close=scene % config.apart_every != config.apart_every - 1))
-            for index, camera in enumerate(CAMERA_AREAS):
-                rgb, depth = sim.render_rgbd(camera)
-                intrinsics, pose = sim.camera_intrinsics(camera), sim.camera_pose(camera)
-                if not clean:
-                    rgb, depth = SimulatedCamera.for_scene(sensor, intrinsics,
-                                                           [config.seed, seed_offset, scene, 2, index]).measure(rgb, depth)
-                instances = np.zeros(rgb.shape[:2], dtype=np.int32)
-                for number, mask in enumerate(sim.render_instance_masks(camera).values(), start=1):
-                    instances[mask] = number
-                height, seeds = segmenter.heights_and_seeds(rgb, depth, intrinsics, pose)
-                features, target = seam_features(rgb, height, seeds), boundary_targets(instances)
-                counted = seeds.copy()
-                for x0, y0, x1, y1 in seed_regions(seeds, net.min_region_px, net.margin_px):
-                    examples.append(ViewExample(features[:, y0:y1, x0:x1].astype(np.float16),
-                                                target[y0:y1, x0:x1].copy(), counted[y0:y1, x0:x1].copy()))
-            if progress is not None:
-                progress.update(1)
-    finally:
-        sim.set_appearance(None)
-        sim.close()
+    mix = SceneMix(config.seed, config.zoo_every, config.clean_every, config.apart_every)
+    for view in rendered_views(mix, scenes, seed_offset, progress):
+        height, seeds = segmenter.heights_and_seeds(view.rgb, view.depth, view.intrinsics, view.pose)
+        features, target = seam_features(view.rgb, height, seeds), boundary_targets(view.instances)
+        counted = seeds.copy()
+        for x0, y0, x1, y1 in seed_regions(seeds, net.min_region_px, net.margin_px):
+            examples.append(ViewExample(features[:, y0:y1, x0:x1].astype(np.float16),
+                                        target[y0:y1, x0:x1].copy(), counted[y0:y1, x0:x1].copy()))
     return examples
 
 

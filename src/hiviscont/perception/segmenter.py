@@ -143,6 +143,9 @@ class SegmenterConfig:
     # colour (a patterned figurine's patches of one colour lie all over it); 0: the split size.
     min_joined_split_m2: float = 1.5e-4
     min_border_piece_m2: float = 1.0e-4   # pieces cut by the image frame split from this size (0: as others)
+    # With a PieceGrouper: a group of pieces smaller than this is no object of its own and goes
+    # with its nearest neighbour.
+    min_group_m2: float = 1.0e-4
     # Cut seeds this close to a piece count as its own when its size is taken: a seam line
     # eats both sides of a thin strip (a tile mostly hidden behind a block); 0 turns it off.
     regrow_cut_px: int = 1
@@ -219,6 +222,18 @@ class FootprintRefiner(Protocol):
 
 
 @runtime_checkable
+class PieceGrouper(Protocol):
+    """Which neighbouring pieces of a view are one object (hiviscont.perception.piece_grouping)."""
+
+    contact_px: int    # pieces this close in the image meet
+    reach_cells: int   # pieces this close on the top-down grid are neighbours
+
+    def group(self, graph) -> np.ndarray:
+        """Group number of each piece 0..max(graph.pieces) of a piece_grouping.PieceGraph: the
+        pieces of one object share one."""
+        ...
+
+
 class MaskRefiner(Protocol):
     """Hook for a promptable mask model (SAM-style): one refined mask per prompt box."""
 
@@ -816,10 +831,12 @@ class TableSegmenter:
     """Default segmenter: depth height above the calibrated table plane, plus table colour."""
 
     def __init__(self, config: SegmenterConfig | None = None, refiner: MaskRefiner | None = None,
-                 seams: SeamDetector | None = None, footprints: FootprintRefiner | None = None):
+                 seams: SeamDetector | None = None, footprints: FootprintRefiner | None = None,
+                 grouper: PieceGrouper | None = None):
         self.config = config or SegmenterConfig()
         self.seams = seams
         self.footprints = footprints
+        self.grouper = grouper
         for name in ("top_median_px", "depth_median_px"):
             if getattr(self.config, name) not in (0, 3, 5):
                 raise ValueError(f"{name} must be 0 (off), 3 or 5, not {getattr(self.config, name)}")
@@ -844,7 +861,7 @@ class TableSegmenter:
         self._table_depth_cache: dict[tuple, np.ndarray] = {}
 
     def with_config(self, **changes) -> "TableSegmenter":
-        return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams, self.footprints)
+        return TableSegmenter(replace(self.config, **changes), self.refiner, self.seams, self.footprints, self.grouper)
 
     def segment(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                 ) -> list[ObjectDetection]:
@@ -1097,17 +1114,22 @@ class TableSegmenter:
                 on_frame = (rows == 0) | (rows == seeds.shape[0] - 1) | (cols == 0) | (cols == seeds.shape[1] - 1)
                 piece_min_cells[np.unique(pieces[on_frame])] = int(round(config.min_border_piece_m2 / (cell * cell)))
             piece_chroma = None
-            if config.small_piece_join_chroma > 0 and rgb is not None:
+            if config.small_piece_join_chroma > 0 and rgb is not None and self.grouper is None:
                 colour = rgb.reshape(-1, 3)[seed_index].astype(np.float64)
                 chroma = colour / np.maximum(colour.sum(axis=1, keepdims=True), 1.0)
                 total = np.bincount(pieces, minlength=int(pieces.max()) + 1).astype(np.float64)
                 piece_chroma = np.stack([np.bincount(pieces, weights=chroma[:, k], minlength=total.size)
                                          for k in range(3)], axis=1) / np.maximum(total, 1.0)[:, None]
-            count, grid_labels = split_by_pieces(
-                grid_labels, count, grid_ij, pieces, split_cells, config.max_piece_overlap, piece_min_cells,
-                piece_chroma, config.small_piece_join_chroma,
-                max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))),
-                int(round(config.min_joined_split_m2 / (cell * cell))))
+            if self.grouper is not None and rgb is not None and height is not None:
+                count, grid_labels = self._split_by_learned_groups(
+                    grid_labels, count, grid_ij, pieces, seed_index, seeds.shape, rgb, height,
+                    view.z.reshape(seeds.shape), boundaries)
+            else:
+                count, grid_labels = split_by_pieces(
+                    grid_labels, count, grid_ij, pieces, split_cells, config.max_piece_overlap, piece_min_cells,
+                    piece_chroma, config.small_piece_join_chroma,
+                    max(1, int(round(config.min_joined_piece_m2 / (cell * cell)))),
+                    int(round(config.min_joined_split_m2 / (cell * cell))))
         if config.peak_prominence_m > 0 and r > 0 and height is not None:
             count, grid_labels = split_by_height_peaks(
                 grid_labels, count, grid_ij, height.reshape(-1)[seed_index], occupied, config.peak_prominence_m,
@@ -1146,6 +1168,22 @@ class TableSegmenter:
                 rim_labels[no_depth] = spread[rows - r0, cols - c0]
             labels[rim_index] = rim_labels
         return labels.reshape(seeds.shape), int(keep.sum()), seed_ab
+
+    def _split_by_learned_groups(self, grid_labels: np.ndarray, count: int, grid_ij: np.ndarray,
+                                 pieces: np.ndarray, seed_index: np.ndarray, image_shape: tuple[int, int],
+                                 rgb: np.ndarray, height: np.ndarray, depth: np.ndarray,
+                                 boundaries: np.ndarray | None) -> tuple[int, np.ndarray]:
+        from hiviscont.perception.piece_grouping import PieceView, piece_graph, split_by_groups
+
+        if not pieces.size or int(pieces.max()) == 0:
+            return count, grid_labels
+        view = PieceView(pieces, seed_index, image_shape, grid_ij, grid_labels.shape, grid_labels,
+                         self.config.grid_cell_m, height.reshape(-1)[seed_index], rgb, depth, boundaries)
+        graph = piece_graph(view, self.grouper.contact_px, self.grouper.reach_cells)
+        groups = self.grouper.group(graph)
+        cell = self.config.grid_cell_m
+        return split_by_groups(grid_labels, count, graph.cells, graph.cell_piece, groups,
+                               max(1, int(round(self.config.min_group_m2 / (cell * cell)))))
 
     def _describe(self, rgb: np.ndarray, height: np.ndarray, table: TablePlane, labels: np.ndarray,
                   count: int, seed_index: np.ndarray, seed_ab: np.ndarray, camera_position: np.ndarray
@@ -1288,16 +1326,18 @@ SEGMENTERS = ("table", "sam")
 
 def make_segmenter(name: str = "table", config: SegmenterConfig | None = None,
                    refiner: MaskRefiner | None = None, model_dir=None, seams: SeamDetector | None = None,
-                   footprints: FootprintRefiner | None = None) -> Segmenter:
+                   footprints: FootprintRefiner | None = None, grouper: PieceGrouper | None = None) -> Segmenter:
     """The segmenter called name: "table" (depth + colour), or "sam": the same with masks refined
     by a local SAM checkpoint in model_dir (hiviscont.perception.sam; never downloads). `seams`:
     where touching objects meet (hiviscont.perception.seams.LearnedSeams), or None; `footprints`:
-    where irregular objects stand (hiviscont.perception.footprint_net.LearnedFootprints), or None."""
+    where irregular objects stand (hiviscont.perception.footprint_net.LearnedFootprints), or None;
+    `grouper`: which pieces are one object (hiviscont.perception.piece_grouping.LearnedPieceGrouper),
+    or None for the rules of split_by_pieces."""
     if name == "table":
-        return TableSegmenter(config, refiner, seams, footprints)
+        return TableSegmenter(config, refiner, seams, footprints, grouper)
     if name == "sam":
         if model_dir is None:
             raise ValueError("the sam segmenter needs model_dir, a local SAM checkpoint directory")
         from hiviscont.perception.sam import SamBoxRefiner
-        return TableSegmenter(config, SamBoxRefiner(model_dir), seams, footprints)
+        return TableSegmenter(config, SamBoxRefiner(model_dir), seams, footprints, grouper)
     raise ValueError(f"unknown segmenter {name!r}; known: {', '.join(SEGMENTERS)}")
