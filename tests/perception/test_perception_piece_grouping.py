@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from hiviscont.perception.piece_grouping import (FEATURES, LearnedPieceGrouper, PieceGrouperConfig, PieceView,
-                                                 build_network, join_groups, piece_graph, shipped_model_dir,
-                                                 split_by_groups)
+                                                 build_network, contract_groups, join_groups, piece_graph,
+                                                 shipped_model_dir, split_by_groups)
 
 
 def _view(cut_col: int = 14) -> PieceView:
@@ -89,6 +89,19 @@ def test_joined_pieces_stay_one_object_and_separate_groups_split_the_component()
     cells = lambda piece: split[view.grid_ij[view.pieces == piece, 1], view.grid_ij[view.pieces == piece, 0]]
     assert len(np.unique(cells(1))) == 1 and len(np.unique(cells(2))) == 1
     assert cells(1)[0] != cells(2)[0]
+
+
+def test_contraction_weighs_all_pairs_between_groups_not_the_most_confident_one():
+    pairs = np.array([[1, 2], [2, 3], [1, 3], [3, 4]])
+    # 3-4 and 1-2 join; {1, 2} and {3, 4} then meet with 2.0 - 4.0 < 0 and stay apart
+    groups = contract_groups(5, pairs, np.array([3.0, 2.0, -4.0, 5.0]))
+    assert groups[1] == groups[2] and groups[3] == groups[4] and groups[1] != groups[3]
+    # a threshold on each pair alone chains all four
+    chained = join_groups(5, pairs, np.array([3.0, 2.0, -4.0, 5.0]) > 0)
+    assert len(set(chained[1:].tolist())) == 1
+    # with more evidence for than against, they join
+    assert len(set(contract_groups(5, pairs, np.array([3.0, 6.0, -2.0, 5.0]))[1:].tolist())) == 1
+    assert contract_groups(3, np.zeros((0, 2), np.int64), np.zeros(0)).tolist() == [0, 1, 2]
 
 
 def test_pair_targets_count_pure_pieces_only():

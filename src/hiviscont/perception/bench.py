@@ -23,9 +23,7 @@ from tqdm import tqdm
 
 from hiviscont.perception.evaluation import (sample_layout, sample_touching_layout, score_frame, summary,
                                              yaw_error_deg)
-from hiviscont.perception.footprint_net import LearnedFootprints
-from hiviscont.perception.footprint_net import shipped_model_dir as footprint_model_dir
-from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
+from hiviscont.perception.shipped import shipped_segmenter
 from hiviscont.perception.segmenter import SegmenterConfig, TableSegmenter
 from hiviscont.workcell import DEFAULT_WORKCELL
 
@@ -280,8 +278,7 @@ def run(out_dir: Path, quick: bool = False) -> dict:
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     config = BenchConfig.quick() if quick else BenchConfig()
-    segmenter = TableSegmenter(SegmenterConfig(), seams=LearnedSeams.load(shipped_model_dir()),
-                               footprints=LearnedFootprints.load(footprint_model_dir()))
+    segmenter = shipped_segmenter(SegmenterConfig())
     sim = Simulation()
     # Measure as the perception node runs: OpenCV and torch single-threaded (perception_node.main
     # does the same).

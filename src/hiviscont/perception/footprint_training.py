@@ -70,16 +70,14 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
     from hiviscont.domains.props import prop_types
     from hiviscont.perception.bench import CAMERA_AREAS, _house_types, _is_elongated, _zoo_types, scene_requests
     from hiviscont.perception.evaluation import score_frame, yaw_error_deg
-    from hiviscont.perception.seams import LearnedSeams
-    from hiviscont.perception.seams import shipped_model_dir as seam_model_dir
-    from hiviscont.perception.segmenter import TableSegmenter
+    from hiviscont.perception.shipped import shipped_segmenter
     from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
     from hiviscont.robot.simulation import Simulation, object_size
 
     zoo, house = _zoo_types(), _house_types()
     sizes = {t: tuple(float(v) for v in object_size(t)) for t in [*zoo, *house, *prop_types()]}
     recorder = _RecordingRefiner()
-    segmenter = TableSegmenter(seams=LearnedSeams.load(seam_model_dir()), footprints=recorder)
+    segmenter = shipped_segmenter(footprints=recorder)
     sensor = SensorModel()
     examples: list[FootprintExample] = []
     sim = Simulation()

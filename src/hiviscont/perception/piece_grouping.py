@@ -89,11 +89,9 @@ def _image_contacts(view: PieceView, count: int, contact_px: int) -> tuple[np.nd
     r0, r1 = max(int(rows.min()) - 1, 0), min(int(rows.max()) + 2, h)
     c0, c1 = max(int(cols.min()) - 1, 0), min(int(cols.max()) + 2, w)
     image = image[r0:r1, c0:c1]
-    z = view.depth[r0:r1, c0:c1].astype(np.float32)
-    z = np.where(np.isfinite(z), z, np.nan)
-    colour = view.rgb[r0:r1, c0:c1]
     seam = np.zeros(image.shape, bool) if view.boundaries is None else view.boundaries[r0:r1, c0:c1]
-    keys, seams, steps, chroma_steps = [], [], [], []
+    height, width = image.shape
+    nears, fars, seams = [], [], []
     for axis in (0, 1):
         n = image.shape[axis]
         for d in range(1, contact_px + 1):
@@ -113,21 +111,28 @@ def _image_contacts(view: PieceView, count: int, contact_px: int) -> tuple[np.nd
                     between |= image[tuple(mid)] > 0
                     crossed |= seam[tuple(mid)]
                 meet &= ~between
-            else:
-                crossed = np.zeros(meet.shape, bool)
-            if not meet.any():
+            at = np.flatnonzero(meet)
+            if not at.size:
                 continue
-            a, b = p[meet].astype(np.int64), q[meet].astype(np.int64)
-            keys.append(np.minimum(a, b) * count + np.maximum(a, b))
-            seams.append(crossed[meet])
-            dz = np.abs(z[tuple(near)][meet] - z[tuple(far)][meet])
-            steps.append(np.nan_to_num(dz, nan=0.0))
-            one, two = colour[tuple(near)][meet].astype(np.float32), colour[tuple(far)][meet].astype(np.float32)
-            chroma_steps.append(np.abs(one / np.maximum(one.sum(axis=1, keepdims=True), 1.0)
-                                       - two / np.maximum(two.sum(axis=1, keepdims=True), 1.0)).sum(axis=1))
-    if not keys:
+            seams.append(crossed.reshape(-1)[at] if d > 1 else np.zeros(at.size, bool))
+            if axis == 1:  # rows of width - d: back to the box's flat index
+                at = (at // (width - d)) * width + at % (width - d)
+            nears.append(at)
+            fars.append(at + (d * width if axis == 0 else d))
+    if not nears:
         empty = np.zeros(0, np.float64)
         return np.zeros(0, np.int64), empty, empty, empty, empty
+    near, far = np.concatenate(nears), np.concatenate(fars)
+    flat = image.reshape(-1)
+    a, b = flat[near].astype(np.int64), flat[far].astype(np.int64)
+    keys = [np.minimum(a, b) * count + np.maximum(a, b)]
+    z = view.depth[r0:r1, c0:c1].astype(np.float32).reshape(-1)
+    z = np.where(np.isfinite(z), z, np.nan)
+    steps = [np.nan_to_num(np.abs(z[near] - z[far]), nan=0.0)]
+    colour = np.ascontiguousarray(view.rgb[r0:r1, c0:c1]).reshape(-1, 3)
+    one, two = colour[near].astype(np.float32), colour[far].astype(np.float32)
+    chroma_steps = [np.abs(one / np.maximum(one.sum(axis=1, keepdims=True), 1.0)
+                           - two / np.maximum(two.sum(axis=1, keepdims=True), 1.0)).sum(axis=1)]
     key = np.concatenate(keys)
     unique, inverse = np.unique(key, return_inverse=True)
     tally = lambda values: np.bincount(inverse, weights=np.concatenate(values).astype(np.float64),
@@ -140,8 +145,11 @@ def cell_pieces(grid_ij: np.ndarray, grid_width: int, pieces: np.ndarray, count:
                 ) -> tuple[np.ndarray, np.ndarray]:
     """The distinct (flat grid cell, piece) pairs of the seeds with a piece, cell-major order."""
     cut = pieces > 0
-    flat = grid_ij[cut, 1].astype(np.int64) * grid_width + grid_ij[cut, 0]
-    return np.divmod(np.unique(flat * count + pieces[cut]), count)
+    # int32 keys sort faster; wide grids of many pieces need int64
+    dtype = np.int32 if (int(grid_ij[:, 1].max(initial=0)) + 1) * grid_width * count < 2 ** 31 else np.int64
+    flat = grid_ij[cut, 1].astype(dtype) * dtype(grid_width) + grid_ij[cut, 0].astype(dtype)
+    cells, piece = np.divmod(np.unique(flat * dtype(count) + pieces[cut].astype(dtype)), dtype(count))
+    return cells.astype(np.int64), piece.astype(np.int64)
 
 
 def _grid_contacts(view: PieceView, cells: np.ndarray, cell_piece: np.ndarray, count: int, reach_cells: int
@@ -248,7 +256,7 @@ def piece_graph(view: PieceView, contact_px: int = 3, reach_cells: int = 4) -> P
     # per piece
     pixels = np.bincount(pieces, minlength=count).astype(np.float64)
     cell_count = np.bincount(cell_piece, minlength=count).astype(np.float64)
-    colour = view.rgb.reshape(-1, 3)[view.seed_index].astype(np.float64)
+    colour = view.rgb.reshape(-1, 3)[view.seed_index].astype(np.float32)
     total = colour.sum(axis=1)
     piece_colour = np.stack([np.bincount(pieces, weights=colour[:, k], minlength=count) for k in range(3)], axis=1)
     piece_sum = piece_colour.sum(axis=1)
@@ -358,15 +366,17 @@ def split_by_groups(labels: np.ndarray, count: int, cells: np.ndarray, cell_piec
     big = np.bincount(cell_group, minlength=groups) >= min_group_cells
     cells, cell_group = cells[big[cell_group]], cell_group[big[cell_group]]
     component = labels.reshape(-1)[cells]
+    # components holding two or more groups: the only ones to split
+    component_groups = np.unique(component.astype(np.int64) * groups + cell_group) // groups
+    shared = np.unique(component_groups[1:][component_groups[1:] == component_groups[:-1]])
+    shared = shared[shared > 0]
+    if shared.size == 0:
+        return count, labels
     out = labels.copy()
     next_label = count
     boxes = ndimage.find_objects(labels)
-    for number in np.unique(component):
-        if number == 0:
-            continue
+    for number in shared:
         inside_groups = np.unique(cell_group[component == number])
-        if inside_groups.size < 2:
-            continue
         box = boxes[number - 1]
         rows, cols = np.divmod(cells[component == number], shape[1])
         marks = np.zeros((box[0].stop - box[0].start, box[1].stop - box[1].start), dtype=np.int32)

@@ -25,10 +25,7 @@ import numpy as np
 
 from hiviscont.domains.blocks import house_leaves, is_block
 from hiviscont.domains.figurines import figurine_leaves
-from hiviscont.perception.footprint_net import LearnedFootprints
-from hiviscont.perception.footprint_net import shipped_model_dir as footprint_model_dir
-from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
-from hiviscont.perception.segmenter import make_segmenter
+from hiviscont.perception.shipped import shipped_segmenter
 from hiviscont.robot.controller import ArmController
 from hiviscont.robot.ik import pose_matrix
 from hiviscont.robot.pick_place import (PickPlaceRequest, PickPlaceSkill, is_square, tcp_down_rotation,
@@ -112,8 +109,7 @@ class PerceptionBench:
         self.sensor_model = sensor_model
         self.sensors: dict = {}
         self.frames = simulated_cameras(sim, self.sensors.get)
-        self.segmenter = make_segmenter("table", seams=LearnedSeams.load(shipped_model_dir()),
-                                        footprints=LearnedFootprints.load(footprint_model_dir()))
+        self.segmenter = shipped_segmenter()
         poses = {name: sim.camera_pose(name) for name in sim.camera_names}
         intrinsics = {name: sim.camera_intrinsics(name) for name in sim.camera_names}
         locate = placement_locator(self.frames, self.segmenter,
