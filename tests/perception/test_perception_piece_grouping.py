@@ -154,3 +154,46 @@ def test_train_grouper_command_trains_and_saves_a_loadable_model(tmp_path):
     assert metrics["training"]["pairs"] > 0 and metrics["training"]["one_object"] > 0
     assert (out / "training_loss.png").stat().st_size > 0
     LearnedPieceGrouper.load(out)
+
+
+def test_shipped_grouper_finds_touching_figurines_in_noisy_views_at_least_as_the_rules_do():
+    """Three zoo scenes laid out touching (seed 4242: neither development nor benchmark), both
+    cameras, through the sensor model: the shipped segmenter with and without its grouper."""
+    from hiviscont.domains.props import prop_types
+    from hiviscont.perception.bench import CAMERA_AREAS, _zoo_types, scene_requests
+    from hiviscont.perception.evaluation import score_frame
+    from hiviscont.perception.shipped import shipped_segmenter
+    from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
+    from hiviscont.robot.simulation import Simulation, object_size
+
+    grouped = shipped_segmenter()
+    assert isinstance(grouped.grouper, LearnedPieceGrouper)
+    rules = grouped.with_config()
+    rules.grouper = None
+    types = _zoo_types()
+    sizes = {t: tuple(float(v) for v in object_size(t)) for t in [*types, *prop_types()]}
+    found = {"grouped": [0, 0, 0], "rules": [0, 0, 0]}  # true positives, objects, detections
+    sim = Simulation()
+    try:
+        for scene in range(3):
+            sim.reset()
+            sim.set_appearance(SceneAppearance.draw(np.random.default_rng([4242, scene, 1])))
+            sim.spawn(scene_requests(np.random.default_rng([4242, scene]), types, sizes, (6, 8), 0.025,
+                                     clutter_key=[4242, scene, 3], close=True))
+            for index, camera in enumerate(CAMERA_AREAS):
+                rgb, depth = sim.render_rgbd(camera)
+                intrinsics, pose = sim.camera_intrinsics(camera), sim.camera_pose(camera)
+                truth = sim.render_instance_masks(camera)
+                rgb, depth = SimulatedCamera.for_scene(SensorModel(), intrinsics, [4242, scene, 2, index]).measure(rgb, depth)
+                for name, segmenter in (("grouped", grouped), ("rules", rules)):
+                    score = score_frame([d.mask for d in segmenter.segment(rgb, depth, intrinsics, pose)], truth)
+                    found[name][0] += score.true_positives
+                    found[name][1] += score.ground_truth
+                    found[name][2] += score.detections
+    finally:
+        sim.set_appearance(None)
+        sim.close()
+    hits, objects, detections = found["grouped"]
+    assert objects >= 40
+    assert hits / objects >= 0.92 and hits / detections >= 0.92
+    assert hits >= found["rules"][0]
