@@ -19,7 +19,6 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from hiviscont.perception.footprint_net import (HEIGHT_SCALE_M, FootprintNetConfig, FootprintQuery, LearnedFootprints,
                                                 build_network, footprint_features, view_frame)
@@ -178,7 +177,7 @@ def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
     import torch
 
-    from hiviscont.perception.seam_training import plot_losses, render_training_sets
+    from hiviscont.perception.seam_training import optimise, plot_losses, render_training_sets
     from hiviscont.provenance import source_commit
 
     out_dir = Path(out_dir)
@@ -187,25 +186,17 @@ def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
     if not examples:
         raise ValueError("no irregular footprints matched in the training scenes")
     network = build_network(config.network)
-    optimiser = torch.optim.Adam(network.parameters(), lr=config.learning_rate)
-    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=config.learning_rate, total_steps=config.steps)
-    rng = np.random.default_rng([config.seed, 2])
-    losses = []
-    network.train()
-    for _ in tqdm(range(config.steps), desc="footprint training steps"):
+
+    def batch_loss(rng):
         chosen = rng.integers(0, len(examples), size=config.batch_size)
         raster, scalars, target, weight = _batch(examples, chosen, rng.random(config.batch_size) < 0.5)
         out = network(torch.from_numpy(raster), torch.from_numpy(scalars))
         target_t, weight_t = torch.from_numpy(target), torch.from_numpy(weight)
         centre_loss = torch.nn.functional.smooth_l1_loss(out[:, :2], target_t[:, :2])
         heading_loss = (((out[:, 2:] - target_t[:, 2:]) ** 2).sum(dim=1) * weight_t).sum() / weight_t.sum().clamp(min=1.0)
-        loss = centre_loss + config.heading_weight * heading_loss
-        optimiser.zero_grad()
-        loss.backward()
-        optimiser.step()
-        schedule.step()
-        losses.append(loss.item())
-    network.eval()
+        return centre_loss + config.heading_weight * heading_loss
+
+    losses = optimise(network, config, batch_loss, "footprint training steps")
     footprints = LearnedFootprints(network=network, config=config.network)
     metrics = {
         "train_seconds": time.perf_counter() - started - render_seconds,

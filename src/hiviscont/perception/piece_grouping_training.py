@@ -16,7 +16,6 @@ from dataclasses import asdict, dataclass
 from pathlib import Path
 
 import numpy as np
-from tqdm import tqdm
 
 from hiviscont.perception.piece_grouping import (FEATURES, LearnedPieceGrouper, PieceGraph, PieceGrouperConfig,
                                                  build_network)
@@ -105,7 +104,7 @@ def train(config: GrouperTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
     import torch
 
-    from hiviscont.perception.seam_training import plot_losses, render_training_sets
+    from hiviscont.perception.seam_training import optimise, plot_losses, render_training_sets
     from hiviscont.provenance import source_commit
 
     out_dir = Path(out_dir)
@@ -117,22 +116,14 @@ def train(config: GrouperTrainingConfig, out_dir: Path) -> dict:
     network = build_network(config.network)
     network.mean.copy_(torch.from_numpy(features.mean(axis=0)))
     network.scale.copy_(torch.from_numpy(np.maximum(features.std(axis=0), 1e-3)))
-    optimiser = torch.optim.Adam(network.parameters(), lr=config.learning_rate)
-    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=config.learning_rate, total_steps=config.steps)
     criterion = torch.nn.BCEWithLogitsLoss()
-    rng = np.random.default_rng([config.seed, 2])
     x, y = torch.from_numpy(features), torch.from_numpy(same.astype(np.float32))
-    losses = []
-    network.train()
-    for _ in tqdm(range(config.steps), desc="grouper training steps"):
+
+    def batch_loss(rng):
         chosen = torch.from_numpy(rng.integers(0, len(y), size=config.batch_size))
-        loss = criterion(network(x[chosen]), y[chosen])
-        optimiser.zero_grad()
-        loss.backward()
-        optimiser.step()
-        schedule.step()
-        losses.append(loss.item())
-    network.eval()
+        return criterion(network(x[chosen]), y[chosen])
+
+    losses = optimise(network, config, batch_loss, "grouper training steps")
     grouper = LearnedPieceGrouper(network=network, config=config.network)
     metrics = {
         "train_seconds": time.perf_counter() - started - render_seconds,

@@ -119,6 +119,28 @@ def render_training_sets(config, render, description: str) -> tuple[list, list, 
     return examples, held_out, started, time.perf_counter() - started
 
 
+def optimise(network, config, batch_loss, description: str) -> list[float]:
+    """config.steps steps of Adam with a one-cycle schedule to config.learning_rate on
+    batch_loss(rng) (rng drawn from [config.seed, 2]); the network is left in eval mode. Returns
+    the losses."""
+    import torch
+
+    optimiser = torch.optim.Adam(network.parameters(), lr=config.learning_rate)
+    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=config.learning_rate, total_steps=config.steps)
+    rng = np.random.default_rng([config.seed, 2])
+    losses = []
+    network.train()
+    for _ in tqdm(range(config.steps), desc=description):
+        loss = batch_loss(rng)
+        optimiser.zero_grad()
+        loss.backward()
+        optimiser.step()
+        schedule.step()
+        losses.append(loss.item())
+    network.eval()
+    return losses
+
+
 def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
     import torch
@@ -136,26 +158,18 @@ def train(config: SeamTrainingConfig, out_dir: Path) -> dict:
     pick = areas / areas.sum()
 
     network = build_network(config.network)
-    optimiser = torch.optim.Adam(network.parameters(), lr=config.learning_rate)
-    schedule = torch.optim.lr_scheduler.OneCycleLR(optimiser, max_lr=config.learning_rate, total_steps=config.steps)
     criterion = torch.nn.BCEWithLogitsLoss(pos_weight=torch.tensor(positive_weight), reduction="none")
-    rng = np.random.default_rng([config.seed, 2])
-    losses = []
-    network.train()
-    for _ in tqdm(range(config.steps), desc="seam training steps"):
+
+    def batch_loss(rng):
         chosen = rng.choice(len(examples), size=config.batch_size, p=pick)
         batch = [_patch(examples[i], config.patch_px, rng, bool(rng.integers(2))) for i in chosen]
         features = torch.from_numpy(np.stack([b[0] for b in batch]))
         target = torch.from_numpy(np.stack([b[1] for b in batch]))
         weight = torch.from_numpy(np.stack([b[2] for b in batch]))
         logits = network(features)[:, 0]
-        loss = (criterion(logits, target) * weight).sum() / weight.sum().clamp(min=1.0)
-        optimiser.zero_grad()
-        loss.backward()
-        optimiser.step()
-        schedule.step()
-        losses.append(loss.item())
-    network.eval()
+        return (criterion(logits, target) * weight).sum() / weight.sum().clamp(min=1.0)
+
+    losses = optimise(network, config, batch_loss, "seam training steps")
     seams = LearnedSeams(network=network, config=config.network)
     metrics = {
         "train_seconds": time.perf_counter() - started - render_seconds,
