@@ -565,15 +565,9 @@ def _rejoin_step(pieces: np.ndarray, seeds: np.ndarray) -> None:
     pieces[ys, xs] = joined
 
 
-def _channel_sum(image: np.ndarray) -> np.ndarray:
-    """Sum over the last axis of three channels, in the order sum(axis=2) adds them: numpy's
-    reduction over a trailing axis of three is several times slower than two additions."""
-    return image[..., 0] + image[..., 1] + image[..., 2]
-
-
 def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None,
                    chroma_step: float) -> np.ndarray:
-    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32)
+    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32, copy=False)
     nearest = z.copy()
     nearest[1:, :] = np.minimum(nearest[1:, :], z[:-1, :])
     nearest[:-1, :] = np.minimum(nearest[:-1, :], z[1:, :])
@@ -582,11 +576,15 @@ def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.
     with np.errstate(invalid="ignore"):  # inf - inf where neither pixel has depth: no cut
         cut = z - nearest > jump_m
     if rgb is not None and chroma_step > 0:
-        colour = cv2.blur(rgb, (3, 3)).astype(np.float32)  # sensor noise is not an edge
-        chroma = colour / np.maximum(_channel_sum(colour), 1.0)[..., None]
+        # one plane per channel: contiguous differences run faster than interleaved ones
+        planes = [p.astype(np.float32) for p in cv2.split(cv2.blur(rgb, (3, 3)))]  # sensor noise is not an edge
+        total = np.maximum(planes[0] + planes[1] + planes[2], 1.0)
+        chroma = [p / total for p in planes]
+        right = np.abs(chroma[0][:, 1:] - chroma[0][:, :-1]) + np.abs(chroma[1][:, 1:] - chroma[1][:, :-1]) \
+            + np.abs(chroma[2][:, 1:] - chroma[2][:, :-1])
+        down = np.abs(chroma[0][1:] - chroma[0][:-1]) + np.abs(chroma[1][1:] - chroma[1][:-1]) \
+            + np.abs(chroma[2][1:] - chroma[2][:-1])
         step = np.zeros(seeds.shape, dtype=np.float32)
-        right = _channel_sum(np.abs(chroma[:, 1:] - chroma[:, :-1]))
-        down = _channel_sum(np.abs(chroma[1:, :] - chroma[:-1, :]))
         step[:, 1:] = np.maximum(step[:, 1:], right)
         step[:, :-1] = np.maximum(step[:, :-1], right)
         step[1:, :] = np.maximum(step[1:, :], down)
