@@ -227,9 +227,7 @@ def piece_graph(view: PieceView, contact_px: int = 3, reach_cells: int = 4) -> P
     a, b = np.divmod(keys, count)
     # pieces of one grid component only: the others are apart already
     width = view.grid_shape[1]
-    component_of_cell = view.grid_labels.reshape(-1)[cells]
-    component = np.zeros(count, dtype=np.int64)
-    component[cell_piece] = component_of_cell  # any of the piece's cells
+    component = piece_component
     same = component[a] == component[b]
     keys, a, b = keys[same], a[same], b[same]
     if keys.size == 0:
@@ -427,12 +425,7 @@ class LearnedPieceGrouper:
         return self.config.reach_cells
 
     def probabilities(self, features: np.ndarray) -> np.ndarray:
-        import torch
-
-        if len(features) == 0:
-            return np.zeros(0, np.float32)
-        with torch.inference_mode():
-            return torch.sigmoid(self.network(torch.from_numpy(np.ascontiguousarray(features, np.float32)))).numpy()
+        return 1.0 / (1.0 + np.exp(-self.logits(features)))
 
     def logits(self, features: np.ndarray) -> np.ndarray:
         import torch
@@ -450,7 +443,7 @@ class LearnedPieceGrouper:
             bias = float(np.log(self.config.threshold / (1.0 - self.config.threshold)))
             return contract_groups(count, graph.pairs, np.clip(logits - bias, -self.config.max_logit,
                                                                 self.config.max_logit))
-        return join_groups(count, graph.pairs, 1.0 / (1.0 + np.exp(-logits)) >= self.config.threshold)
+        return join_groups(count, graph.pairs, self.probabilities(graph.features) >= self.config.threshold)
 
     def save(self, directory: Path, metadata: dict | None = None) -> None:
         """config.json and model.safetensors in directory, written atomically file by file."""
