@@ -35,6 +35,19 @@ def test_seed_regions_are_even_sized_boxes_around_big_regions():
     assert x0 <= 2 and y0 <= 7 and x1 >= 28 and y1 >= 33
 
 
+
+def test_seed_regions_covering_less_than_the_area_are_left_out():
+    """Two regions of 441 px each: the far one (bigger pixels) covers 441 * 4e-6 m^2, the near
+    one 441 * 1e-6; with min_area_m2 between them only the far one is looked at."""
+    seeds = np.zeros((60, 80), dtype=bool)
+    seeds[10:31, 5:26] = True
+    seeds[10:31, 50:71] = True
+    pixel_area = np.full(seeds.shape, 1e-6)
+    pixel_area[:, 40:] = 4e-6
+    assert len(seed_regions(seeds, min_pixels=100, margin=3)) == 2
+    boxes = seed_regions(seeds, min_pixels=100, margin=3, pixel_area_m2=pixel_area, min_area_m2=1e-3)
+    assert len(boxes) == 1 and boxes[0][0] >= 40
+
 def test_features_carry_colour_height_seeds_and_missing_depth():
     rgb = np.full((4, 6, 3), 255, dtype=np.uint8)
     height = np.full((4, 6), 0.02, dtype=np.float32)

@@ -34,6 +34,10 @@ class SeamNetConfig:
     grow_px: int = 0                           # cut pixels grown by this much (closes gaps in a seam line)
     margin_px: int = 8                         # context around each region of seeds
     min_region_px: int = 400                   # seed regions smaller than this hold one object
+    # ... and, when the caller gives each pixel's area, those that cover less than this (12 cm^2,
+    # less than two of the smallest blocks' tops): on development scenes skipping them left every
+    # detection as it was and halved the network's work
+    min_region_m2: float = 12e-4
 
     @classmethod
     def from_dict(cls, values: dict) -> "SeamNetConfig":
@@ -69,21 +73,28 @@ def boundary_targets(instances: np.ndarray) -> np.ndarray:
     return (instances > 0) & (highest != lowest) & np.isfinite(lowest)
 
 
-def seed_regions(seeds: np.ndarray, min_pixels: int, margin: int) -> list[tuple[int, int, int, int]]:
+def seed_regions(seeds: np.ndarray, min_pixels: int, margin: int, pixel_area_m2: np.ndarray | None = None,
+                 min_area_m2: float = 0.0) -> list[tuple[int, int, int, int]]:
     """Boxes (x0, y0, x1, y1), even-sized, around each 8-connected region of seeds of at least
-    min_pixels, with margin pixels of context."""
+    min_pixels, with margin pixels of context; with pixel_area_m2 ((H, W), the area each pixel
+    covers), of at least min_area_m2 too."""
     rows, cols = np.flatnonzero(seeds.any(axis=1)), np.flatnonzero(seeds.any(axis=0))
     if rows.size == 0:
         return []
     r0, c0 = int(rows[0]), int(cols[0])  # only the seeds' bounding box is labelled
     window = seeds[r0:int(rows[-1]) + 1, c0:int(cols[-1]) + 1]
-    count, _, stats, _ = cv2.connectedComponentsWithStats(np.ascontiguousarray(window).view(np.uint8), connectivity=8)
+    count, labels, stats, _ = cv2.connectedComponentsWithStats(np.ascontiguousarray(window).view(np.uint8),
+                                                               connectivity=8)
+    regions_area = None
+    if pixel_area_m2 is not None and min_area_m2 > 0:
+        area_window = pixel_area_m2[r0:r0 + window.shape[0], c0:c0 + window.shape[1]]
+        regions_area = np.bincount(labels[window], weights=area_window[window], minlength=count)
     height, width = seeds.shape
     boxes = []
     for label in range(1, count):
-        x, y, w, h, area = (int(v) for v in stats[label])
+        x, y, w, h, pixels = (int(v) for v in stats[label])
         x, y = x + c0, y + r0
-        if area < min_pixels:
+        if pixels < min_pixels or (regions_area is not None and regions_area[label] < min_area_m2):
             continue
         x0, y0 = max(0, x - margin), max(0, y - margin)
         x1, y1 = min(width, x + w + margin), min(height, y + h + margin)
@@ -114,12 +125,15 @@ class LearnedSeams:
     network: object
     config: SeamNetConfig = field(default_factory=SeamNetConfig)
 
-    def probabilities(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-        """(H, W) float32 boundary probability inside the seed regions, 0 elsewhere."""
+    def probabilities(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray,
+                      pixel_area_m2: np.ndarray | None = None) -> np.ndarray:
+        """(H, W) float32 boundary probability inside the seed regions, 0 elsewhere.
+        pixel_area_m2: (H, W) area each pixel covers (regions under min_region_m2 are skipped)."""
         import torch
 
         out = np.zeros(seeds.shape, dtype=np.float32)
-        boxes = seed_regions(seeds, self.config.min_region_px, self.config.margin_px)
+        boxes = seed_regions(seeds, self.config.min_region_px, self.config.margin_px, pixel_area_m2,
+                             self.config.min_region_m2)
         if not boxes:
             return out
         with torch.inference_mode():
@@ -132,8 +146,9 @@ class LearnedSeams:
                 out[y0:y1, x0:x1] = np.maximum(out[y0:y1, x0:x1], window)
         return out
 
-    def boundaries(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray) -> np.ndarray:
-        cut = self.probabilities(rgb, height, seeds) > self.config.threshold
+    def boundaries(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray,
+                   pixel_area_m2: np.ndarray | None = None) -> np.ndarray:
+        cut = self.probabilities(rgb, height, seeds, pixel_area_m2) > self.config.threshold
         if self.config.grow_px > 0:
             size = 2 * self.config.grow_px + 1
             cut = cv2.dilate(cut.view(np.uint8), np.ones((size, size), np.uint8)).view(bool)

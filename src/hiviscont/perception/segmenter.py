@@ -208,9 +208,11 @@ class Segmenter(Protocol):
 
 @runtime_checkable
 class SeamDetector(Protocol):
-    """Finds where two objects meet in one view: (H, W) bool of pixels on such a boundary."""
+    """Finds where two objects meet in one view: (H, W) bool of pixels on such a boundary.
+    pixel_area_m2: (H, W) area each pixel covers on a surface facing the camera at its depth."""
 
-    def boundaries(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray) -> np.ndarray: ...
+    def boundaries(self, rgb: np.ndarray, height: np.ndarray, seeds: np.ndarray,
+                   pixel_area_m2: np.ndarray | None = None) -> np.ndarray: ...
 
 
 @runtime_checkable
@@ -865,7 +867,8 @@ class TableSegmenter:
                 ) -> list[ObjectDetection]:
         view, table, height = self._heights(rgb, depth, intrinsics, camera_pose)
         seeds, candidates = self._foreground(rgb, view, height, table)
-        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height)
+        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height,
+                                                 CameraIntrinsics.from_any(intrinsics))
         if count == 0:
             return []
         low_index = self._low_parts(rgb, height, table, labels, seeds)
@@ -1066,8 +1069,8 @@ class TableSegmenter:
         return seeds, candidates
 
     def _instances(self, view: "DepthView", table: TablePlane, seeds: np.ndarray,
-                   candidates: np.ndarray, rgb: np.ndarray | None = None, height: np.ndarray | None = None
-                   ) -> tuple[np.ndarray, int, np.ndarray]:
+                   candidates: np.ndarray, rgb: np.ndarray | None = None, height: np.ndarray | None = None,
+                   intrinsics: CameraIntrinsics | None = None) -> tuple[np.ndarray, int, np.ndarray]:
         """Label image (0 = background) from components of the seeds' top-down footprints, the
         number of labels and the seeds' table-plane coordinates (in flatnonzero(seeds) order)."""
         config = self.config
@@ -1096,7 +1099,10 @@ class TableSegmenter:
             jump = max(config.depth_jump_m, 4.0 * table.threshold_noise_m)
             boundaries = None
             if self.seams is not None and rgb is not None and height is not None:
-                boundaries = self.seams.boundaries(rgb, height, seeds)
+                pixel_area = None
+                if intrinsics is not None:
+                    pixel_area = np.square(view.z.reshape(seeds.shape)) / np.float32(intrinsics.fx * intrinsics.fy)
+                boundaries = self.seams.boundaries(rgb, height, seeds, pixel_area)
             piece_image = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
                                        config.chroma_step, boundaries, config.regrow_cut_px)
             pieces = piece_image.reshape(-1)[seed_index]
