@@ -569,30 +569,38 @@ def _rejoin_step(pieces: np.ndarray, seeds: np.ndarray) -> None:
 
 def _pieces_in_box(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None,
                    chroma_step: float) -> np.ndarray:
-    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32, copy=False)
-    nearest = z.copy()
-    nearest[1:, :] = np.minimum(nearest[1:, :], z[:-1, :])
-    nearest[:-1, :] = np.minimum(nearest[:-1, :], z[1:, :])
-    nearest[:, 1:] = np.minimum(nearest[:, 1:], z[:, :-1])
-    nearest[:, :-1] = np.minimum(nearest[:, :-1], z[:, 1:])
+    # the cuts are read at the seeds only: computed there, from each seed's 4 neighbours (a
+    # missing neighbour at the image's edge is the seed itself, which changes no minimum or step)
+    height, width = seeds.shape
+    at = np.flatnonzero(seeds)
+    rows, cols = np.divmod(at, width)
+    neighbours = (np.where(rows > 0, at - width, at), np.where(rows < height - 1, at + width, at),
+                  np.where(cols > 0, at - 1, at), np.where(cols < width - 1, at + 1, at))
+    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32, copy=False).reshape(-1)
+    own = z[at]
+    nearest = own.copy()
+    for index in neighbours:
+        np.minimum(nearest, z[index], out=nearest)
     with np.errstate(invalid="ignore"):  # inf - inf where neither pixel has depth: no cut
-        cut = z - nearest > jump_m
+        cut = own - nearest > jump_m
     if rgb is not None and chroma_step > 0:
-        # one plane per channel: contiguous differences run faster than interleaved ones
-        planes = [p.astype(np.float32) for p in cv2.split(cv2.blur(rgb, (3, 3)))]  # sensor noise is not an edge
-        total = np.maximum(planes[0] + planes[1] + planes[2], 1.0)
-        chroma = [p / total for p in planes]
-        right = np.abs(chroma[0][:, 1:] - chroma[0][:, :-1]) + np.abs(chroma[1][:, 1:] - chroma[1][:, :-1]) \
-            + np.abs(chroma[2][:, 1:] - chroma[2][:, :-1])
-        down = np.abs(chroma[0][1:] - chroma[0][:-1]) + np.abs(chroma[1][1:] - chroma[1][:-1]) \
-            + np.abs(chroma[2][1:] - chroma[2][:-1])
-        step = np.zeros(seeds.shape, dtype=np.float32)
-        step[:, 1:] = np.maximum(step[:, 1:], right)
-        step[:, :-1] = np.maximum(step[:, :-1], right)
-        step[1:, :] = np.maximum(step[1:, :], down)
-        step[:-1, :] = np.maximum(step[:-1, :], down)
+        blurred = cv2.blur(rgb, (3, 3)).reshape(-1, 3)  # sensor noise is not an edge
+
+        def chroma_at(index):
+            colour = blurred[index].astype(np.float32)
+            total = np.maximum(colour[:, 0] + colour[:, 1] + colour[:, 2], 1.0)
+            return [colour[:, k] / total for k in range(3)]
+
+        centre = chroma_at(at)
+        step = np.zeros(at.size, dtype=np.float32)
+        for index in neighbours:
+            other = chroma_at(index)
+            difference = np.abs(other[0] - centre[0]) + np.abs(other[1] - centre[1]) + np.abs(other[2] - centre[2])
+            np.maximum(step, difference, out=step)
         cut |= step > chroma_step
-    _, pieces = cv2.connectedComponents((seeds & ~cut).view(np.uint8), connectivity=8)
+    kept = np.zeros(seeds.size, dtype=np.uint8)
+    kept[at[~cut]] = 1
+    _, pieces = cv2.connectedComponents(kept.reshape(seeds.shape), connectivity=8)
     return pieces
 
 
