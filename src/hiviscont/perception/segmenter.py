@@ -621,18 +621,14 @@ def height_levels(grid_ij: np.ndarray, seed_heights: np.ndarray, step_m: float, 
     cell_of_seed = index_grid[seed_i, seed_j]
     top = np.full(cell_i.size, -np.inf, dtype=np.float64)
     np.maximum.at(top, cell_of_seed, np.nan_to_num(seed_heights.astype(np.float64), nan=-np.inf))
-    sources, targets = [], []
-    for di in range(0, reach_cells + 1):
-        for dj in range(-reach_cells, reach_cells + 1):
-            if di == 0 and dj <= 0:
-                continue  # each pair of offsets once
-            other = index_grid[cell_i + di, cell_j + dj]
-            has = other >= 0
-            a, b = np.flatnonzero(has), other[has]
-            near = np.abs(top[a] - top[b]) <= step_m
-            sources.append(a[near])
-            targets.append(b[near])
-    a, b = np.concatenate(sources), np.concatenate(targets)
+    # each pair of offsets once: all at a time
+    offsets = np.array([(di, dj) for di in range(0, reach_cells + 1) for dj in range(-reach_cells, reach_cells + 1)
+                        if di > 0 or dj > 0], dtype=np.int64)
+    other = index_grid[cell_i[:, None] + offsets[:, 0], cell_j[:, None] + offsets[:, 1]]
+    a, slot = np.nonzero(other >= 0)
+    b = other[a, slot]
+    near = np.abs(top[a] - top[b]) <= step_m
+    a, b = a[near], b[near]
     graph = coo_matrix((np.ones(a.size, dtype=np.int8), (a, b)), shape=(cell_i.size, cell_i.size))
     _, level_of_cell = connected_components(graph, directed=False)
     return level_of_cell[cell_of_seed] + 1
