@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from hiviscont.perception.array_ops import sorted_unique
 from hiviscont.perception.model_files import load_network, save_network
 
 FEATURES = (
@@ -148,7 +149,7 @@ def cell_pieces(grid_ij: np.ndarray, grid_width: int, pieces: np.ndarray, count:
     # int32 keys sort faster; wide grids of many pieces need int64
     dtype = np.int32 if (int(grid_ij[:, 1].max(initial=0)) + 1) * grid_width * count < 2 ** 31 else np.int64
     flat = grid_ij[cut, 1].astype(dtype) * dtype(grid_width) + grid_ij[cut, 0].astype(dtype)
-    cells, piece = np.divmod(np.unique(flat * dtype(count) + pieces[cut].astype(dtype)), dtype(count))
+    cells, piece = np.divmod(sorted_unique(flat * dtype(count) + pieces[cut].astype(dtype)), dtype(count))
     return cells.astype(np.int64), piece.astype(np.int64)
 
 
@@ -277,8 +278,8 @@ def piece_graph(view: PieceView, contact_px: int = 3, reach_cells: int = 4) -> P
     h, w = view.image_shape
     rows, cols = np.divmod(view.seed_index, w)
     on_frame = np.zeros(count)
-    on_frame[np.unique(pieces[(rows == 0) | (rows == h - 1) | (cols == 0) | (cols == w - 1)])] = 1.0
-    pieces_in_component = np.bincount(component[np.unique(cell_piece)], minlength=int(component.max()) + 1)
+    on_frame[sorted_unique(pieces[(rows == 0) | (rows == h - 1) | (cols == 0) | (cols == w - 1)])] = 1.0
+    pieces_in_component = np.bincount(component[sorted_unique(cell_piece)], minlength=int(component.max()) + 1)
 
     # the piece with more cells first
     swap = cell_count[b] > cell_count[a]
@@ -360,13 +361,13 @@ def split_by_groups(labels: np.ndarray, count: int, cells: np.ndarray, cell_piec
     shape = labels.shape
     group = group_of_piece[cell_piece].astype(np.int64)
     groups = int(group.max()) + 1 if group.size else 1
-    cells, cell_group = np.divmod(np.unique(cells * groups + group), groups)
+    cells, cell_group = np.divmod(sorted_unique(cells * groups + group), groups)
     big = np.bincount(cell_group, minlength=groups) >= min_group_cells
     cells, cell_group = cells[big[cell_group]], cell_group[big[cell_group]]
     component = labels.reshape(-1)[cells]
     # components holding two or more groups: the only ones to split
-    component_groups = np.unique(component.astype(np.int64) * groups + cell_group) // groups
-    shared = np.unique(component_groups[1:][component_groups[1:] == component_groups[:-1]])
+    component_groups = sorted_unique(component.astype(np.int64) * groups + cell_group) // groups
+    shared = sorted_unique(component_groups[1:][component_groups[1:] == component_groups[:-1]])
     shared = shared[shared > 0]
     if shared.size == 0:
         return count, labels
@@ -374,7 +375,7 @@ def split_by_groups(labels: np.ndarray, count: int, cells: np.ndarray, cell_piec
     next_label = count
     boxes = ndimage.find_objects(labels)
     for number in shared:
-        inside_groups = np.unique(cell_group[component == number])
+        inside_groups = sorted_unique(cell_group[component == number])
         box = boxes[number - 1]
         rows, cols = np.divmod(cells[component == number], shape[1])
         marks = np.zeros((box[0].stop - box[0].start, box[1].stop - box[1].start), dtype=np.int32)

@@ -39,6 +39,7 @@ from typing import Callable, Protocol, runtime_checkable
 import cv2
 import numpy as np
 
+from hiviscont.perception.array_ops import sorted_unique
 from hiviscont.perception.camera import CameraIntrinsics, pixel_rays, validate_pose
 from hiviscont.perception.crops import CropPair, crop_pair, square_region
 from hiviscont.workcell import DEFAULT_WORKCELL
@@ -413,7 +414,7 @@ def footprint_and_shape(plane_ab: np.ndarray, cell_m: float = 0.002, min_fill: f
     first = cells.min(axis=0)
     cells -= first
     span = int(cells[:, 1].max()) + 1
-    occupied = np.unique(cells[:, 0] * span + cells[:, 1])
+    occupied = sorted_unique(cells[:, 0] * span + cells[:, 1])
     # Cell centres weigh the area evenly, however densely the camera sampled each part.
     cell_centres = (np.stack([occupied // span, occupied % span], axis=1) + first + 0.5) * cell_m
     mean = cell_centres.mean(axis=0)
@@ -661,13 +662,13 @@ def join_small_pieces(cells_of: dict[int, np.ndarray], piece_chroma: np.ndarray,
         neighbour = owner[np.minimum(all_cells + offset, owner.size - 1)]
         apart = (neighbour >= 0) & (neighbour != number_of_cell)
         pairs.append(number_of_cell[apart] * pieces.size + neighbour[apart])
-    a, b = np.divmod(np.unique(np.concatenate(pairs)), pieces.size)
+    a, b = np.divmod(sorted_unique(np.concatenate(pairs)), pieces.size)
     close = np.abs(piece_chroma[pieces[a]] - piece_chroma[pieces[b]]).sum(axis=1) <= max_chroma
     graph = coo_matrix((np.ones(int(close.sum()), dtype=np.int8), (a[close], b[close])),
                        shape=(pieces.size, pieces.size))
     count, union_of = connected_components(graph, directed=False)
     members = np.bincount(union_of, minlength=count)
-    return [(np.unique(np.concatenate([cells_of[int(p)] for p in pieces[union_of == union]])),
+    return [(sorted_unique(np.concatenate([cells_of[int(p)] for p in pieces[union_of == union]])),
              pieces[union_of == union]) for union in np.flatnonzero(members > 1)]
 
 
@@ -692,7 +693,7 @@ def split_by_pieces(labels: np.ndarray, count: int, grid_ij: np.ndarray, pieces:
     bounds = np.searchsorted(pieces[order], np.arange(pieces.max() + 2))
     small_cells: dict[int, np.ndarray] = {}
     for piece in range(1, int(pieces.max()) + 1):
-        cells = np.unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
+        cells = sorted_unique(flat_cells[order[bounds[piece]:bounds[piece + 1]]])
         if cells.size >= (min_piece_cells if piece_min_cells is None else piece_min_cells[piece]):
             cells_of[piece] = cells
         elif join_chroma > 0 and cells.size >= min_join_cells:
@@ -751,7 +752,7 @@ def _renumbered(labels: np.ndarray, count: int, out: np.ndarray, next_label: int
     1..n (0 kept)."""
     if next_label == count:
         return count, labels
-    used = np.unique(out)
+    used = sorted_unique(out)
     remap = np.zeros(next_label, dtype=np.int32)
     nonzero = used[used > 0]
     remap[nonzero] = np.arange(1, nonzero.size + 1, dtype=np.int32)
@@ -815,7 +816,7 @@ def split_by_height_peaks(labels: np.ndarray, count: int, grid_ij: np.ndarray, s
     for (component, box), offset in zip(boxes, offsets):
         h, w = box[0].stop - box[0].start, box[1].stop - box[1].start
         local = dome_labels[:h, offset:offset + w]
-        peaks = [d for d in np.unique(local) if prominent[d]]
+        peaks = [d for d in sorted_unique(local) if prominent[d]]
         if len(peaks) < 2:
             continue
         marks = np.zeros(local.shape, dtype=np.int32)
@@ -1120,7 +1121,7 @@ class TableSegmenter:
                 piece_min_cells = np.full(int(pieces.max()) + 1, split_cells, dtype=np.int64)
                 rows, cols = np.divmod(seed_index, seeds.shape[1])
                 on_frame = (rows == 0) | (rows == seeds.shape[0] - 1) | (cols == 0) | (cols == seeds.shape[1] - 1)
-                piece_min_cells[np.unique(pieces[on_frame])] = int(round(config.min_border_piece_m2 / (cell * cell)))
+                piece_min_cells[sorted_unique(pieces[on_frame])] = int(round(config.min_border_piece_m2 / (cell * cell)))
             piece_chroma = None
             if config.small_piece_join_chroma > 0 and rgb is not None and self.grouper is None:
                 colour = rgb.reshape(-1, 3)[seed_index].astype(np.float64)
