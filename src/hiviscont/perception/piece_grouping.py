@@ -222,7 +222,7 @@ def piece_graph(view: PieceView, contact_px: int = 3, reach_cells: int = 4) -> P
     cells, cell_piece = all_cells[kept_cell], all_cell_piece[kept_cell]
     image_keys, contacts, seam_contacts, depth_steps, chroma_steps = _image_contacts(view, count, contact_px)
     grid_keys, grid_counts = _grid_contacts(view, cells, cell_piece, count, reach_cells)
-    keys = np.union1d(image_keys, grid_keys)
+    keys = sorted_unique(np.concatenate([image_keys, grid_keys]))
     if keys.size == 0:
         return empty
     a, b = np.divmod(keys, count)
