@@ -229,6 +229,59 @@ def test_fast_quantile_and_median_colour_equal_numpys():
     assert math.isnan(linear_quantile(np.array([0.01, np.nan, 0.02]), 0.9))
 
 
+def test_sorted_unique_equals_numpys_unique():
+    from hiviscont.perception.array_ops import sorted_unique
+
+    rng = np.random.default_rng(6)
+    for trial in range(100):
+        shape = (int(rng.integers(0, 50)),) if trial % 3 else (int(rng.integers(1, 9)), int(rng.integers(1, 9)))
+        values = rng.integers(-20, 20 + 10 ** (trial % 6), shape).astype(np.int32 if trial % 2 else np.int64)
+        expected = np.unique(values)
+        got = sorted_unique(values)
+        assert got.dtype == expected.dtype
+        np.testing.assert_array_equal(got, expected)
+
+
+def dense_pieces_in_box(seeds, depth, jump_m, rgb, chroma_step):
+    """The piece cut computed over every pixel of the box, as a reference for the seeds-only one."""
+    z = np.where(np.isfinite(depth), depth, np.inf).astype(np.float32)
+    nearest = z.copy()
+    nearest[1:] = np.minimum(nearest[1:], z[:-1])
+    nearest[:-1] = np.minimum(nearest[:-1], z[1:])
+    nearest[:, 1:] = np.minimum(nearest[:, 1:], z[:, :-1])
+    nearest[:, :-1] = np.minimum(nearest[:, :-1], z[:, 1:])
+    with np.errstate(invalid="ignore"):
+        cut = z - nearest > jump_m
+    planes = [p.astype(np.float32) for p in cv2.split(cv2.blur(rgb, (3, 3)))]
+    total = np.maximum(planes[0] + planes[1] + planes[2], 1.0)
+    chroma = [p / total for p in planes]
+    right = sum(np.abs(c[:, 1:] - c[:, :-1]) for c in chroma)
+    down = sum(np.abs(c[1:] - c[:-1]) for c in chroma)
+    step = np.zeros(seeds.shape, np.float32)
+    step[:, 1:] = np.maximum(step[:, 1:], right)
+    step[:, :-1] = np.maximum(step[:, :-1], right)
+    step[1:] = np.maximum(step[1:], down)
+    step[:-1] = np.maximum(step[:-1], down)
+    cut |= step > chroma_step
+    return cv2.connectedComponents((seeds & ~cut).view(np.uint8), connectivity=8)[1]
+
+
+def test_the_piece_cut_at_the_seeds_equals_the_cut_over_every_pixel():
+    """Seeds reaching the box's edges, missing depth, depth steps and colour edges."""
+    from hiviscont.perception.segmenter import _pieces_in_box
+
+    rng = np.random.default_rng(8)
+    for trial in range(20):
+        h, w = (int(v) for v in rng.integers(5, 40, 2))
+        seeds = rng.random((h, w)) < 0.7
+        depth = (0.5 + 0.01 * rng.integers(0, 3, (h, w))).astype(np.float32)
+        depth[rng.random((h, w)) < 0.1] = np.nan
+        rgb = rng.integers(0, 256, (h, w, 3), dtype=np.uint8)
+        rgb[:, : w // 2] = (200, 40, 40)  # a flat colour region beside the noise
+        np.testing.assert_array_equal(_pieces_in_box(seeds, depth, 0.005, rgb, 0.08),
+                                      dense_pieces_in_box(seeds, depth, 0.005, rgb, 0.08))
+
+
 class KeepingRefiner:
     """A mask model that returns the coarse masks: the segmenter's refined-mask path, unchanged masks."""
 
