@@ -35,8 +35,8 @@ class SeamNetConfig:
     margin_px: int = 8                         # context around each region of seeds
     min_region_px: int = 400                   # seed regions smaller than this hold one object
     # ... and, when the caller gives each pixel's area, those that cover less than this (12 cm^2,
-    # less than two of the smallest blocks' tops): on development scenes skipping them left every
-    # detection as it was and halved the network's work
+    # less than two of the smallest blocks' tops): on development scenes skipping them kept recall
+    # and halved the network's work
     min_region_m2: float = 12e-4
 
     @classmethod

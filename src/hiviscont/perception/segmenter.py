@@ -1105,8 +1105,10 @@ class TableSegmenter:
             boundaries = None
             if self.seams is not None and rgb is not None and height is not None:
                 pixel_area = None
-                if intrinsics is not None:
-                    pixel_area = np.square(view.z.reshape(seeds.shape)) / np.float32(intrinsics.fx * intrinsics.fy)
+                if intrinsics is not None:  # read at the seeds only
+                    pixel_area = np.zeros(seeds.shape, dtype=np.float32)
+                    pixel_area.reshape(-1)[seed_index] = (np.square(view.z[seed_index])
+                                                          / np.float32(intrinsics.fx * intrinsics.fy))
                 boundaries = self.seams.boundaries(rgb, height, seeds, pixel_area)
             piece_image = image_pieces(seeds, view.z.reshape(seeds.shape), jump, rgb,
                                        config.chroma_step, boundaries, config.regrow_cut_px)
