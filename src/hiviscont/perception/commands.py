@@ -14,6 +14,10 @@ def _run_training(args: argparse.Namespace, command: str, config_class, train) -
     config = config_class.tiny() if args.tiny else config_class()
     changes = {name: getattr(args, name) for name in ("scenes", "validation_scenes", "steps", "threads", "seed")
                if getattr(args, name) is not None}
+    if getattr(args, "workers", None) is not None:
+        if args.workers < 1:
+            raise SystemExit(f"{command}: --workers must be at least 1")
+        changes["workers"] = args.workers
     config = replace(config, **changes)
     if config.scenes < 1 or config.steps < 1 or config.threads < 1:
         raise SystemExit(f"{command}: --scenes, --steps and --threads must be at least 1")
@@ -61,4 +65,5 @@ def register(subparsers) -> None:
     parser = subparsers.add_parser("train-footprints",
                                    help="train the network that places irregular objects' footprints")
     _add_training_arguments(parser)
+    parser.add_argument("--workers", type=int, help="processes rendering the scenes (1: this one)")
     parser.set_defaults(handler=_train_footprints)

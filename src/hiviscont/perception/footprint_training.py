@@ -21,21 +21,23 @@ from pathlib import Path
 import numpy as np
 
 from hiviscont.perception.footprint_net import (HEIGHT_SCALE_M, FootprintNetConfig, FootprintQuery, LearnedFootprints,
-                                                build_network, footprint_features, view_frame)
+                                                build_network, context_reach_m, footprint_features, view_frame)
 
 
 @dataclass(frozen=True)
 class FootprintTrainingConfig:
-    scenes: int = 1000
+    scenes: int = 2000
     validation_scenes: int = 40
     house_every: int = 2          # every other scene is a house scene, the rest zoo
     clean_every: int = 4          # every fourth scene with exact depth
     apart_every: int = 2          # every other scene laid out apart, the rest touching
-    steps: int = 3000
+    steps: int = 12000
     batch_size: int = 64
     learning_rate: float = 2e-3
     heading_weight: float = 1.0
     threads: int = 2
+    workers: int = 1              # processes rendering scenes (the examples do not depend on it)
+    scenes_per_process: int = 20  # scenes rendered in one run (the examples depend on it)
     seed: int = 43                # scenes are drawn from [seed, ...]; the benchmarks use others
     network: FootprintNetConfig = FootprintNetConfig()
 
@@ -46,26 +48,67 @@ class FootprintTrainingConfig:
 
 @dataclass
 class FootprintExample:
-    raster: np.ndarray     # (3, cells, cells) float32
-    scalars: np.ndarray    # (2,) float32
-    target: np.ndarray     # (4,) offset along / across the view (cm), cos and sin of twice the heading
+    raster: np.ndarray     # (len(FEATURES), cells, cells) float32
+    scalars: np.ndarray    # (SCALARS,) float32
+    target: np.ndarray     # (5,) offset along / across the view (cm), cos and sin of twice the heading,
+                           # the box top's offset from the measured top (cm)
     heading_counts: bool   # elongated: the heading is scored
-    visible: tuple[float, float]   # the visible footprint's centre error (m) and heading error (deg)
+    visible: tuple[float, float, float]   # the visible footprint's centre error (m), heading error
+                                          # (deg) and the measured top's error (m)
 
 
 class _RecordingRefiner:
-    """Keeps the segmenter's queries and leaves its footprints as they are."""
+    """Keeps the segmenter's queries (with their context) and leaves its footprints as they are."""
 
-    def __init__(self) -> None:
+    def __init__(self, network: FootprintNetConfig) -> None:
         self.queries: list[FootprintQuery] = []
+        self.context_cell_m = network.cell_m if network.context else None
+        self.context_reach_m = context_reach_m(network)
 
-    def refine(self, queries: list[FootprintQuery]) -> list[tuple[np.ndarray, float]]:
+    def refine(self, queries: list[FootprintQuery]) -> list[tuple[np.ndarray, float, float]]:
         self.queries.extend(queries)
-        return [(q.centre_ab, q.yaw) for q in queries]
+        return [(q.centre_ab, q.yaw, q.top_m) for q in queries]
 
 
 def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: int, progress=None
                     ) -> list[FootprintExample]:
+    """Examples of scenes 0 .. scenes - 1, in scene order. Scenes go in runs of
+    config.scenes_per_process, each with a fresh simulation and segmenter (whose table plane
+    carries over from frame to frame) and one torch thread, so the examples are the same whether
+    config.workers processes share the runs or this one renders them all."""
+    starts = list(range(0, scenes, config.scenes_per_process))
+    runs = [(start, min(config.scenes_per_process, scenes - start)) for start in starts]
+    examples: list[FootprintExample] = []
+    if config.workers > 1 and len(runs) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(config.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = [pool.submit(_render_run, config, seed_offset, start, count) for start, count in runs]
+            for future, (_, count) in zip(futures, runs):
+                examples.extend(future.result())
+                if progress is not None:
+                    progress.update(count)
+        return examples
+    for start, count in runs:
+        examples.extend(_render_run(config, seed_offset, start, count))
+        if progress is not None:
+            progress.update(count)
+    return examples
+
+
+def _render_run(config: FootprintTrainingConfig, seed_offset: int, first: int, scenes: int) -> list[FootprintExample]:
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        return _render_scenes(config, seed_offset, first, scenes)
+    finally:
+        torch.set_num_threads(threads)
+
+
+def _render_scenes(config: FootprintTrainingConfig, seed_offset: int, first: int, scenes: int) -> list[FootprintExample]:
     from hiviscont.domains.props import prop_types
     from hiviscont.perception.bench import CAMERA_AREAS, _house_types, _is_elongated, _zoo_types, scene_requests
     from hiviscont.perception.evaluation import score_frame, yaw_error_deg
@@ -75,13 +118,13 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
 
     zoo, house = _zoo_types(), _house_types()
     sizes = {t: tuple(float(v) for v in object_size(t)) for t in [*zoo, *house, *prop_types()]}
-    recorder = _RecordingRefiner()
+    recorder = _RecordingRefiner(config.network)
     segmenter = shipped_segmenter(footprints=recorder)
     sensor = SensorModel()
     examples: list[FootprintExample] = []
     sim = Simulation()
     try:
-        for scene in range(scenes):
+        for scene in range(first, first + scenes):
             rng = np.random.default_rng([config.seed, seed_offset, scene])
             is_house = scene % config.house_every == config.house_every - 1
             # counted within each domain's scenes, so both get clean and touching ones
@@ -117,6 +160,7 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
                     query = recorder.queries[nearest]
                     truth = centres[match.name] - origin
                     truth_ab = np.array([truth @ e1, truth @ e2])
+                    truth_top = 2.0 * float(truth @ table.normal)   # the box stands on the table
                     rotation = view_frame(query)
                     offset = (truth_ab - np.asarray(query.centre_ab)) @ rotation / HEIGHT_SCALE_M
                     alpha = math.atan2(rotation[1, 0], rotation[0, 0])
@@ -124,11 +168,10 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
                     raster, scalars = footprint_features(query, config.network)
                     elongated = bool(_is_elongated(sim.object_size(match.name)))
                     examples.append(FootprintExample(
-                        raster, scalars, np.array([*offset, math.cos(relative), math.sin(relative)], np.float32),
+                        raster, scalars, np.array([*offset, math.cos(relative), math.sin(relative),
+                                                   (truth_top - query.top_m) / HEIGHT_SCALE_M], np.float32),
                         elongated, (float(np.linalg.norm(truth_ab - query.centre_ab)),
-                                    yaw_error_deg(query.yaw, poses[match.name].yaw))))
-            if progress is not None:
-                progress.update(1)
+                                    yaw_error_deg(query.yaw, poses[match.name].yaw), abs(truth_top - query.top_m))))
     finally:
         sim.set_appearance(None)
         sim.close()
@@ -164,13 +207,17 @@ def footprint_errors(footprints: LearnedFootprints, examples: list[FootprintExam
     truth = 0.5 * np.arctan2(targets[:, 3], targets[:, 2])
     heading = np.abs(np.degrees((predicted - truth + np.pi / 2) % np.pi - np.pi / 2))[elongated]
     visible_heading = np.array([e.visible[1] for e in examples])[elongated]
+    top_offset = np.clip(out[:, 4] * HEIGHT_SCALE_M, -footprints.config.max_top_offset_m, footprints.config.max_top_offset_m)
+    top = np.abs(top_offset - targets[:, 4] * HEIGHT_SCALE_M) * 1000.0
+    visible_top = np.array([e.visible[2] for e in examples]) * 1000.0
 
     def summary(values: np.ndarray) -> dict:
         return {"median": float(np.median(values)), "p95": float(np.quantile(values, 0.95))} if values.size else {}
 
     return {"objects": len(examples),
             "centre_error_mm": {"visible": summary(visible_centre), "refined": summary(centre)},
-            "heading_error_deg": {"visible": summary(visible_heading), "refined": summary(heading)}}
+            "heading_error_deg": {"visible": summary(visible_heading), "refined": summary(heading)},
+            "top_error_mm": {"visible": summary(visible_top), "refined": summary(top)}}
 
 
 def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
@@ -193,8 +240,9 @@ def train(config: FootprintTrainingConfig, out_dir: Path) -> dict:
         out = network(torch.from_numpy(raster), torch.from_numpy(scalars))
         target_t, weight_t = torch.from_numpy(target), torch.from_numpy(weight)
         centre_loss = torch.nn.functional.smooth_l1_loss(out[:, :2], target_t[:, :2])
-        heading_loss = (((out[:, 2:] - target_t[:, 2:]) ** 2).sum(dim=1) * weight_t).sum() / weight_t.sum().clamp(min=1.0)
-        return centre_loss + config.heading_weight * heading_loss
+        heading_loss = (((out[:, 2:4] - target_t[:, 2:4]) ** 2).sum(dim=1) * weight_t).sum() / weight_t.sum().clamp(min=1.0)
+        top_loss = torch.nn.functional.smooth_l1_loss(out[:, 4], target_t[:, 4])
+        return centre_loss + config.heading_weight * heading_loss + top_loss
 
     losses = optimise(network, config, batch_loss, "footprint training steps")
     footprints = LearnedFootprints(network=network, config=config.network)

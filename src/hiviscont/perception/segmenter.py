@@ -218,8 +218,10 @@ class SeamDetector(Protocol):
 
 @runtime_checkable
 class FootprintRefiner(Protocol):
-    """Where irregular objects stand, from their visible points: (centre_ab, yaw) per query
-    (hiviscont.perception.footprint_net)."""
+    """Where irregular objects stand, from their visible points: (centre_ab, yaw) or (centre_ab,
+    yaw, top_m) per query (hiviscont.perception.footprint_net). A refiner with `context_cell_m` and `context_reach_m`
+    attributes gets each query's FootprintContext too: the table and raised points within that
+    reach of it, on a grid of that cell."""
 
     def refine(self, queries: list) -> list[tuple[np.ndarray, float]]: ...
 
@@ -474,11 +476,13 @@ class DepthView:
 
     def linear(self, weights: np.ndarray, constant: float, index: np.ndarray | None = None) -> np.ndarray:
         """w . p_base + c of the pixels (all of them when index is None) without building points."""
-        a, b, c, e = self._linear_coefficients(weights, constant)
         if index is None:
-            x_over_z, y_over_z, z = self.x_over_z, self.y_over_z, self.z
-        else:
-            x_over_z, y_over_z, z = self.x_over_z[index], self.y_over_z[index], self.z[index]
+            return self._linear_of(weights, constant, self.x_over_z, self.y_over_z, self.z)
+        return self._linear_of(weights, constant, self.x_over_z[index], self.y_over_z[index], self.z[index])
+
+    def _linear_of(self, weights: np.ndarray, constant: float, x_over_z: np.ndarray, y_over_z: np.ndarray,
+                   z: np.ndarray) -> np.ndarray:
+        a, b, c, e = self._linear_coefficients(weights, constant)
         values = x_over_z * a
         values += y_over_z * b
         values += c
@@ -519,8 +523,9 @@ class DepthView:
     def plane_coordinates(self, index: np.ndarray, table: TablePlane) -> np.ndarray:
         """(N, 2) float32 coordinates of the pixels' points projected onto the table plane."""
         origin, e1, e2 = table.in_plane_axes()
-        return np.stack([self.linear(e1, -float(e1 @ origin), index),
-                         self.linear(e2, -float(e2 @ origin), index)], axis=1)
+        rays = self.x_over_z[index], self.y_over_z[index], self.z[index]   # gathered once for both axes
+        return np.stack([self._linear_of(e1, -float(e1 @ origin), *rays),
+                         self._linear_of(e2, -float(e2 @ origin), *rays)], axis=1)
 
 
 def image_pieces(seeds: np.ndarray, depth: np.ndarray, jump_m: float, rgb: np.ndarray | None = None,
@@ -883,7 +888,8 @@ class TableSegmenter:
         if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
-        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab, view.translation)
+        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab, view,
+                              CameraIntrinsics.from_any(intrinsics))
 
     def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                           ) -> tuple[np.ndarray, np.ndarray]:
@@ -1196,9 +1202,34 @@ class TableSegmenter:
         return split_by_groups(grid_labels, count, graph.cells, graph.cell_piece, groups,
                                max(1, int(round(self.config.min_group_m2 / (cell * cell)))))
 
+    def _footprint_context(self, view: DepthView, table: TablePlane, labels: np.ndarray, height: np.ndarray,
+                           intrinsics: CameraIntrinsics, windows: list[tuple[tuple[int, int, int, int], np.ndarray]],
+                           centres_ab: np.ndarray, cell_m: float, reach: float):
+        """The FootprintContext of a view's irregular objects: table and raised points whose
+        pixels lie in the objects' boxes padded by the refiner's reach (m) at their depth."""
+        from hiviscont.perception.footprint_net import FootprintContext
+
+        rows, cols = labels.shape
+        window = np.zeros(labels.shape, dtype=bool)
+        for (x0, y0, x1, y1), seed_pixels in windows:
+            nearest = float(np.nanmin(view.z[seed_pixels])) if seed_pixels.size else float("nan")
+            pad = int(math.ceil(reach * intrinsics.fx / nearest)) if math.isfinite(nearest) and nearest > 0 else 0
+            window[max(y0 - pad, 0):min(y1 + pad, rows), max(x0 - pad, 0):min(x1 + pad, cols)] = True
+        index = np.flatnonzero(window)
+        heights = height.reshape(-1)[index]
+        min_height, rim_height = self._thresholds(table)
+        with np.errstate(invalid="ignore"):
+            table_seen = (heights < rim_height) & (labels.reshape(-1)[index] == 0)
+            raised = (heights > min_height) & (heights < self.config.max_object_height_m)
+        table_ab = view.plane_coordinates(index[table_seen], table)
+        raised_ab = view.plane_coordinates(index[raised], table)
+        return FootprintContext.from_points(table_ab, raised_ab, heights[raised], centres_ab.min(axis=0) - reach,
+                                            centres_ab.max(axis=0) + reach, cell_m)
+
     def _describe(self, rgb: np.ndarray, height: np.ndarray, table: TablePlane, labels: np.ndarray,
-                  count: int, seed_index: np.ndarray, seed_ab: np.ndarray, camera_position: np.ndarray
-                  ) -> list[ObjectDetection]:
+                  count: int, seed_index: np.ndarray, seed_ab: np.ndarray, view: DepthView,
+                  intrinsics: CameraIntrinsics) -> list[ObjectDetection]:
+        camera_position = view.translation
         config = self.config
         flat_labels = labels.reshape(-1)
         index = np.flatnonzero(flat_labels)
@@ -1251,7 +1282,7 @@ class TableSegmenter:
             centre_ab, length, breadth, yaw, box = footprint_and_shape(label_ab, config.grid_cell_m,
                                                                       config.rect_fill_min)
             if self.footprints is not None and not box:
-                queries.append((len(found), FootprintQuery(label_ab, heights, centre_ab, yaw, camera_ab, camera_height)))
+                queries.append((len(found), FootprintQuery(label_ab, heights, centre_ab, yaw, camera_ab, camera_height, top)))
             centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
             cols = pixels % width
             # pixels are sorted (flat order), so the first and last give the row range.
@@ -1264,12 +1295,23 @@ class TableSegmenter:
                 footprint=Footprint(length=length, width=breadth, height=top, yaw=yaw),
                 confidence=max(confidence, 0.05))))
 
+        context_cell_m = getattr(self.footprints, "context_cell_m", None)
+        if queries and context_cell_m:
+            context = self._footprint_context(
+                view, table, labels, height, intrinsics,
+                [(found[number][1]["bbox"], seed_index[seed_bounds[found[number][1]["label"] - 1]:
+                                                       seed_bounds[found[number][1]["label"]]]) for number, _ in queries],
+                np.array([q.centre_ab for _, q in queries], np.float64), float(context_cell_m),
+                float(self.footprints.context_reach_m))
+            queries = [(number, replace(query, context=context)) for number, query in queries]
         if queries:
-            for (number, query), (centre_ab, yaw) in zip(queries, self.footprints.refine([q for _, q in queries])):
+            for (number, query), refined in zip(queries, self.footprints.refine([q for _, q in queries])):
                 item = found[number][1]
-                top = item["footprint"].height
+                centre_ab, yaw = refined[0], refined[1]
+                top = float(refined[2]) if len(refined) > 2 else item["footprint"].height
                 centroid = origin + centre_ab[0] * e1 + centre_ab[1] * e2 + 0.5 * top * table.normal
-                item["centroid"], item["footprint"] = centroid, replace(item["footprint"], yaw=float(yaw))
+                item["centroid"] = centroid
+                item["footprint"] = replace(item["footprint"], yaw=float(yaw), height=top)
                 found[number] = ((float(centroid[0]), float(centroid[1])), item)
         # Stable ids: sorted by base x then y (rounded to a centimetre so jitter does not reorder).
         found.sort(key=lambda item: (round(item[0][0], 2), round(item[0][1], 2)))
