@@ -219,11 +219,11 @@ class SeamDetector(Protocol):
 @runtime_checkable
 class FootprintRefiner(Protocol):
     """Where irregular objects stand, from their visible points: (centre_ab, yaw) or (centre_ab,
-    yaw, top_m) per query (hiviscont.perception.footprint_net). A refiner with `context_cell_m` and `context_reach_m`
-    attributes gets each query's FootprintContext too: the table and raised points within that
-    reach of it, on a grid of that cell."""
+    yaw, top_m) per query (hiviscont.perception.footprint_net). A refiner with `context_cell_m`
+    (not None) and `context_reach_m` attributes gets each query's FootprintContext too: the table
+    and raised points within that reach of it, on a grid of that cell."""
 
-    def refine(self, queries: list) -> list[tuple[np.ndarray, float]]: ...
+    def refine(self, queries: list) -> list[tuple]: ...
 
 
 @runtime_checkable
@@ -877,8 +877,8 @@ class TableSegmenter:
                 ) -> list[ObjectDetection]:
         view, table, height = self._heights(rgb, depth, intrinsics, camera_pose)
         seeds, candidates = self._foreground(rgb, view, height, table)
-        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height,
-                                                 CameraIntrinsics.from_any(intrinsics))
+        intrinsics = CameraIntrinsics.from_any(intrinsics)
+        labels, count, seed_ab = self._instances(view, table, seeds, candidates, rgb, height, intrinsics)
         if count == 0:
             return []
         low_index = self._low_parts(rgb, height, table, labels, seeds)
@@ -888,8 +888,7 @@ class TableSegmenter:
         if low_index.size and self._exact_depth(table):
             seed_index = np.concatenate([seed_index, low_index])
             seed_ab = np.concatenate([seed_ab, view.plane_coordinates(low_index, table).astype(seed_ab.dtype)])
-        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab, view,
-                              CameraIntrinsics.from_any(intrinsics))
+        return self._describe(rgb, height, table, labels, count, seed_index, seed_ab, view, intrinsics)
 
     def heights_and_seeds(self, rgb: np.ndarray, depth: np.ndarray, intrinsics, camera_pose: np.ndarray
                           ) -> tuple[np.ndarray, np.ndarray]:
@@ -1299,8 +1298,8 @@ class TableSegmenter:
         if queries and context_cell_m:
             context = self._footprint_context(
                 view, table, labels, height, intrinsics,
-                [(found[number][1]["bbox"], seed_index[seed_bounds[found[number][1]["label"] - 1]:
-                                                       seed_bounds[found[number][1]["label"]]]) for number, _ in queries],
+                [(item["bbox"], seed_index[seed_bounds[item["label"] - 1]:seed_bounds[item["label"]]])
+                 for item in (found[number][1] for number, _ in queries)],
                 np.array([q.centre_ab for _, q in queries], np.float64), float(context_cell_m),
                 float(self.footprints.context_reach_m))
             queries = [(number, replace(query, context=context)) for number, query in queries]
