@@ -156,6 +156,29 @@ def test_train_grouper_command_trains_and_saves_a_loadable_model(tmp_path):
     LearnedPieceGrouper.load(out)
 
 
+def test_fitting_the_same_pairs_twice_gives_the_same_model(tmp_path):
+    """fit() seeds and threads torch itself: pairs rendered once and fitted later give the model
+    that train() would."""
+    from dataclasses import replace
+
+    import torch
+    from safetensors.numpy import load_file
+
+    from hiviscont.perception.piece_grouping_training import GrouperTrainingConfig, fit
+
+    rng = np.random.default_rng(3)
+    features = rng.normal(size=(400, len(FEATURES))).astype(np.float32)
+    same = features[:, 0] + 0.3 * rng.normal(size=400) > 0
+    config = replace(GrouperTrainingConfig.tiny(), threads=1)
+    first = fit(config, (features, same), (features[:50], same[:50]), tmp_path / "a")
+    torch.manual_seed(99)  # fit must not depend on the caller's generator
+    second = fit(config, (features, same), (features[:50], same[:50]), tmp_path / "b")
+    assert first["final_loss"] == second["final_loss"]
+    a, b = load_file(str(tmp_path / "a" / "model.safetensors")), load_file(str(tmp_path / "b" / "model.safetensors"))
+    assert a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
+    assert first["validation"]["pairs"] == 50
+
+
 def test_shipped_grouper_finds_touching_figurines_in_noisy_views_at_least_as_the_rules_do():
     """Three zoo scenes laid out touching (seed 4242: neither development nor benchmark), both
     cameras, through the sensor model: the shipped segmenter with and without its grouper."""

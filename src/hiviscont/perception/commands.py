@@ -61,6 +61,7 @@ def register(subparsers) -> None:
     parser.set_defaults(handler=_train_seams)
     parser = subparsers.add_parser("train-grouper", help="train the network that joins the pieces of one object")
     _add_training_arguments(parser)
+    parser.add_argument("--workers", type=int, help="processes rendering the scenes (1: this one)")
     parser.set_defaults(handler=_train_grouper)
     parser = subparsers.add_parser("train-footprints",
                                    help="train the network that places irregular objects' footprints")

@@ -76,36 +76,9 @@ def render_examples(config: FootprintTrainingConfig, scenes: int, seed_offset: i
     config.scenes_per_process, each with a fresh simulation and segmenter (whose table plane
     carries over from frame to frame) and one torch thread, so the examples are the same whether
     config.workers processes share the runs or this one renders them all."""
-    starts = list(range(0, scenes, config.scenes_per_process))
-    runs = [(start, min(config.scenes_per_process, scenes - start)) for start in starts]
-    examples: list[FootprintExample] = []
-    if config.workers > 1 and len(runs) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    from hiviscont.perception.training_scenes import render_in_runs
 
-        with ProcessPoolExecutor(config.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
-            futures = [pool.submit(_render_run, config, seed_offset, start, count) for start, count in runs]
-            for future, (_, count) in zip(futures, runs):
-                examples.extend(future.result())
-                if progress is not None:
-                    progress.update(count)
-        return examples
-    for start, count in runs:
-        examples.extend(_render_run(config, seed_offset, start, count))
-        if progress is not None:
-            progress.update(count)
-    return examples
-
-
-def _render_run(config: FootprintTrainingConfig, seed_offset: int, first: int, scenes: int) -> list[FootprintExample]:
-    import torch
-
-    threads = torch.get_num_threads()
-    torch.set_num_threads(1)
-    try:
-        return _render_scenes(config, seed_offset, first, scenes)
-    finally:
-        torch.set_num_threads(threads)
+    return render_in_runs(_render_scenes, config, scenes, seed_offset, progress)
 
 
 def _render_scenes(config: FootprintTrainingConfig, seed_offset: int, first: int, scenes: int) -> list[FootprintExample]:

@@ -426,7 +426,9 @@ class LearnedPieceGrouper:
         return self.config.reach_cells
 
     def probabilities(self, features: np.ndarray) -> np.ndarray:
-        return 1.0 / (1.0 + np.exp(-self.logits(features)))
+        from scipy.special import expit
+
+        return expit(self.logits(features))
 
     def logits(self, features: np.ndarray) -> np.ndarray:
         import torch

@@ -23,18 +23,20 @@ from hiviscont.perception.piece_grouping import (FEATURES, LearnedPieceGrouper, 
 
 @dataclass(frozen=True)
 class GrouperTrainingConfig:
-    scenes: int = 600
+    scenes: int = 3200
     validation_scenes: int = 40
     zoo_every: int = 2            # every other scene is a zoo scene, the rest house
     clean_every: int = 4          # every fourth scene with exact depth
     apart_every: int = 4          # every fourth scene laid out apart
     min_purity: float = 0.6       # of a piece's seeds on its object, for its pairs to count
-    steps: int = 3000
+    steps: int = 20000
     batch_size: int = 256
     learning_rate: float = 2e-3
     threads: int = 2
+    workers: int = 1              # processes rendering scenes (the examples do not depend on it)
+    scenes_per_process: int = 20  # scenes rendered in one run (the examples depend on it)
     seed: int = 53                # scenes are drawn from [seed, ...]; the benchmarks use others
-    network: PieceGrouperConfig = PieceGrouperConfig()
+    network: PieceGrouperConfig = PieceGrouperConfig(hidden=256)
 
     @classmethod
     def tiny(cls) -> "GrouperTrainingConfig":
@@ -71,23 +73,33 @@ def pair_targets(graph: PieceGraph, instances: np.ndarray, min_purity: float) ->
 
 def render_examples(config: GrouperTrainingConfig, scenes: int, seed_offset: int, progress=None
                     ) -> tuple[np.ndarray, np.ndarray]:
-    """(features (M, len(FEATURES)), same (M,)) of the counted pairs of `scenes` scenes."""
+    """(features (M, len(FEATURES)), same (M,)) of the counted pairs of scenes 0 .. scenes - 1,
+    rendered in runs (training_scenes.render_in_runs: the pairs do not depend on config.workers)."""
+    from hiviscont.perception.training_scenes import render_in_runs
+
+    views = render_in_runs(_render_scenes, config, scenes, seed_offset, progress)
+    return (np.concatenate([np.zeros((0, len(FEATURES)), np.float32), *(f for f, _ in views)]),
+            np.concatenate([np.zeros(0, bool), *(t for _, t in views)]))
+
+
+def _render_scenes(config: GrouperTrainingConfig, seed_offset: int, first: int, scenes: int
+                   ) -> list[tuple[np.ndarray, np.ndarray]]:
+    """(features, same) of each view of scenes first .. first + scenes - 1."""
     from hiviscont.perception.seams import LearnedSeams, shipped_model_dir
     from hiviscont.perception.segmenter import TableSegmenter
     from hiviscont.perception.training_scenes import SceneMix, rendered_views
 
     recorder = _RecordingGrouper(config.network.contact_px, config.network.reach_cells)
     segmenter = TableSegmenter(seams=LearnedSeams.load(shipped_model_dir()), grouper=recorder)
-    features, targets = [np.zeros((0, len(FEATURES)), np.float32)], [np.zeros(0, bool)]
     mix = SceneMix(config.seed, config.zoo_every, config.clean_every, config.apart_every)
-    for view in rendered_views(mix, scenes, seed_offset, progress):
+    views = []
+    for view in rendered_views(mix, scenes, seed_offset, first=first):
         recorder.graphs.clear()
         segmenter.segment(view.rgb, view.depth, view.intrinsics, view.pose)
         for graph in recorder.graphs:
             counted, same = pair_targets(graph, view.instances, config.min_purity)
-            features.append(graph.features[counted])
-            targets.append(same[counted])
-    return np.concatenate(features), np.concatenate(targets)
+            views.append((graph.features[counted], same[counted]))
+    return views
 
 
 def join_scores(grouper: LearnedPieceGrouper, features: np.ndarray, same: np.ndarray) -> dict:
@@ -102,14 +114,26 @@ def join_scores(grouper: LearnedPieceGrouper, features: np.ndarray, same: np.nda
 
 def train(config: GrouperTrainingConfig, out_dir: Path) -> dict:
     """Render, train, score on held-out scenes, save the model and a loss plot to out_dir."""
+    from hiviscont.perception.seam_training import render_training_sets
+
+    training, held_out, _, render_seconds = render_training_sets(config, render_examples, "grouper training scenes")
+    return fit(config, training, held_out, out_dir, render_seconds)
+
+
+def fit(config: GrouperTrainingConfig, training: tuple[np.ndarray, np.ndarray],
+        held_out: tuple[np.ndarray, np.ndarray], out_dir: Path, render_seconds: float = 0.0) -> dict:
+    """Train on (features, same) pairs (render_examples' output), score on the held-out pairs, save
+    the model and a loss plot to out_dir. Torch is seeded and threaded from config here, so pairs
+    rendered once give the same model whenever they are fitted."""
     import torch
 
-    from hiviscont.perception.seam_training import optimise, plot_losses, render_training_sets
+    from hiviscont.perception.seam_training import optimise, plot_losses
     from hiviscont.provenance import source_commit
 
-    out_dir = Path(out_dir)
-    (features, same), (held_features, held_same), started, render_seconds = render_training_sets(
-        config, render_examples, "grouper training scenes")
+    started = time.perf_counter()
+    torch.manual_seed(config.seed)
+    torch.set_num_threads(config.threads)
+    (features, same), (held_features, held_same) = training, held_out
     if len(same) == 0 or same.all() or not same.any():
         raise ValueError(f"the training scenes gave {len(same)} pairs, {int(same.sum())} of one object: "
                          "both kinds are needed")
@@ -126,7 +150,7 @@ def train(config: GrouperTrainingConfig, out_dir: Path) -> dict:
     losses = optimise(network, config, batch_loss, "grouper training steps")
     grouper = LearnedPieceGrouper(network=network, config=config.network)
     metrics = {
-        "train_seconds": time.perf_counter() - started - render_seconds,
+        "train_seconds": time.perf_counter() - started,
         "render_seconds": render_seconds,
         "final_loss": float(np.mean(losses[-max(1, len(losses) // 20):])),
         "validation": join_scores(grouper, held_features, held_same),

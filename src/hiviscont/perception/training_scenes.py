@@ -4,7 +4,7 @@ drawn from a training seed of their own, with the simulator's instance masks."""
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Iterator
+from typing import Callable, Iterator
 
 import numpy as np
 
@@ -29,8 +29,47 @@ class SceneMix:
     apart_every: int = 4
 
 
-def rendered_views(mix: SceneMix, scenes: int, seed_offset: int, progress=None) -> Iterator[RenderedView]:
-    """Both cameras' views of `scenes` scenes drawn from [mix.seed, seed_offset, scene]."""
+def render_in_runs(render_run: Callable, config, scenes: int, seed_offset: int, progress=None) -> list:
+    """render_run(config, seed_offset, first, count) -> list, for scenes 0 .. scenes - 1 in runs of
+    config.scenes_per_process, shared by config.workers processes or all in this one, each run
+    with one torch thread; the runs' lists joined in scene order. A run starts its own
+    simulation and segmenter, so the result does not depend on config.workers."""
+    runs = [(first, min(config.scenes_per_process, scenes - first))
+            for first in range(0, scenes, config.scenes_per_process)]
+    results: list = []
+    if config.workers > 1 and len(runs) > 1:
+        import multiprocessing
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(config.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            futures = [pool.submit(_single_threaded, render_run, config, seed_offset, first, count)
+                       for first, count in runs]
+            for future, (_, count) in zip(futures, runs):
+                results.extend(future.result())
+                if progress is not None:
+                    progress.update(count)
+        return results
+    for first, count in runs:
+        results.extend(_single_threaded(render_run, config, seed_offset, first, count))
+        if progress is not None:
+            progress.update(count)
+    return results
+
+
+def _single_threaded(render_run: Callable, config, seed_offset: int, first: int, count: int) -> list:
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        return render_run(config, seed_offset, first, count)
+    finally:
+        torch.set_num_threads(threads)
+
+
+def rendered_views(mix: SceneMix, scenes: int, seed_offset: int, progress=None, first: int = 0
+                   ) -> Iterator[RenderedView]:
+    """Both cameras' views of scenes first .. first + scenes - 1, drawn from [mix.seed, seed_offset, scene]."""
     from hiviscont.domains.props import prop_types
     from hiviscont.perception.bench import CAMERA_AREAS, _house_types, _zoo_types, scene_requests
     from hiviscont.robot.sensor_model import SceneAppearance, SensorModel, SimulatedCamera
@@ -41,7 +80,7 @@ def rendered_views(mix: SceneMix, scenes: int, seed_offset: int, progress=None) 
     sensor = SensorModel()
     sim = Simulation()
     try:
-        for scene in range(scenes):
+        for scene in range(first, first + scenes):
             rng = np.random.default_rng([mix.seed, seed_offset, scene])
             is_zoo = scene % mix.zoo_every == mix.zoo_every - 1
             clean = scene % mix.clean_every == mix.clean_every - 1
