@@ -130,6 +130,7 @@ def fit(config: GrouperTrainingConfig, training: tuple[np.ndarray, np.ndarray],
     from hiviscont.perception.seam_training import optimise, plot_losses
     from hiviscont.provenance import source_commit
 
+    out_dir = Path(out_dir)
     started = time.perf_counter()
     torch.manual_seed(config.seed)
     torch.set_num_threads(config.threads)

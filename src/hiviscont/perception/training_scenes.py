@@ -34,25 +34,27 @@ def render_in_runs(render_run: Callable, config, scenes: int, seed_offset: int, 
     config.scenes_per_process, shared by config.workers processes or all in this one, each run
     with one torch thread; the runs' lists joined in scene order. A run starts its own
     simulation and segmenter, so the result does not depend on config.workers."""
+    from contextlib import ExitStack
+
     runs = [(first, min(config.scenes_per_process, scenes - first))
             for first in range(0, scenes, config.scenes_per_process)]
     results: list = []
-    if config.workers > 1 and len(runs) > 1:
-        import multiprocessing
-        from concurrent.futures import ProcessPoolExecutor
+    with ExitStack() as stack:
+        if config.workers > 1 and len(runs) > 1:
+            import multiprocessing
+            from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(config.workers, mp_context=multiprocessing.get_context("spawn")) as pool:
+            pool = stack.enter_context(ProcessPoolExecutor(config.workers,
+                                                           mp_context=multiprocessing.get_context("spawn")))
             futures = [pool.submit(_single_threaded, render_run, config, seed_offset, first, count)
                        for first, count in runs]
-            for future, (_, count) in zip(futures, runs):
-                results.extend(future.result())
-                if progress is not None:
-                    progress.update(count)
-        return results
-    for first, count in runs:
-        results.extend(_single_threaded(render_run, config, seed_offset, first, count))
-        if progress is not None:
-            progress.update(count)
+            outputs = (future.result() for future in futures)
+        else:
+            outputs = (_single_threaded(render_run, config, seed_offset, first, count) for first, count in runs)
+        for (_, count), output in zip(runs, outputs):
+            results.extend(output)
+            if progress is not None:
+                progress.update(count)
     return results
 
 
